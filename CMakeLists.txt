@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(sdh-teleop VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+# Assertions stay on in RelWithDebInfo: Eigen's EIGEN_RUNTIME_NO_MALLOC check is an assertion.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g")
+
+option(SDH_WERROR "Treat warnings as errors (CI)" OFF)
+option(SDH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SDH_BENCHMARKS "Build the Google Benchmark targets" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(SDH_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SDH_SANITIZE)
+  # -Wmaybe-uninitialized: GCC 12 reports false positives inside libstdc++ under ASan.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# The manipulation core: pure, allocation-free, exception-free.
+add_library(sdh_core STATIC
+  src/core/codes.cpp
+  src/core/contact_geometry.cpp
+  src/core/core.cpp
+  src/core/friction.cpp
+  src/core/geometry.cpp
+  src/core/kinematics.cpp
+  src/core/orientation.cpp
+  src/core/params.cpp
+  src/core/sdh_axes.cpp
+  src/core/strategy.cpp
+  src/core/tactile.cpp
+)
+target_include_directories(sdh_core PUBLIC include)
+target_link_libraries(sdh_core PUBLIC Eigen3::Eigen)
+# Every user of the core sees the same Eigen configuration (one definition rule), and any heap
+# use by Eigen while a test has forbidden it is an assertion failure.
+target_compile_definitions(sdh_core PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(sdh_core PRIVATE -fno-exceptions)
+
+add_subdirectory(tests/support)
+add_subdirectory(tools)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+if(SDH_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

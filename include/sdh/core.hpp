@@ -1,0 +1,98 @@
+#pragma once
+// The manipulation core: one step() per control tick, from the latest readings and the pending
+// operator command to joint targets. Pure: no I/O, no clock (time comes in with the inputs),
+// no allocation, no exceptions. The same inputs always give the same outputs.
+
+#include "sdh/codes.hpp"
+#include "sdh/friction.hpp"
+#include "sdh/kinematics.hpp"
+#include "sdh/orientation.hpp"
+#include "sdh/params.hpp"
+#include "sdh/tactile.hpp"
+
+#include <array>
+
+namespace sdh {
+
+struct Inputs {
+  double time_s = 0.0;           ///< monotonic time of this step; any origin
+  OpposedJoints joints{};        ///< measured joint angles, planar model (see sdh_axes.hpp)
+  double joints_age_s = 0.0;     ///< how old `joints` is at time_s
+  std::array<Contact, kFingers> contacts{};  ///< fingertip pads of finger 0 and finger 1
+  double tactile_age_s = 0.0;    ///< how old `contacts` is at time_s
+  Command command = Command::none;
+};
+
+struct Outputs {
+  State state = State::init;
+  OpposedJoints targets{};       ///< joint targets to hold or move to
+  bool targets_changed = false;  ///< true when `targets` differ from the previous step's
+  Command command = Command::none;  ///< the command this step received
+  Refusal refusal = Refusal::none;  ///< why this step's command or computed turn was not done
+  Event event = Event::none;
+
+  bool inputs_fresh = false;  ///< readings were recent and finite
+  bool both_contacts = false; ///< both fingertip pads feel contact (and inputs are fresh)
+  std::array<Vec2, kFingers> contact_points_mm{Vec2::Zero(), Vec2::Zero()};  ///< P1, P2 in Σ_O
+  double grasp_force_n = 0.0;       ///< F_k (eq 15)
+  double contact_distance_mm = 0.0; ///< d_k (eq 18)
+  bool force_signal = false;        ///< S_F: F_k > F_d
+  FrictionCheck current_friction{}; ///< of the measured configuration
+  FrictionCheck planned_friction{}; ///< of the turn computed this step (S_G), if any
+
+  bool grasp_established = false;  ///< an orientation reference exists
+  double orientation_rad = 0.0;    ///< φ: last estimate since the grasp, cw negative
+  double squeeze_mm = 0.0;         ///< how far the targets sit inside the object
+};
+
+class Core {
+ public:
+  /// `config` must pass first_config_error(); the core does not check it again.
+  explicit Core(const CoreConfig& config);
+
+  Outputs step(const Inputs& in);
+
+  State state() const { return state_; }
+  const CoreConfig& config() const { return config_; }
+
+ private:
+  struct Measurement;
+
+  Measurement measure(const Inputs& in) const;
+  // True when the command changed the state; the step then ends with the new state's entry.
+  bool handle_command(const Inputs& in, Outputs& out);
+  void run_close(const Inputs& in, const Measurement& m, Outputs& out);
+  void run_open(const Inputs& in, Outputs& out);
+  void run_grasp(const Inputs& in, const Measurement& m, Outputs& out);
+  void run_turn(const Inputs& in, const Measurement& m, double turn_rad, Outputs& out);
+  void run_move(const Inputs& in, const Measurement& m, Outputs& out);
+
+  void enter(State next, const Inputs& in);
+  void enter_open(const Inputs& in, Outputs& out);
+  void enter_grasp(const Inputs& in, const Measurement& m);
+  bool object_lost(const Inputs& in, const Measurement& m);
+  void lose_object(const Inputs& in, Outputs& out);
+  bool settled(const Inputs& in);
+  void set_targets(const OpposedJoints& targets, Outputs& out);
+
+  CoreConfig config_;
+  State state_ = State::init;
+  OpposedJoints targets_{};
+  bool have_targets_ = false;
+  double last_time_s_ = 0.0;
+  bool have_time_ = false;
+  double state_entered_s_ = 0.0;
+
+  OrientationEstimator orientation_{};
+  bool grasp_established_ = false;
+  double orientation_rad_ = 0.0;
+  double squeeze_mm_ = 0.0;
+  double last_regulation_s_ = 0.0;
+  double lost_since_s_ = 0.0;
+  bool lost_suspected_ = false;
+
+  OpposedJoints settle_reference_{};
+  double settle_since_s_ = 0.0;
+};
+
+}  // namespace sdh

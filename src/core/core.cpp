@@ -1,0 +1,370 @@
+#include "sdh/core.hpp"
+
+#include "sdh/contact_geometry.hpp"
+#include "sdh/strategy.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sdh {
+
+namespace {
+
+bool finite(const OpposedJoints& q) {
+  for (const FingerJoints& f : q) {
+    if (!std::isfinite(f.proximal_rad) || !std::isfinite(f.distal_rad)) return false;
+  }
+  return true;
+}
+
+bool finite(const Contact& c) {
+  return std::isfinite(c.force_n) && std::isfinite(c.along_mm) && std::isfinite(c.across_mm);
+}
+
+double max_joint_difference(const OpposedJoints& a, const OpposedJoints& b) {
+  double d = 0.0;
+  for (int i = 0; i < kFingers; ++i) {
+    d = std::max({d, std::abs(a[i].proximal_rad - b[i].proximal_rad),
+                  std::abs(a[i].distal_rad - b[i].distal_rad)});
+  }
+  return d;
+}
+
+double max_joint_difference(const FingerJoints& a, const FingerJoints& b) {
+  return std::max(std::abs(a.proximal_rad - b.proximal_rad), std::abs(a.distal_rad - b.distal_rad));
+}
+
+/// Moves `from` towards `to` in joint space by at most `step_rad` on the joint that has
+/// farthest to go, the other joint in proportion, so both arrive together.
+FingerJoints approach(const FingerJoints& from, const FingerJoints& to, double step_rad) {
+  const double remaining = max_joint_difference(from, to);
+  if (remaining <= step_rad) return to;
+  const double f = step_rad / remaining;
+  return {from.proximal_rad + f * (to.proximal_rad - from.proximal_rad),
+          from.distal_rad + f * (to.distal_rad - from.distal_rad)};
+}
+
+Refusal refusal_for(IkStatus status) {
+  return status == IkStatus::joint_limit ? Refusal::joint_limit : Refusal::unreachable;
+}
+
+/// Contact points and normals of both fingertips for joints `q` and pad points `pad`.
+struct ContactFrame {
+  std::array<Vec2, kFingers> point;
+  std::array<Vec2, kFingers> normal;
+};
+
+ContactFrame contact_frame(const HandGeometry& hand, const OpposedJoints& q,
+                           const std::array<PadPoint, kFingers>& pad) {
+  ContactFrame frame;
+  for (int i = 0; i < kFingers; ++i) {
+    const FingerPose pose = forward_pose(hand, i, q[i]);
+    frame.point[i] = tip_point_to_world(pose, pad[i].position_mm);
+    frame.normal[i] = tip_direction_to_world(pose, pad[i].normal);
+  }
+  return frame;
+}
+
+}  // namespace
+
+struct Core::Measurement {
+  bool fresh = false;  ///< readings recent and finite
+  bool both = false;   ///< fresh and both pads in contact
+  std::array<double, kFingers> pad_force_n{};  ///< 0 for a pad without contact
+  std::array<PadPoint, kFingers> pad{};
+  std::array<VirtualLink, kFingers> link{};
+  ContactFrame contact{};
+  double force_n = 0.0;
+  double distance_mm = 0.0;
+};
+
+Core::Core(const CoreConfig& config) : config_(config) {}
+
+Core::Measurement Core::measure(const Inputs& in) const {
+  Measurement m;
+  const double max_age = config_.params.max_input_age_s;
+  m.fresh = finite(in.joints) && finite(in.contacts[0]) && finite(in.contacts[1]) &&
+            in.joints_age_s >= 0.0 && in.joints_age_s <= max_age && in.tactile_age_s >= 0.0 &&
+            in.tactile_age_s <= max_age;
+  if (!m.fresh) return m;
+  for (int i = 0; i < kFingers; ++i) {
+    const Contact& c = in.contacts[i];
+    m.pad_force_n[i] = c.present ? c.force_n : 0.0;
+    m.pad[i] = pad_point(config_.hand.tip_pad, c.along_mm);
+    m.link[i] = virtual_link(m.pad[i].position_mm);
+  }
+  m.both = in.contacts[0].present && in.contacts[1].present;
+  if (!m.both) return m;
+  m.contact = contact_frame(config_.hand, in.joints, m.pad);
+  m.force_n = grasp_force(m.pad_force_n[0], m.pad_force_n[1]);
+  m.distance_mm = (m.contact.point[1] - m.contact.point[0]).norm();
+  return m;
+}
+
+Outputs Core::step(const Inputs& in) {
+  if (!have_targets_ && finite(in.joints)) {
+    targets_ = in.joints;  // start by holding still wherever the hand is
+    have_targets_ = true;
+  }
+  // Time that runs backwards or jumps is a caller's bug; it must not make the core leap.
+  if (!have_time_) {
+    last_time_s_ = in.time_s;
+    state_entered_s_ = in.time_s;
+    have_time_ = true;
+  }
+
+  const Measurement m = measure(in);
+  Outputs out;
+  out.command = in.command;
+  out.inputs_fresh = m.fresh;
+  out.both_contacts = m.both;
+  if (m.both) {
+    out.contact_points_mm = m.contact.point;
+    out.grasp_force_n = m.force_n;
+    out.contact_distance_mm = m.distance_mm;
+    out.force_signal = m.force_n > config_.params.desired_force_n;
+    out.current_friction =
+        check_friction(m.contact.point, m.contact.normal, config_.params.friction_coefficient);
+    if (grasp_established_) orientation_rad_ = orientation_.estimate(m.contact.point[0], m.contact.point[1]);
+  }
+
+  if (!handle_command(in, out)) {
+    switch (state_) {
+      case State::init: break;
+      case State::close: run_close(in, m, out); break;
+      case State::open: run_open(in, out); break;
+      case State::grasp: run_grasp(in, m, out); break;
+      case State::turn_cw: run_turn(in, m, -config_.params.turn_step_rad, out); break;
+      case State::turn_ccw: run_turn(in, m, +config_.params.turn_step_rad, out); break;
+      case State::move: run_move(in, m, out); break;
+    }
+  }
+
+  last_time_s_ = std::max(last_time_s_, in.time_s);
+  out.state = state_;
+  out.targets = targets_;
+  out.grasp_established = grasp_established_;
+  out.orientation_rad = orientation_rad_;
+  out.squeeze_mm = squeeze_mm_;
+  return out;
+}
+
+bool Core::handle_command(const Inputs& in, Outputs& out) {
+  const bool holding = state_ == State::grasp || state_ == State::turn_cw ||
+                       state_ == State::turn_ccw || state_ == State::move;
+  switch (in.command) {
+    case Command::none:
+      return false;
+    case Command::open:
+      if (state_ == State::open) {
+        out.refusal = Refusal::already_opening;
+        return false;
+      }
+      enter_open(in, out);
+      return true;
+    case Command::close:
+      if (state_ == State::init || state_ == State::open) {
+        // Close from wherever the fingers are now, not from where an earlier target was.
+        if (finite(in.joints)) targets_ = in.joints;
+        enter(State::close, in);
+        return true;
+      }
+      out.refusal = state_ == State::close ? Refusal::already_closing
+                    : state_ == State::grasp ? Refusal::already_grasped
+                                             : Refusal::busy;
+      return false;
+    case Command::turn_cw:
+    case Command::turn_ccw:
+      if (!holding) {
+        out.refusal = Refusal::not_grasped;
+        return false;
+      }
+      if (state_ != State::grasp) {
+        out.refusal = Refusal::busy;
+        return false;
+      }
+      enter(in.command == Command::turn_cw ? State::turn_cw : State::turn_ccw, in);
+      return true;
+  }
+  return false;
+}
+
+void Core::enter(State next, const Inputs& in) {
+  state_ = next;
+  state_entered_s_ = in.time_s;
+  settle_reference_ = in.joints;
+  settle_since_s_ = in.time_s;
+  lost_suspected_ = false;
+}
+
+void Core::enter_open(const Inputs& in, Outputs& out) {
+  grasp_established_ = false;
+  squeeze_mm_ = 0.0;
+  set_targets({config_.params.open_pose, config_.params.open_pose}, out);
+  enter(State::open, in);
+}
+
+void Core::enter_grasp(const Inputs& in, const Measurement& m) {
+  orientation_.reset(m.contact.point[0], m.contact.point[1]);
+  grasp_established_ = true;
+  orientation_rad_ = 0.0;
+  // The closing targets already press into the object; carry that squeeze over so the
+  // first force regulation continues from it instead of releasing the grasp.
+  const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
+  const double commanded_distance = (commanded.point[1] - commanded.point[0]).norm();
+  squeeze_mm_ = std::clamp(m.distance_mm - commanded_distance, 0.0, config_.params.max_squeeze_mm);
+  last_regulation_s_ = in.time_s;
+  enter(State::grasp, in);
+}
+
+void Core::set_targets(const OpposedJoints& targets, Outputs& out) {
+  if (max_joint_difference(targets, targets_) > 0.0) out.targets_changed = true;
+  targets_ = targets;
+}
+
+void Core::run_close(const Inputs& in, const Measurement& m, Outputs& out) {
+  const ManipulationParams& p = config_.params;
+  if (m.both && m.force_n > p.desired_force_n) {
+    enter_grasp(in, m);
+    out.event = Event::grasped;
+    return;
+  }
+  if (in.time_s - state_entered_s_ >= p.close_timeout_s) {
+    out.event = Event::close_timeout;
+    enter_open(in, out);
+    return;
+  }
+  if (!m.fresh) return;  // cannot tell whether a pad touches: hold
+
+  bool at_closed_pose = true;
+  OpposedJoints next = targets_;
+  const double step_rad = p.close_speed_rad_s * std::clamp(in.time_s - last_time_s_, 0.0, 0.1);
+  for (int i = 0; i < kFingers; ++i) {
+    // Each finger stops advancing once its own pad feels F_d (a guarded move), so the object is
+    // not shoved across by the finger that touched first.
+    if (m.pad_force_n[i] <= p.desired_force_n) next[i] = approach(targets_[i], p.closed_pose, step_rad);
+    at_closed_pose = at_closed_pose && max_joint_difference(next[i], p.closed_pose) == 0.0 &&
+                     max_joint_difference(in.joints[i], p.closed_pose) <= p.pose_tolerance_rad;
+  }
+  set_targets(next, out);
+  if (at_closed_pose) {
+    out.event = Event::nothing_grasped;
+    enter_open(in, out);
+  }
+}
+
+void Core::run_open(const Inputs& in, Outputs& out) {
+  const ManipulationParams& p = config_.params;
+  const bool at_open_pose =
+      finite(in.joints) && in.joints_age_s <= p.max_input_age_s &&
+      max_joint_difference(in.joints[0], p.open_pose) <= p.pose_tolerance_rad &&
+      max_joint_difference(in.joints[1], p.open_pose) <= p.pose_tolerance_rad;
+  if (at_open_pose) {
+    out.event = Event::opened;
+    enter(State::init, in);
+  } else if (in.time_s - state_entered_s_ >= p.move_timeout_s) {
+    out.event = Event::move_timeout;
+    enter(State::init, in);
+  }
+}
+
+bool Core::object_lost(const Inputs& in, const Measurement& m) {
+  if (!m.fresh) return false;  // no evidence either way
+  const bool looks_lost = !m.both || m.force_n < config_.params.lost_force_n;
+  if (!looks_lost) {
+    lost_suspected_ = false;
+    return false;
+  }
+  if (!lost_suspected_) {
+    lost_suspected_ = true;
+    lost_since_s_ = in.time_s;
+  }
+  return in.time_s - lost_since_s_ >= config_.params.lost_after_s;
+}
+
+void Core::lose_object(const Inputs& in, Outputs& out) {
+  out.event = Event::object_lost;
+  grasp_established_ = false;
+  squeeze_mm_ = 0.0;
+  set_targets(in.joints, out);  // hold still where the fingers are; never open on our own
+  enter(State::init, in);
+}
+
+void Core::run_grasp(const Inputs& in, const Measurement& m, Outputs& out) {
+  const ManipulationParams& p = config_.params;
+  if (object_lost(in, m)) return lose_object(in, out);
+  if (!m.both || in.time_s - last_regulation_s_ < p.regulation_interval_s) return;
+
+  const double squeeze =
+      std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);
+  if (squeeze == squeeze_mm_) return;
+  const auto points = next_contact_points(m.contact.point[0], m.contact.point[1],
+                                          m.distance_mm - squeeze, 0.0);
+  OpposedJoints next{};
+  for (int i = 0; i < kFingers; ++i) {
+    const IkSolution ik = inverse_contact(config_.hand, i, points[i], m.link[i]);
+    if (ik.status != IkStatus::ok) return;  // cannot press harder here; the lost check guards
+    next[i] = ik.joints;
+  }
+  squeeze_mm_ = squeeze;
+  last_regulation_s_ = in.time_s;
+  set_targets(next, out);
+  out.event = Event::force_adjusted;
+}
+
+void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Outputs& out) {
+  const ManipulationParams& p = config_.params;
+  const auto refuse = [&](Refusal why) {
+    out.refusal = why;
+    out.event = Event::turn_refused;
+    enter(State::grasp, in);
+  };
+  if (!m.fresh) return refuse(Refusal::stale_input);
+  if (!m.both) return refuse(Refusal::no_contact);
+
+  const double squeeze =
+      std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);
+  const double next_distance = m.distance_mm - squeeze;
+  if (next_distance <= 0.0) return refuse(Refusal::unreachable);
+  const auto points = next_contact_points(m.contact.point[0], m.contact.point[1], next_distance, turn_rad);
+
+  OpposedJoints next{};
+  for (int i = 0; i < kFingers; ++i) {
+    const IkSolution ik = inverse_contact(config_.hand, i, points[i], m.link[i]);
+    if (ik.status != IkStatus::ok) return refuse(refusal_for(ik.status));
+    next[i] = ik.joints;
+  }
+  const ContactFrame planned = contact_frame(config_.hand, next, m.pad);
+  out.planned_friction = check_friction(planned.point, planned.normal, p.friction_coefficient);
+  if (!out.planned_friction.holds) return refuse(Refusal::friction);
+
+  squeeze_mm_ = squeeze;
+  set_targets(next, out);
+  out.event = Event::turn_started;
+  enter(State::move, in);
+}
+
+bool Core::settled(const Inputs& in) {
+  if (!finite(in.joints) || in.joints_age_s > config_.params.max_input_age_s) return false;
+  if (max_joint_difference(in.joints, settle_reference_) > config_.params.settle_tolerance_rad) {
+    settle_reference_ = in.joints;
+    settle_since_s_ = in.time_s;
+    return false;
+  }
+  return in.time_s - settle_since_s_ >= config_.params.settle_time_s;
+}
+
+void Core::run_move(const Inputs& in, const Measurement& m, Outputs& out) {
+  if (object_lost(in, m)) return lose_object(in, out);
+  if (settled(in)) {
+    out.event = Event::move_done;
+    last_regulation_s_ = in.time_s;
+    enter(State::grasp, in);
+  } else if (in.time_s - state_entered_s_ >= config_.params.move_timeout_s) {
+    out.event = Event::move_timeout;
+    last_regulation_s_ = in.time_s;
+    enter(State::grasp, in);
+  }
+}
+
+}  // namespace sdh

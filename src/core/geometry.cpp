@@ -1,0 +1,18 @@
+#include "sdh/geometry.hpp"
+
+namespace sdh {
+
+bool PadLayout::has_texel(int row, int col) const {
+  if (row < 0 || row >= rows || col < 0 || col >= cols) return false;
+  const int rows_from_tip = row0_at_tip ? row : rows - 1 - row;
+  if (rows_from_tip >= narrow_rows) return true;
+  const int first_narrow_col = (cols - narrow_cols) / 2;
+  return col >= first_narrow_col && col < first_narrow_col + narrow_cols;
+}
+
+double PadLayout::row_center_mm(int row) const {
+  const int rows_from_joint = row0_at_tip ? rows - 1 - row : row;
+  return (rows_from_joint + 0.5) * pitch_mm;
+}
+
+}  // namespace sdh

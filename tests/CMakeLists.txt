@@ -1,0 +1,28 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# Catch2's main is slow to compile; build it once for every test binary.
+add_library(catch_main OBJECT catch_main.cpp)
+target_link_libraries(catch_main PUBLIC Catch2::Catch2)
+
+add_executable(core_tests
+  core/test_contact_geometry.cpp
+  core/test_core_scenario.cpp
+  core/test_friction.cpp
+  core/test_kinematics.cpp
+  core/test_params.cpp
+  core/test_sdh_axes.cpp
+  core/test_state_machine.cpp
+  core/test_strategy.cpp
+  core/test_tactile.cpp
+)
+target_link_libraries(core_tests PRIVATE sdh_core sdh_test_support catch_main)
+catch_discover_tests(core_tests TEST_PREFIX "core: ")
+
+# Counts every heap allocation in the process, so it lives in its own binary. The sanitizers
+# replace malloc themselves, so this one is left out of sanitizer builds.
+if(NOT SDH_SANITIZE)
+add_executable(core_allocation_tests core/test_allocations.cpp support/allocation_counter.cpp)
+target_link_libraries(core_allocation_tests PRIVATE sdh_core sdh_test_support catch_main)
+catch_discover_tests(core_allocation_tests TEST_PREFIX "alloc: ")
+endif()

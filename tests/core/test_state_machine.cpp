@@ -1,0 +1,414 @@
+// The state machine of Fig. 2 and what the paper leaves open: every (state, command) pair, the
+// events, refusals with reasons, force regulation, loss of the object, bad and stale input.
+#include "rig.hpp"
+
+#include "sdh/strategy.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+using namespace sdh;
+using namespace sdh::test;
+using Catch::Detail::Approx;
+
+namespace {
+
+/// Puts a fresh rig into `state` by the operator's own commands.
+void drive_to(Rig& rig, State state) {
+  switch (state) {
+    case State::init: break;
+    case State::close: rig.step(Command::close); break;
+    case State::open: rig.step(Command::open); break;
+    case State::grasp: rig.grasp(); break;
+    case State::turn_cw: rig.grasp(); rig.step(Command::turn_cw); break;
+    case State::turn_ccw: rig.grasp(); rig.step(Command::turn_ccw); break;
+    case State::move: rig.grasp(); rig.step(Command::turn_cw); rig.step(); break;
+  }
+  REQUIRE(rig.core.state() == state);
+}
+
+struct Expected {
+  State state;
+  Command command;
+  State next;
+  Refusal refusal;
+};
+
+}  // namespace
+
+TEST_CASE("every (state, command) pair has a defined outcome", "[state_machine]") {
+  using S = State;
+  using C = Command;
+  using R = Refusal;
+  const Expected table[] = {
+      {S::init, C::none, S::init, R::none},
+      {S::init, C::close, S::close, R::none},
+      {S::init, C::open, S::open, R::none},
+      {S::init, C::turn_cw, S::init, R::not_grasped},
+      {S::init, C::turn_ccw, S::init, R::not_grasped},
+      {S::close, C::none, S::close, R::none},
+      {S::close, C::close, S::close, R::already_closing},
+      {S::close, C::open, S::open, R::none},
+      {S::close, C::turn_cw, S::close, R::not_grasped},
+      {S::close, C::turn_ccw, S::close, R::not_grasped},
+      {S::open, C::none, S::open, R::none},
+      {S::open, C::close, S::close, R::none},
+      {S::open, C::open, S::open, R::already_opening},
+      {S::open, C::turn_cw, S::open, R::not_grasped},
+      {S::open, C::turn_ccw, S::open, R::not_grasped},
+      {S::grasp, C::none, S::grasp, R::none},
+      {S::grasp, C::close, S::grasp, R::already_grasped},
+      {S::grasp, C::open, S::open, R::none},
+      {S::grasp, C::turn_cw, S::turn_cw, R::none},
+      {S::grasp, C::turn_ccw, S::turn_ccw, R::none},
+      // A turn state computes its step whatever else arrives, except open, which wins.
+      {S::turn_cw, C::none, S::move, R::none},
+      {S::turn_cw, C::close, S::move, R::busy},
+      {S::turn_cw, C::open, S::open, R::none},
+      {S::turn_cw, C::turn_cw, S::move, R::busy},
+      {S::turn_cw, C::turn_ccw, S::move, R::busy},
+      {S::turn_ccw, C::none, S::move, R::none},
+      {S::turn_ccw, C::close, S::move, R::busy},
+      {S::turn_ccw, C::open, S::open, R::none},
+      {S::turn_ccw, C::turn_cw, S::move, R::busy},
+      {S::turn_ccw, C::turn_ccw, S::move, R::busy},
+      {S::move, C::none, S::move, R::none},
+      {S::move, C::close, S::move, R::busy},
+      {S::move, C::open, S::open, R::none},
+      {S::move, C::turn_cw, S::move, R::busy},
+      {S::move, C::turn_ccw, S::move, R::busy},
+  };
+  static_assert(std::size(table) == 7 * 5);
+  for (const Expected& e : table) {
+    Rig rig;
+    drive_to(rig, e.state);
+    // The move state would settle with joints that never change; make them move a little.
+    if (e.state == State::move) rig.in.joints[0].proximal_rad += 0.01;
+    const Outputs out = rig.step(e.command);
+    INFO(to_string(e.state) << " + " << to_string(e.command));
+    CHECK(out.state == e.next);
+    CHECK(out.refusal == e.refusal);
+    CHECK(out.command == e.command);
+  }
+}
+
+TEST_CASE("closing on nothing ends at the closed pose, reports it and reopens", "[state_machine]") {
+  Rig rig;
+  rig.step(Command::close);
+  Outputs out;
+  int steps = 0;
+  // The fingers follow their targets: nothing is in the way.
+  do {
+    rig.in.joints = rig.last.targets;
+    out = rig.step();
+  } while (out.state == State::close && ++steps < 10000);
+  CHECK(out.event == Event::nothing_grasped);
+  CHECK(out.state == State::open);
+  CHECK(out.targets_changed);
+  CHECK(out.targets[0].proximal_rad == rig.config.params.open_pose.proximal_rad);
+  // It closed at the configured speed: 7° of travel on both joints at 20°/s.
+  CHECK(steps * 0.01 == Approx(7.0 / 20.0).margin(0.03));
+  rig.in.joints = out.targets;
+  out = rig.step();
+  CHECK(out.event == Event::opened);
+  CHECK(out.state == State::init);
+}
+
+TEST_CASE("closing that never gets anywhere times out and reopens", "[state_machine]") {
+  Rig rig;
+  rig.step(Command::close);
+  const Outputs out = rig.run_for(rig.config.params.close_timeout_s + 0.02);
+  CHECK(rig.core.state() == State::open);
+  // The timeout was reported on the step it happened.
+  Rig again;
+  again.step(Command::close);
+  again.run_for(again.config.params.close_timeout_s - 0.05);
+  Event seen = Event::none;
+  for (int i = 0; i < 10 && seen == Event::none; ++i) seen = again.step().event;
+  CHECK(seen == Event::close_timeout);
+  CHECK(out.state == State::open);
+}
+
+TEST_CASE("closing moves the targets towards the closed pose at the configured speed", "[state_machine]") {
+  Rig rig;
+  rig.step(Command::close);
+  const double start = rig.last.targets[0].proximal_rad;
+  rig.step(Command::none, 0.1);
+  const double step = rig.last.targets[0].proximal_rad - start;
+  CHECK(rig.last.targets_changed);
+  CHECK(step == Approx(rig.config.params.close_speed_rad_s * 0.1).margin(1e-12));
+  // Both joints of a finger arrive at the closed pose together.
+  const FingerJoints c = rig.config.params.closed_pose;
+  const FingerJoints t = rig.last.targets[0];
+  CHECK((t.distal_rad - deg_to_rad(5.0)) / (c.distal_rad - deg_to_rad(5.0)) ==
+        Approx((t.proximal_rad - deg_to_rad(5.0)) / (c.proximal_rad - deg_to_rad(5.0))));
+}
+
+TEST_CASE("S_F: the grasp needs both pads and a mean force above F_d", "[state_machine]") {
+  Rig rig;
+  rig.step(Command::close);
+  rig.in.contacts = {pad_contact(5.0), Contact{}};
+  CHECK(rig.step().state == State::close);
+  rig.touch(1.99);
+  CHECK(rig.step().state == State::close);
+  rig.touch(2.01);
+  const Outputs out = rig.step();
+  CHECK(out.state == State::grasp);
+  CHECK(out.event == Event::grasped);
+  CHECK(out.force_signal);
+  CHECK(out.grasp_established);
+  CHECK(out.orientation_rad == 0.0);
+}
+
+TEST_CASE("closing is guarded per finger: a finger that feels F_d stops", "[state_machine]") {
+  Rig rig;
+  rig.step(Command::close);
+  rig.in.contacts = {pad_contact(2.5), Contact{}};
+  const OpposedJoints before = rig.last.targets;
+  rig.step();
+  CHECK(rig.last.targets[0].proximal_rad == before[0].proximal_rad);
+  CHECK(rig.last.targets[1].proximal_rad > before[1].proximal_rad);
+}
+
+TEST_CASE("a turn moves the contacts by one step on the circle", "[state_machine]") {
+  for (const Command dir : {Command::turn_cw, Command::turn_ccw}) {
+    Rig rig;
+    rig.grasp(2.2);  // in band: the distance is kept
+    const Outputs held = rig.last;
+    rig.step(dir);
+    const Outputs out = rig.step();
+    REQUIRE(out.state == State::move);
+    CHECK(out.event == Event::turn_started);
+    CHECK(out.targets_changed);
+    CHECK(out.planned_friction.holds);
+    const VirtualLink link = virtual_link(pad_point(rig.config.hand.tip_pad, 20.0).position_mm);
+    const Vec2 p1 = forward_contact(rig.config.hand, 0, out.targets[0], link);
+    const Vec2 p2 = forward_contact(rig.config.hand, 1, out.targets[1], link);
+    const double sign = dir == Command::turn_cw ? -1.0 : 1.0;
+    const auto& p = held.contact_points_mm;
+    CHECK(segment_angle(p1, p2) - segment_angle(p[0], p[1]) == Approx(sign * deg_to_rad(0.25)).margin(1e-12));
+    CHECK((p2 - p1).norm() == Approx(held.contact_distance_mm - out.squeeze_mm).margin(1e-9));
+    CHECK(((p1 + p2) / 2 - (p[0] + p[1]) / 2).norm() < 1e-9);
+  }
+}
+
+TEST_CASE("a turn regulates the force too: below F_min it squeezes by lambda", "[state_machine]") {
+  Rig rig;
+  rig.grasp(2.2);
+  const double squeeze = rig.last.squeeze_mm;
+  rig.touch(1.2);
+  rig.step(Command::turn_ccw);
+  CHECK(rig.step().squeeze_mm == Approx(squeeze + 1.0));
+}
+
+TEST_CASE("moves end when the fingers settle, or after a timeout", "[state_machine]") {
+  Rig rig;
+  drive_to(rig, State::move);
+  // Still moving: no end.
+  for (int i = 0; i < 50; ++i) {
+    rig.in.joints[1].distal_rad += deg_to_rad(0.5);
+    REQUIRE(rig.step().state == State::move);
+  }
+  // Now still: it settles after settle_time.
+  Outputs out = rig.run_for(rig.config.params.settle_time_s + 0.02);
+  CHECK(out.state == State::grasp);
+  Rig slow;
+  drive_to(slow, State::move);
+  Event ended = Event::none;
+  for (int i = 0; i < 400 && slow.core.state() == State::move; ++i) {
+    slow.in.joints[1].distal_rad += deg_to_rad(0.3);
+    ended = slow.step().event;
+  }
+  CHECK(ended == Event::move_timeout);
+  CHECK(slow.core.state() == State::grasp);
+}
+
+TEST_CASE("holding idle regulates the force into the band", "[state_machine]") {
+  Rig rig;
+  rig.grasp(2.2);
+  const double squeeze = rig.last.squeeze_mm;
+  SECTION("in band: the targets do not change") {
+    for (int i = 0; i < 200; ++i) REQUIRE_FALSE(rig.step().targets_changed);
+  }
+  SECTION("too weak: squeeze by lambda, once per regulation interval") {
+    rig.touch(1.4);
+    int adjustments = 0;
+    for (int i = 0; i < 100; ++i) adjustments += rig.step().event == Event::force_adjusted;
+    CHECK(adjustments == 4);  // 1 s at one per 0.25 s
+    CHECK(rig.last.squeeze_mm == Approx(squeeze + 4.0));
+    // The commanded contact distance is the measured one less the squeeze.
+    const VirtualLink link = virtual_link(pad_point(rig.config.hand.tip_pad, 20.0).position_mm);
+    const Vec2 p1 = forward_contact(rig.config.hand, 0, rig.last.targets[0], link);
+    const Vec2 p2 = forward_contact(rig.config.hand, 1, rig.last.targets[1], link);
+    CHECK((p2 - p1).norm() == Approx(rig.last.contact_distance_mm - rig.last.squeeze_mm));
+    // The squeeze is bounded.
+    rig.run_for(5.0);
+    CHECK(rig.last.squeeze_mm == rig.config.params.max_squeeze_mm);
+  }
+  SECTION("too strong: release by lambda, never below zero squeeze") {
+    rig.touch(3.5);
+    rig.run_for(10.0);
+    CHECK(rig.last.squeeze_mm == 0.0);
+    CHECK(rig.last.state == State::grasp);
+  }
+}
+
+TEST_CASE("an object lost while holding is reported, and turning stops", "[state_machine]") {
+  for (const State from : {State::grasp, State::move}) {
+    Rig rig;
+    drive_to(rig, from);
+    rig.release();
+    // A blip shorter than lost_after_s is not a loss.
+    rig.run_for(0.2);
+    rig.touch(2.2);
+    rig.step();
+    REQUIRE(rig.core.state() != State::init);
+    rig.release();
+    Event event = Event::none;
+    for (int i = 0; i < 40 && event != Event::object_lost; ++i) event = rig.step().event;
+    INFO(to_string(from));
+    CHECK(event == Event::object_lost);
+    CHECK(rig.last.state == State::init);
+    CHECK_FALSE(rig.last.grasp_established);
+    // The fingers hold still where they are rather than opening or closing.
+    CHECK(rig.last.targets[0].proximal_rad == rig.in.joints[0].proximal_rad);
+    CHECK(rig.step(Command::turn_cw).refusal == Refusal::not_grasped);
+  }
+}
+
+TEST_CASE("force falling below lost_force_n is a loss too", "[state_machine]") {
+  Rig rig;
+  rig.grasp();
+  rig.touch(0.2);
+  rig.run_for(0.35);
+  CHECK(rig.core.state() == State::init);
+}
+
+TEST_CASE("stale readings: nothing is decided from them", "[state_machine]") {
+  Rig rig;
+  rig.grasp();
+  rig.in.tactile_age_s = 0.5;
+  rig.release();
+  rig.run_for(2.0);  // would be a loss if the readings were fresh
+  CHECK(rig.core.state() == State::grasp);
+  rig.step(Command::turn_cw);
+  const Outputs out = rig.step();
+  CHECK(out.state == State::grasp);
+  CHECK(out.event == Event::turn_refused);
+  CHECK(out.refusal == Refusal::stale_input);
+  CHECK_FALSE(out.inputs_fresh);
+  rig.in.tactile_age_s = 0.0;
+  rig.in.joints_age_s = 0.3;
+  rig.touch(2.2);
+  rig.step(Command::turn_ccw);
+  CHECK(rig.step().refusal == Refusal::stale_input);
+}
+
+TEST_CASE("a turn with a pad out of contact is refused", "[state_machine]") {
+  Rig rig;
+  rig.grasp();
+  rig.step(Command::turn_cw);
+  rig.in.contacts[1] = Contact{};
+  const Outputs out = rig.step();
+  CHECK(out.refusal == Refusal::no_contact);
+  CHECK(out.state == State::grasp);
+}
+
+TEST_CASE("non-finite readings are treated as unusable, never propagated", "[state_machine]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Rig rig;
+  rig.grasp();
+  const OpposedJoints held = rig.last.targets;
+  SECTION("joints") { rig.in.joints[0].distal_rad = nan; }
+  SECTION("force") { rig.in.contacts[0].force_n = nan; }
+  SECTION("position") { rig.in.contacts[1].along_mm = std::numeric_limits<double>::infinity(); }
+  SECTION("ages") { rig.in.tactile_age_s = nan; }
+  for (int i = 0; i < 100; ++i) {
+    const Outputs out = rig.step(i % 2 ? Command::turn_cw : Command::none);
+    REQUIRE(std::isfinite(out.targets[0].proximal_rad));
+    REQUIRE(std::isfinite(out.targets[1].distal_rad));
+    REQUIRE(std::isfinite(out.orientation_rad));
+  }
+  rig.step();
+  CHECK(rig.core.state() == State::grasp);
+  CHECK(rig.last.targets[0].proximal_rad == held[0].proximal_rad);
+}
+
+TEST_CASE("turn refusals carry their reason", "[state_machine]") {
+  SECTION("fingers stretched out: the next points are out of reach") {
+    Rig rig;
+    const VirtualLink link = virtual_link(pad_point(rig.config.hand.tip_pad, 20.0).position_mm);
+    // e = θd + ψ = 0: the contact is as far from the base as it can be.
+    rig.in.joints = symmetric(0.0, -rad_to_deg(std::numbers::pi / 2 - link.angle_rad));
+    rig.grasp(2.2);
+    for (const Command dir : {Command::turn_cw, Command::turn_ccw}) {
+      rig.step(dir);
+      const Outputs out = rig.step();
+      CHECK(out.refusal == Refusal::unreachable);
+      CHECK(out.event == Event::turn_refused);
+      CHECK(out.state == State::grasp);
+      CHECK_FALSE(out.targets_changed);
+    }
+  }
+  SECTION("a joint at its limit") {
+    CoreConfig config{};
+    config.hand.joint_max_rad = deg_to_rad(30.05);
+    Rig rig(config);
+    // Turning either way flexes one of the distal joints further; they are at 30°.
+    rig.in.joints = symmetric(-10.0, 30.0);
+    rig.grasp(2.2);
+    for (const Command dir : {Command::turn_cw, Command::turn_ccw}) {
+      rig.step(dir);
+      const Outputs out = rig.step();
+      CHECK(out.refusal == Refusal::joint_limit);
+      CHECK(out.state == State::grasp);
+    }
+  }
+  SECTION("pads tilted to the edge of the friction cone: both turns refused for friction") {
+    Rig rig;
+    // Contacts on the flat part, fingertips tilted 21.75° inwards: the pad normals are 21.75°
+    // below the horizontal segment, α = 21.80°, and a turn either way tips one past it.
+    rig.in.joints = symmetric(-10.0, 31.75);
+    rig.grasp(2.2, 10.0);
+    REQUIRE(rig.last.current_friction.holds);
+    CHECK(rad_to_deg(rig.last.current_friction.normal_angle_rad[0]) == Approx(21.75));
+    for (const Command dir : {Command::turn_cw, Command::turn_ccw}) {
+      rig.step(dir);
+      const Outputs out = rig.step();
+      CHECK(out.refusal == Refusal::friction);
+      CHECK_FALSE(out.planned_friction.holds);
+      CHECK(out.state == State::grasp);
+    }
+  }
+}
+
+TEST_CASE("opening ends the grasp and drives to the open pose", "[state_machine]") {
+  Rig rig;
+  rig.grasp();
+  const Outputs out = rig.step(Command::open);
+  CHECK(out.state == State::open);
+  CHECK(out.targets_changed);
+  CHECK_FALSE(out.grasp_established);
+  CHECK(out.targets[1].distal_rad == rig.config.params.open_pose.distal_rad);
+  rig.run_for(rig.config.params.move_timeout_s + 0.05);  // the fingers never get there
+  CHECK(rig.core.state() == State::init);
+}
+
+TEST_CASE("the same inputs give the same outputs", "[state_machine]") {
+  Rig a, b;
+  const Command script[] = {Command::close, Command::none, Command::none, Command::turn_cw,
+                            Command::none, Command::turn_ccw, Command::open};
+  for (int i = 0; i < 300; ++i) {
+    const Command c = script[i % std::size(script)];
+    if (i == 5) a.touch(2.3), b.touch(2.3);
+    a.in.joints[0].proximal_rad += 1e-4, b.in.joints[0].proximal_rad += 1e-4;
+    const Outputs oa = a.step(c), ob = b.step(c);
+    REQUIRE(std::memcmp(&oa.targets, &ob.targets, sizeof oa.targets) == 0);
+    REQUIRE(oa.state == ob.state);
+    REQUIRE(oa.event == ob.event);
+    REQUIRE(oa.orientation_rad == ob.orientation_rad);
+  }
+}
