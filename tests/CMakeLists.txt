@@ -26,3 +26,10 @@ add_executable(core_allocation_tests core/test_allocations.cpp support/allocatio
 target_link_libraries(core_allocation_tests PRIVATE sdh_core sdh_test_support catch_main)
 catch_discover_tests(core_allocation_tests TEST_PREFIX "alloc: ")
 endif()
+
+# The hand links' codecs and transports.
+add_executable(link_tests link/test_byte_queue.cpp)
+target_link_libraries(link_tests PRIVATE sdh_link catch_main)
+catch_discover_tests(link_tests TEST_PREFIX "link: ")
+include(link/sdh2.cmake)
+include(link/dsacon.cmake)

@@ -1,0 +1,1 @@
+# The DSACON32m tactile controller protocol: target sdh_dsacon.

@@ -1,0 +1,1 @@
+# The SDH2 joint controller protocol: target sdh_sdh2.

@@ -1,0 +1,1 @@
+# Tests of the SDH2 codec.
