@@ -28,8 +28,8 @@ catch_discover_tests(core_allocation_tests TEST_PREFIX "alloc: ")
 endif()
 
 # The hand links' codecs and transports.
-add_executable(link_tests link/test_byte_queue.cpp)
-target_link_libraries(link_tests PRIVATE sdh_link catch_main)
+add_executable(link_tests link/test_byte_queue.cpp link/test_can_stream.cpp link/test_tcp_channel.cpp)
+target_link_libraries(link_tests PRIVATE sdh_transport catch_main)
 catch_discover_tests(link_tests TEST_PREFIX "link: ")
 include(link/sdh2.cmake)
 include(link/dsacon.cmake)
