@@ -1,0 +1,14 @@
+# libFuzzer targets (clang only). Built with -DSDH_FUZZ=ON and CXX=clang++; scripts/fuzz runs
+# each for a bounded time. Every target aborts on a broken invariant; ASan and UBSan catch the rest.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "SDH_FUZZ needs clang (CXX=clang++-14)")
+endif()
+
+function(sdh_add_fuzzer name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
+
+sdh_add_fuzzer(fuzz_can_stream sdh_link)
