@@ -12,3 +12,4 @@ function(sdh_add_fuzzer name)
 endfunction()
 
 sdh_add_fuzzer(fuzz_can_stream sdh_link)
+sdh_add_fuzzer(fuzz_dsacon_parser sdh_dsacon)
