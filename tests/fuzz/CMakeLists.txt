@@ -13,3 +13,4 @@ endfunction()
 
 sdh_add_fuzzer(fuzz_can_stream sdh_link)
 sdh_add_fuzzer(fuzz_dsacon_parser sdh_dsacon)
+sdh_add_fuzzer(fuzz_sdh2_parser sdh_sdh2)

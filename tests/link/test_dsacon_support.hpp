@@ -1,6 +1,8 @@
 #pragma once
 // Helpers for the DSACON32m tests: hex byte strings, and feeding a parser in different chunkings.
 
+#include "bytes.hpp"
+
 #include "sdh/link/dsacon_packet.hpp"
 
 #include <cstdint>
@@ -11,33 +13,9 @@
 
 namespace dsacon_test {
 
-using Bytes = std::vector<std::uint8_t>;
-
-/// "aa aa 03" → {0xAA, 0xAA, 0x03}; whitespace between bytes is ignored.
-inline Bytes hex(std::string_view text) {
-  Bytes out;
-  int high = -1;
-  for (const char c : text) {
-    int nibble = -1;
-    if (c >= '0' && c <= '9') nibble = c - '0';
-    if (c >= 'a' && c <= 'f') nibble = c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') nibble = c - 'A' + 10;
-    if (nibble < 0) continue;
-    if (high < 0) {
-      high = nibble;
-    } else {
-      out.push_back(static_cast<std::uint8_t>(high * 16 + nibble));
-      high = -1;
-    }
-  }
-  return out;
-}
-
-inline Bytes concat(std::initializer_list<Bytes> parts) {
-  Bytes out;
-  for (const Bytes& part : parts) out.insert(out.end(), part.begin(), part.end());
-  return out;
-}
+using sdh::test::Bytes;
+using sdh::test::concat;
+using sdh::test::hex;
 
 /// A packet the parser delivered, copied out of its buffer.
 struct Parsed {
