@@ -28,8 +28,10 @@ catch_discover_tests(core_allocation_tests TEST_PREFIX "alloc: ")
 endif()
 
 # The hand links' codecs and transports.
-add_executable(link_tests link/test_byte_queue.cpp link/test_can_stream.cpp link/test_candump_log.cpp link/test_tcp_channel.cpp)
-target_link_libraries(link_tests PRIVATE sdh_transport sdh_candump_log catch_main)
+add_executable(link_tests link/test_bus_decoder.cpp link/test_byte_queue.cpp link/test_can_stream.cpp
+  link/test_candump_log.cpp link/test_tcp_channel.cpp)
+target_compile_definitions(link_tests PRIVATE SDH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/link/data")
+target_link_libraries(link_tests PRIVATE sdh_transport sdh_bus_decoder catch_main)
 catch_discover_tests(link_tests TEST_PREFIX "link: ")
 include(link/sdh2.cmake)
 include(link/dsacon.cmake)
@@ -39,3 +41,5 @@ include(vcan/vcan.cmake)
 add_executable(vcan_link_tests vcan/test_can_link.cpp)
 target_link_libraries(vcan_link_tests PRIVATE sdh_transport catch_main)
 sdh_add_vcan_test(NAME "CAN transport" COMMAND vcan_link_tests)
+sdh_add_vcan_test(NAME "sdh-candump on live traffic" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/sdh-candump-live
+                  $<TARGET_FILE:sdh-candump>)

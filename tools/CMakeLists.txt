@@ -2,7 +2,11 @@
 add_executable(sdh-core-scenario core_scenario_main.cpp)
 target_link_libraries(sdh-core-scenario PRIVATE sdh_core sdh_test_support)
 
-# Reading candump logs; shared by sdh-candump and its tests.
-add_library(sdh_candump_log STATIC candump_log.cpp)
-target_include_directories(sdh_candump_log PUBLIC .)
-target_link_libraries(sdh_candump_log PUBLIC sdh_link)
+# Reading candump logs and decoding the bus's two streams; shared by sdh-candump and its tests.
+add_library(sdh_bus_decoder STATIC candump_log.cpp bus_decoder.cpp)
+target_include_directories(sdh_bus_decoder PUBLIC .)
+target_link_libraries(sdh_bus_decoder PUBLIC sdh_transport sdh_sdh2 sdh_dsacon)
+
+# What the SDH2's CAN bus says, from a candump log or live.
+add_executable(sdh-candump sdh_candump_main.cpp)
+target_link_libraries(sdh-candump PRIVATE sdh_bus_decoder)

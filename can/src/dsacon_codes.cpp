@@ -18,6 +18,30 @@ static_assert(kErrorNames.size() == error_code_value(ErrorCode::range_error) + 1
 
 }  // namespace
 
+const char* command_name(std::uint8_t command) {
+  switch (static_cast<Command>(command)) {
+    case Command::full_frame: return "full_frame";
+    case Command::controller_info: return "controller_info";
+    case Command::sensor_info: return "sensor_info";
+    case Command::configure_acquisition: return "configure_acquisition";
+    case Command::read_matrix_mask: return "read_matrix_mask";
+    case Command::read_descriptor_string: return "read_descriptor_string";
+    case Command::loop: return "loop";
+    case Command::controller_state: return "controller_state";
+    case Command::matrix_info: return "matrix_info";
+    case Command::set_sample_rate: return "set_sample_rate";
+    case Command::set_control_vector: return "set_control_vector";
+    case Command::get_control_vector: return "get_control_vector";
+    case Command::set_sensitivity: return "set_sensitivity";
+    case Command::controller_features: return "controller_features";
+    case Command::read_sensitivity: return "read_sensitivity";
+    case Command::set_threshold: return "set_threshold";
+    case Command::read_threshold: return "read_threshold";
+    case Command::set_dynamic_mask: return "set_dynamic_mask";
+  }
+  return "unknown";
+}
+
 const char* error_code_name(std::uint16_t code) {
   return code < kErrorNames.size() ? kErrorNames[code] : "unknown error code";
 }

@@ -31,6 +31,9 @@ enum class Command : std::uint8_t {
 
 constexpr std::uint8_t command_byte(Command command) { return static_cast<std::uint8_t>(command); }
 
+/// The command's name as the library's enum spells it in lower case, or "unknown".
+const char* command_name(std::uint8_t command);
+
 /// The u16 error code that starts every reply; its numeric values are the order of the
 /// library's enum.
 enum class ErrorCode : std::uint16_t {
