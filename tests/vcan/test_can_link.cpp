@@ -253,3 +253,13 @@ TEST_CASE("a missing interface is reported by name, with the command that makes 
   CHECK(opened.error.find("vcan9") != std::string::npos);
   CHECK(opened.error.find("ip link add dev vcan9 type vcan") != std::string::npos);
 }
+
+TEST_CASE("an interface that is down is reported, with the command that brings it up", "[vcan]") {
+  const std::string bus = interface_name();
+  run("ip link set down dev " + bus);
+  const auto opened = CanByteChannel::open(bus, kSdh2CanIds, StreamEnd::host);
+  run("ip link set up dev " + bus);
+  CHECK_FALSE(opened.channel);
+  CHECK(opened.error.find(bus + ": the interface is down") != std::string::npos);
+  CHECK(opened.error.find("ip link set up " + bus) != std::string::npos);
+}
