@@ -43,3 +43,8 @@ target_link_libraries(vcan_link_tests PRIVATE sdh_transport catch_main)
 sdh_add_vcan_test(NAME "CAN transport" COMMAND vcan_link_tests)
 sdh_add_vcan_test(NAME "sdh-candump on live traffic" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan/sdh-candump-live
                   $<TARGET_FILE:sdh-candump>)
+
+# Real-time support.
+add_executable(rt_tests rt/test_rt.cpp)
+target_link_libraries(rt_tests PRIVATE sdh_rt catch_main)
+catch_discover_tests(rt_tests TEST_PREFIX "rt: ")
