@@ -22,7 +22,8 @@ catch_discover_tests(core_tests TEST_PREFIX "core: ")
 # Counts every heap allocation in the process, so it lives in its own binary. The sanitizers
 # replace malloc themselves, so this one is left out of sanitizer builds.
 if(NOT SDH_SANITIZE)
-add_executable(core_allocation_tests core/test_allocations.cpp support/allocation_counter.cpp)
+add_executable(core_allocation_tests core/test_allocations.cpp support/allocation_counter.cpp
+  support/allocation_counter_check.cpp)
 target_link_libraries(core_allocation_tests PRIVATE sdh_core sdh_test_support catch_main)
 catch_discover_tests(core_allocation_tests TEST_PREFIX "alloc: ")
 endif()

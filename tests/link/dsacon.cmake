@@ -13,7 +13,8 @@ catch_discover_tests(dsacon_tests TEST_PREFIX "dsacon: ")
 # Counts every heap allocation in the process, so it lives in its own binary, left out of
 # sanitizer builds (the sanitizers replace malloc themselves).
 if(NOT SDH_SANITIZE)
-add_executable(dsacon_allocation_tests link/test_dsacon_allocations.cpp support/allocation_counter.cpp)
+add_executable(dsacon_allocation_tests link/test_dsacon_allocations.cpp support/allocation_counter.cpp
+  support/allocation_counter_check.cpp)
 target_include_directories(dsacon_allocation_tests PRIVATE support)
 target_link_libraries(dsacon_allocation_tests PRIVATE sdh_dsacon catch_main)
 catch_discover_tests(dsacon_allocation_tests TEST_PREFIX "dsacon alloc: ")

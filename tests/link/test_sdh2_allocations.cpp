@@ -22,20 +22,6 @@
 using namespace sdh::sdh2;
 using namespace sdh::test;
 
-TEST_CASE("the counter sees allocations, so a zero below means something", "[sdh2][allocations]") {
-  const auto keep = [](void* p) { asm volatile("" : : "g"(p) : "memory"); };
-  start_counting_allocations();
-  auto p = std::make_unique<int>(3);
-  keep(p.get());
-  std::vector<double> v(100);
-  keep(v.data());
-  void* raw = std::malloc(16);
-  keep(raw);
-  const std::size_t counted = stop_counting_allocations();
-  std::free(raw);
-  CHECK(counted == 3);
-}
-
 namespace {
 
 // Answers request i: every fifth is dropped, every seventh refused, every eleventh garbled.
