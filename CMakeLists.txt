@@ -56,6 +56,7 @@ target_compile_definitions(sdh_core PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(sdh_core PRIVATE -fno-exceptions)
 
 add_subdirectory(rt)
+add_subdirectory(src/daemon)
 add_subdirectory(can)
 add_subdirectory(tests/support)
 add_subdirectory(tools)

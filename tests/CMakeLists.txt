@@ -49,3 +49,9 @@ sdh_add_vcan_test(NAME "sdh-candump on live traffic" COMMAND ${CMAKE_CURRENT_SOU
 add_executable(rt_tests rt/test_rt.cpp)
 target_link_libraries(rt_tests PRIVATE sdh_rt catch_main)
 catch_discover_tests(rt_tests TEST_PREFIX "rt: ")
+
+# The daemon's pieces.
+add_executable(daemon_tests daemon/test_command_line.cpp daemon/test_config.cpp)
+target_compile_definitions(daemon_tests PRIVATE SDH_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+target_link_libraries(daemon_tests PRIVATE sdh_daemon catch_main)
+catch_discover_tests(daemon_tests TEST_PREFIX "daemon: ")

@@ -34,7 +34,7 @@ const char* first_config_error(const CoreConfig& config) {
   if (!layout_ok(h.distal_pad)) return "hand.distal_pad layout is inconsistent";
   if (!layout_ok(h.proximal_pad)) return "hand.proximal_pad layout is inconsistent";
 
-  if (!positive(t.pressure_n_per_mm2_per_count)) return "tactile.pressure_per_count must be > 0";
+  if (!positive(t.pressure_n_per_mm2_per_count)) return "tactile.pressure_n_per_mm2_per_count must be > 0";
   if (t.contact_threshold >= t.saturation_value) return "tactile.contact_threshold must be below tactile.saturation_value";
   if (t.saturation_value > kMaxTexelValue) return "tactile.saturation_value must be at most 4095";
   if (!(t.min_contact_force_n >= 0.0)) return "tactile.min_contact_force_n must be >= 0";
@@ -46,7 +46,7 @@ const char* first_config_error(const CoreConfig& config) {
     return "params.max_force_n must be above params.desired_force_n";
   if (!positive(p.force_band.step_mm)) return "params.distance_step_mm must be > 0";
   if (!positive(p.turn_step_rad) || p.turn_step_rad > deg_to_rad(5.0))
-    return "params.turn_step must be > 0 and at most 5 degrees";
+    return "params.turn_step_deg must be > 0 and at most 5 degrees";
   if (!positive(p.friction_coefficient)) return "params.friction_coefficient must be > 0";
   if (!(p.max_squeeze_mm >= p.force_band.step_mm && std::isfinite(p.max_squeeze_mm)))
     return "params.max_squeeze_mm must be at least params.distance_step_mm";
@@ -54,12 +54,12 @@ const char* first_config_error(const CoreConfig& config) {
     return "params.lost_force_n must be >= 0 and below params.min_force_n";
   if (!(p.lost_after_s >= 0.0 && std::isfinite(p.lost_after_s))) return "params.lost_after_s must be >= 0";
   if (!positive(p.max_input_age_s)) return "params.max_input_age_s must be > 0";
-  if (!pose_within_limits(h, p.open_pose)) return "params.open_pose is outside the joint limits";
-  if (!pose_within_limits(h, p.closed_pose)) return "params.closed_pose is outside the joint limits";
-  if (!positive(p.close_speed_rad_s)) return "params.close_speed must be > 0";
+  if (!pose_within_limits(h, p.open_pose)) return "params.open_pose_deg is outside the joint limits";
+  if (!pose_within_limits(h, p.closed_pose)) return "params.closed_pose_deg is outside the joint limits";
+  if (!positive(p.close_speed_rad_s)) return "params.close_speed_deg_s must be > 0";
   if (!positive(p.close_timeout_s)) return "params.close_timeout_s must be > 0";
-  if (!positive(p.pose_tolerance_rad)) return "params.pose_tolerance must be > 0";
-  if (!positive(p.settle_tolerance_rad)) return "params.settle_tolerance must be > 0";
+  if (!positive(p.pose_tolerance_rad)) return "params.pose_tolerance_deg must be > 0";
+  if (!positive(p.settle_tolerance_rad)) return "params.settle_tolerance_deg must be > 0";
   if (!positive(p.settle_time_s)) return "params.settle_time_s must be > 0";
   if (!(p.move_timeout_s > p.settle_time_s && std::isfinite(p.move_timeout_s)))
     return "params.move_timeout_s must be above params.settle_time_s";

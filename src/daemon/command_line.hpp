@@ -1,0 +1,49 @@
+#pragma once
+// The command socket's line protocol, parsed: one command per line, words separated by blanks.
+//
+//   close | open | cw [n] | ccw [n] | stop | status [--json] | watch | clear | help
+//
+// Replies are `ok ...` or `err CODE message`; the codes of the errors found here are below and
+// never renumbered. Parsing is allocation-free so a client thread can serve many clients.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+
+namespace sdh::daemon {
+
+enum class Verb : std::uint8_t { close, open, cw, ccw, stop, status, watch, clear, help };
+
+/// Stable codes of `err CODE message` replies.
+enum class CommandError : std::uint8_t {
+  unknown_command = 1,
+  bad_argument = 2,
+  line_too_long = 3,
+};
+
+/// Most steps one `cw n` / `ccw n` may ask for; larger bursts are refused, not trimmed.
+constexpr int kMaxStepsPerCommand = 100;
+/// Longest line accepted, newline excluded.
+constexpr std::size_t kMaxLineBytes = 256;
+
+struct Command {
+  Verb verb = Verb::help;
+  int steps = 1;      ///< cw and ccw only
+  bool json = false;  ///< status only
+};
+
+struct ParseResult {
+  std::optional<Command> command;
+  CommandError error = CommandError::unknown_command;  ///< when there is no command
+  /// The offending word, a view into the parsed line (empty for a blank line, which is no
+  /// error and no command).
+  std::string_view offending;
+  bool blank = false;
+};
+
+ParseResult parse_command_line(std::string_view line);
+
+const char* to_string(Verb verb);
+
+}  // namespace sdh::daemon

@@ -1,0 +1,266 @@
+#include "config.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+namespace sdh::daemon {
+
+namespace {
+
+/// Walks one table of the file: reads the keys it knows, remembers them, and names the first
+/// problem with its place in the file.
+class Section {
+ public:
+  Section(const toml::table* table, std::string path, const std::string& source, std::string& error)
+      : table_(table), path_(std::move(path)), source_(source), error_(error) {}
+
+  /// A sub-table; a missing one reads as empty (all defaults).
+  Section section(std::string_view key) {
+    known_.insert(std::string(key));
+    const toml::node* node = table_ ? table_->get(key) : nullptr;
+    if (node && !node->is_table()) fail(node, key, "must be a table");
+    return Section(node ? node->as_table() : nullptr, qualified(key), source_, error_);
+  }
+
+  void number(std::string_view key, double& out, const std::function<bool(double)>& valid, const char* requirement) {
+    const toml::node* node = get(key);
+    if (!node) return;
+    const std::optional<double> v = node->value<double>();  // integers are accepted as numbers
+    if (!v || !std::isfinite(*v)) return fail(node, key, "must be a number");
+    if (!valid(*v)) return fail(node, key, std::string("must be ") + requirement + " (got " + format(*v) + ")");
+    out = *v;
+  }
+
+  /// A number in the file that the program keeps in other units (degrees in the file, radians
+  /// inside): `scale` converts.
+  void scaled(std::string_view key, double& out, double scale, const std::function<bool(double)>& valid,
+              const char* requirement) {
+    double file_value = out / scale;
+    number(key, file_value, valid, requirement);
+    out = file_value * scale;
+  }
+
+  template <class Int>
+  void integer(std::string_view key, Int& out, std::int64_t lo, std::int64_t hi) {
+    const toml::node* node = get(key);
+    if (!node) return;
+    const std::optional<std::int64_t> v = node->is_integer() ? node->value<std::int64_t>() : std::nullopt;
+    if (!v) return fail(node, key, "must be an integer");
+    if (*v < lo || *v > hi) {
+      return fail(node, key, "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + " (got " +
+                                 std::to_string(*v) + ")");
+    }
+    out = static_cast<Int>(*v);
+  }
+
+  void text(std::string_view key, std::string& out, bool allow_empty = false) {
+    const toml::node* node = get(key);
+    if (!node) return;
+    const std::optional<std::string> v = node->value<std::string>();
+    if (!v) return fail(node, key, "must be a string");
+    if (!allow_empty && v->empty()) return fail(node, key, "must not be empty");
+    out = *v;
+  }
+
+  /// One of `choices`, given as (name, value) pairs.
+  template <class E>
+  void choice(std::string_view key, E& out, std::initializer_list<std::pair<const char*, E>> choices) {
+    const toml::node* node = get(key);
+    if (!node) return;
+    const std::optional<std::string> v = node->value<std::string>();
+    std::string names;
+    for (const auto& [name, value] : choices) {
+      if (v && *v == name) {
+        out = value;
+        return;
+      }
+      names += names.empty() ? "" : ", ";
+      names += std::string("\"") + name + "\"";
+    }
+    fail(node, key, "must be one of " + names);
+  }
+
+  /// A pose: [proximal, distal] in degrees.
+  void pose(std::string_view key, FingerJoints& out, double limit_deg) {
+    const toml::node* node = get(key);
+    if (!node) return;
+    const toml::array* a = node->as_array();
+    if (!a || a->size() != 2 || !(*a)[0].value<double>() || !(*a)[1].value<double>()) {
+      return fail(node, key, "must be [proximal_deg, distal_deg]");
+    }
+    const double p = *(*a)[0].value<double>(), d = *(*a)[1].value<double>();
+    if (!(std::abs(p) <= limit_deg && std::abs(d) <= limit_deg)) {
+      return fail(node, key, "angles must be within ±" + format(limit_deg) + " degrees");
+    }
+    out = {deg_to_rad(p), deg_to_rad(d)};
+  }
+
+  /// Refuses every key of this table that was not read: a misspelt key must not be ignored.
+  void refuse_unknown() {
+    if (!table_) return;
+    for (const auto& [key, node] : *table_) {
+      // Named where the key is written, not where its value is.
+      if (!known_.count(std::string(key.str()))) fail_at(key.source(), key.str(), "is not a known setting");
+    }
+  }
+
+  /// Reports a problem found after reading, at this table's place in the file.
+  void fail_here(std::string_view key, const std::string& reason) {
+    const toml::node* node = table_ ? table_->get(key) : nullptr;
+    fail(node ? node : table_, key, reason);
+  }
+
+ private:
+  const toml::node* get(std::string_view key) {
+    known_.insert(std::string(key));
+    return table_ ? table_->get(key) : nullptr;
+  }
+  std::string qualified(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
+  static std::string format(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  void fail(const toml::node* node, std::string_view key, const std::string& reason) {
+    fail_at(node ? node->source() : toml::source_region{}, key, reason);
+  }
+  void fail_at(const toml::source_region& where, std::string_view key, const std::string& reason) {
+    if (!error_.empty()) return;  // the first problem is the one reported
+    std::ostringstream s;
+    s << source_;
+    if (where.begin) s << ":" << where.begin.line << ":" << where.begin.column;
+    s << ": " << qualified(key) << ": " << reason;
+    error_ = s.str();
+  }
+
+  const toml::table* table_;
+  std::string path_;
+  const std::string& source_;
+  std::string& error_;
+  std::set<std::string> known_;
+};
+
+bool positive(double v) { return v > 0.0; }
+bool non_negative(double v) { return v >= 0.0; }
+
+void read_link(Section s, LinkConfig& link) {
+  s.choice("transport", link.transport, {{"can", Transport::can}, {"tcp", Transport::tcp}});
+  s.text("interface", link.interface);
+  s.integer("host_to_hand_id", link.can_ids.host_to_hand, 0, 0x7FF);
+  s.integer("hand_to_host_id", link.can_ids.hand_to_host, 0, 0x7FF);
+  s.text("host", link.host);
+  s.integer("port", link.port, 1, 65535);
+  if (link.can_ids.host_to_hand == link.can_ids.hand_to_host) {
+    s.fail_here("hand_to_host_id", "must differ from host_to_hand_id");
+  }
+  s.refuse_unknown();
+}
+
+void read_params(Section s, CoreConfig& core) {
+  ManipulationParams& p = core.params;
+  s.number("desired_force_n", p.desired_force_n, positive, "> 0");
+  s.number("min_force_n", p.force_band.min_n, positive, "> 0");
+  s.number("max_force_n", p.force_band.max_n, positive, "> 0");
+  s.number("distance_step_mm", p.force_band.step_mm, positive, "> 0");
+  s.scaled("turn_step_deg", p.turn_step_rad, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 5; }, "in (0, 5]");
+  s.number("friction_coefficient", p.friction_coefficient, positive, "> 0");
+  s.number("max_squeeze_mm", p.max_squeeze_mm, positive, "> 0");
+  s.number("lost_force_n", p.lost_force_n, non_negative, ">= 0");
+  s.number("lost_after_s", p.lost_after_s, non_negative, ">= 0");
+  s.number("max_input_age_s", p.max_input_age_s, positive, "> 0");
+  s.pose("open_pose_deg", p.open_pose, 90.0);
+  s.pose("closed_pose_deg", p.closed_pose, 90.0);
+  s.scaled("close_speed_deg_s", p.close_speed_rad_s, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 100; },
+           "in (0, 100]");
+  s.number("close_timeout_s", p.close_timeout_s, positive, "> 0");
+  s.scaled("pose_tolerance_deg", p.pose_tolerance_rad, deg_to_rad(1.0), positive, "> 0");
+  s.scaled("settle_tolerance_deg", p.settle_tolerance_rad, deg_to_rad(1.0), positive, "> 0");
+  s.number("settle_time_s", p.settle_time_s, positive, "> 0");
+  s.number("move_timeout_s", p.move_timeout_s, positive, "> 0");
+  s.number("regulation_interval_s", p.regulation_interval_s, non_negative, ">= 0");
+  s.refuse_unknown();
+}
+
+void read_tactile(Section s, TactileCalibration& t) {
+  s.number("pressure_n_per_mm2_per_count", t.pressure_n_per_mm2_per_count, positive, "> 0");
+  s.integer("contact_threshold", t.contact_threshold, 0, 4095);
+  s.integer("saturation_value", t.saturation_value, 1, 4095);
+  s.number("min_contact_force_n", t.min_contact_force_n, non_negative, ">= 0");
+  s.refuse_unknown();
+}
+
+}  // namespace
+
+ConfigResult parse_config(std::string_view text, const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
+    return {std::nullopt, s.str()};
+  }
+
+  DaemonConfig c;
+  std::string error;
+  Section top(&root, "", source_name, error);
+  {
+    Section links = top.section("links");
+    read_link(links.section("joints"), c.joints);
+    read_link(links.section("tactile"), c.tactile);
+    links.refuse_unknown();
+  }
+  {
+    Section loop = top.section("loop");
+    loop.number("rate_hz", c.loop_rate_hz, [](double v) { return v >= 10 && v <= 1000; }, "from 10 to 1000");
+    loop.refuse_unknown();
+  }
+  {
+    Section realtime = top.section("realtime");
+    realtime.choice("mode", c.realtime.mode,
+                    {{"enforce", rt::RealtimeMode::enforce}, {"warn", rt::RealtimeMode::warn},
+                     {"ignore", rt::RealtimeMode::ignore}});
+    realtime.integer("priority", c.realtime.priority, 1, 99);
+    realtime.integer("cpu", c.realtime.cpu, -1, 1023);
+    std::size_t heap_mb = c.realtime.heap_reserve_bytes >> 20;
+    realtime.integer("heap_reserve_mb", heap_mb, 0, 1024);
+    c.realtime.heap_reserve_bytes = heap_mb << 20;
+    realtime.refuse_unknown();
+  }
+  read_params(top.section("params"), c.core);
+  read_tactile(top.section("tactile"), c.core.tactile);
+  {
+    Section faults = top.section("faults");
+    faults.number("joint_link_timeout_s", c.joint_link_timeout_s, positive, "> 0");
+    faults.number("tactile_stale_s", c.tactile_stale_s, positive, "> 0");
+    faults.refuse_unknown();
+  }
+  {
+    Section socket = top.section("socket");
+    socket.text("path", c.socket_path);
+    socket.text("group", c.socket_group, true);
+    socket.integer("max_queued_steps", c.max_queued_steps, 1, 1000);
+    socket.refuse_unknown();
+  }
+  top.refuse_unknown();
+  if (!error.empty()) return {std::nullopt, error};
+
+  // What no single key can say: relations between them, as the core defines them.
+  if (const char* problem = first_config_error(c.core)) return {std::nullopt, source_name + ": " + problem};
+  return {c, {}};
+}
+
+ConfigResult load_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return {std::nullopt, path + ": cannot read the configuration file"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_config(text.str(), path);
+}
+
+}  // namespace sdh::daemon

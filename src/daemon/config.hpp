@@ -1,0 +1,54 @@
+#pragma once
+// sdh-teleopd's configuration: the TOML file documented field by field in
+// config/sdh-teleopd.toml, read once at start-up into plain structs. Every invalid value is
+// refused with the file, line, key and reason; unknown keys are refused too, since a typo in a
+// safety limit must not silently fall back to a default.
+
+#include "sdh/link/can_byte_channel.hpp"
+#include "sdh/params.hpp"
+#include "sdh/rt/realtime_setup.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace sdh::daemon {
+
+enum class Transport : std::uint8_t { can, tcp };
+
+/// How to reach one of the hand's two controllers.
+struct LinkConfig {
+  Transport transport = Transport::can;
+  std::string interface = "can0";
+  link::CanStreamIds can_ids{};
+  std::string host = "192.168.1.42";
+  std::uint16_t port = 0;
+};
+
+struct DaemonConfig {
+  LinkConfig joints{Transport::can, "can0", link::kSdh2CanIds, "192.168.1.42", 23};
+  LinkConfig tactile{Transport::can, "can0", link::kTactileCanIds, "192.168.1.42", 13000};
+  /// 100 Hz: the SDH2's ~160 command/reply cycles per second over CAN carry one joint read and,
+  /// when a move starts, one target write per tick with room for retries; tactile frames come
+  /// at 30 per second, so every frame is seen within a tick of its arrival.
+  double loop_rate_hz = 100.0;
+  rt::RealtimeSettings realtime{};
+  CoreConfig core{};
+  double joint_link_timeout_s = 0.5;  ///< no joint reply for this long: fault
+  double tactile_stale_s = 0.25;      ///< no tactile frame for this long: fault
+  std::string socket_path = "/run/sdh-teleop/command.sock";
+  std::string socket_group = "sdh-teleop";
+  int max_queued_steps = 50;          ///< turn steps waiting for the core; more are refused
+};
+
+struct ConfigResult {
+  std::optional<DaemonConfig> config;
+  std::string error;  ///< "FILE:LINE:COLUMN: key: reason" when config is empty
+};
+
+/// Reads and checks a configuration file. Keys left out keep the defaults above.
+ConfigResult load_config(const std::string& path);
+/// The same, from text; `source_name` stands for the file in messages.
+ConfigResult parse_config(std::string_view text, const std::string& source_name);
+
+}  // namespace sdh::daemon

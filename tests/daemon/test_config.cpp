@@ -1,0 +1,97 @@
+// The daemon's configuration file: the shipped file is the defaults, and every bad value is
+// refused with its place and reason.
+#include "config.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+using namespace sdh;
+using namespace sdh::daemon;
+using Catch::Detail::Approx;
+
+TEST_CASE("the shipped configuration file is the built-in defaults", "[config]") {
+  const ConfigResult r = load_config(SDH_CONFIG_DIR "/sdh-teleopd.toml");
+  INFO(r.error);
+  REQUIRE(r.config);
+  const DaemonConfig& c = *r.config;
+  const DaemonConfig d{};
+  CHECK(c.joints.interface == d.joints.interface);
+  CHECK(c.joints.can_ids.host_to_hand == 0x02A);
+  CHECK(c.joints.can_ids.hand_to_host == 0x02B);
+  CHECK(c.tactile.can_ids.host_to_hand == 0x02C);
+  CHECK(c.joints.port == 23);
+  CHECK(c.tactile.port == 13000);
+  CHECK(c.loop_rate_hz == d.loop_rate_hz);
+  CHECK(c.realtime.mode == d.realtime.mode);
+  CHECK(c.realtime.heap_reserve_bytes == d.realtime.heap_reserve_bytes);
+  const ManipulationParams &p = c.core.params, &q = d.core.params;
+  CHECK(p.desired_force_n == q.desired_force_n);
+  CHECK(p.force_band.min_n == q.force_band.min_n);
+  CHECK(p.force_band.max_n == q.force_band.max_n);
+  CHECK(p.turn_step_rad == Approx(q.turn_step_rad));
+  CHECK(p.open_pose.proximal_rad == Approx(q.open_pose.proximal_rad));
+  CHECK(p.closed_pose.distal_rad == Approx(q.closed_pose.distal_rad));
+  CHECK(p.close_speed_rad_s == Approx(q.close_speed_rad_s));
+  CHECK(p.settle_tolerance_rad == Approx(q.settle_tolerance_rad));
+  CHECK(p.regulation_interval_s == q.regulation_interval_s);
+  CHECK(c.core.tactile.pressure_n_per_mm2_per_count == Approx(d.core.tactile.pressure_n_per_mm2_per_count).epsilon(1e-5));
+  CHECK(c.core.tactile.contact_threshold == d.core.tactile.contact_threshold);
+  CHECK(c.socket_path == d.socket_path);
+  CHECK(c.max_queued_steps == d.max_queued_steps);
+}
+
+TEST_CASE("an empty file is the defaults, and single keys override them", "[config]") {
+  CHECK(parse_config("", "empty.toml").config);
+  const ConfigResult r = parse_config(
+      "[links.joints]\ntransport = \"tcp\"\nhost = \"10.0.0.7\"\n[params]\nfriction_coefficient = 0.3\n"
+      "turn_step_deg = 0.5\n[realtime]\nmode = \"ignore\"\n",
+      "some.toml");
+  INFO(r.error);
+  REQUIRE(r.config);
+  CHECK(r.config->joints.transport == Transport::tcp);
+  CHECK(r.config->joints.host == "10.0.0.7");
+  CHECK(r.config->core.params.friction_coefficient == 0.3);
+  CHECK(r.config->core.params.turn_step_rad == Approx(deg_to_rad(0.5)));
+  CHECK(r.config->realtime.mode == rt::RealtimeMode::ignore);
+  CHECK(r.config->tactile.transport == Transport::can);
+}
+
+TEST_CASE("each bad value is refused with file, line, key and reason", "[config]") {
+  const struct {
+    const char* text;
+    const char* expected;
+  } cases[] = {
+      {"[params]\ndesird_force_n = 2.0\n", "bad.toml:2:1: params.desird_force_n: is not a known setting"},
+      {"[params]\ndesired_force_n = \"two\"\n", "bad.toml:2:19: params.desired_force_n: must be a number"},
+      {"[params]\ndesired_force_n = -2.0\n", "bad.toml:2:19: params.desired_force_n: must be > 0 (got -2)"},
+      {"[params]\nturn_step_deg = 7\n", "params.turn_step_deg: must be in (0, 5] (got 7)"},
+      {"[params]\nopen_pose_deg = [10]\n", "params.open_pose_deg: must be [proximal_deg, distal_deg]"},
+      {"[params]\nclosed_pose_deg = [10, 95]\n", "params.closed_pose_deg: angles must be within ±90 degrees"},
+      {"[links.joints]\ntransport = \"serial\"\n", "links.joints.transport: must be one of \"can\", \"tcp\""},
+      {"[links.joints]\nhost_to_hand_id = 0x800\n", "links.joints.host_to_hand_id: must be from 0 to 2047 (got 2048)"},
+      {"[links.tactile]\nhost_to_hand_id = 0x02D\n", "links.tactile.hand_to_host_id: must differ from host_to_hand_id"},
+      {"[links.joints]\nport = 0\n", "links.joints.port: must be from 1 to 65535 (got 0)"},
+      {"[loop]\nrate_hz = 5\n", "loop.rate_hz: must be from 10 to 1000 (got 5)"},
+      {"[realtime]\npriority = 1.5\n", "realtime.priority: must be an integer"},
+      {"[realtime]\nmode = \"always\"\n", "realtime.mode: must be one of"},
+      {"[socket]\npath = \"\"\n", "socket.path: must not be empty"},
+      {"loop = 3\n", "bad.toml:1:8: loop: must be a table"},
+      {"[sockets]\npath = \"/tmp/x\"\n", "sockets: is not a known setting"},
+      {"[params]\nmin_force_n = 2.5\n", "bad.toml: params.min_force_n must be > 0 and below params.desired_force_n"},
+      {"[params]\nlost_force_n = 1.6\n", "params.lost_force_n must be >= 0 and below params.min_force_n"},
+      {"[params\n", "bad.toml:1:"},
+  };
+  for (const auto& c : cases) {
+    const ConfigResult r = parse_config(c.text, "bad.toml");
+    INFO(c.text << " -> " << r.error);
+    CHECK_FALSE(r.config);
+    CHECK(r.error.find(c.expected) != std::string::npos);
+  }
+}
+
+TEST_CASE("a file that cannot be read is named", "[config]") {
+  const ConfigResult r = load_config("/nonexistent/sdh-teleopd.toml");
+  CHECK_FALSE(r.config);
+  CHECK(r.error == "/nonexistent/sdh-teleopd.toml: cannot read the configuration file");
+}
