@@ -51,7 +51,7 @@ target_link_libraries(rt_tests PRIVATE sdh_rt catch_main)
 catch_discover_tests(rt_tests TEST_PREFIX "rt: ")
 
 # The daemon's pieces.
-add_executable(daemon_tests daemon/test_command_line.cpp daemon/test_config.cpp)
+add_executable(daemon_tests daemon/test_command_line.cpp daemon/test_config.cpp daemon/test_telemetry.cpp)
 target_compile_definitions(daemon_tests PRIVATE SDH_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
 target_link_libraries(daemon_tests PRIVATE sdh_daemon catch_main)
 catch_discover_tests(daemon_tests TEST_PREFIX "daemon: ")

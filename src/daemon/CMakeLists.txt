@@ -1,5 +1,5 @@
-# The daemon sdh-teleopd, built up piece by piece: its command protocol and configuration.
+# The daemon sdh-teleopd, built up piece by piece: its command protocol, configuration and telemetry.
 find_package(tomlplusplus REQUIRED)
-add_library(sdh_daemon STATIC command_line.cpp config.cpp)
+add_library(sdh_daemon STATIC command_line.cpp config.cpp telemetry.cpp)
 target_include_directories(sdh_daemon PUBLIC .)
 target_link_libraries(sdh_daemon PUBLIC sdh_core sdh_rt sdh_link tomlplusplus::tomlplusplus)

@@ -1,0 +1,116 @@
+#include "telemetry.hpp"
+
+#include <charconv>
+#include <cstring>
+
+namespace sdh::daemon {
+
+namespace {
+
+/// Appends to a fixed buffer; remembers overflow instead of writing past the end.
+class JsonWriter {
+ public:
+  explicit JsonWriter(std::span<char> out) : out_(out) {}
+  void raw(const char* text) { append(text, std::strlen(text)); }
+  void key(const char* name) {
+    raw(first_ ? "{\"" : ",\"");
+    first_ = false;
+    raw(name);
+    raw("\":");
+  }
+  void string(const char* value) {
+    raw("\"");
+    raw(value);  // only the project's own fixed names go through here: nothing to escape
+    raw("\"");
+  }
+  void boolean(bool v) { raw(v ? "true" : "false"); }
+  void integer(std::uint64_t v) {
+    char buffer[24];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+    append(buffer, static_cast<std::size_t>(r.ptr - buffer));
+  }
+  void number(double v) {
+    char buffer[32];
+    // Three decimals: finer than the texel pitch and encoder resolution can tell apart.
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed, 3);
+    if (r.ec != std::errc{}) return raw("null");
+    append(buffer, static_cast<std::size_t>(r.ptr - buffer));
+  }
+  template <std::size_t N>
+  void numbers(const std::array<double, N>& values) {
+    raw("[");
+    for (std::size_t i = 0; i < N; ++i) {
+      if (i) raw(",");
+      number(values[i]);
+    }
+    raw("]");
+  }
+  std::size_t finish() {
+    raw("}\n");
+    return overflow_ ? 0 : used_;
+  }
+
+ private:
+  void append(const char* text, std::size_t n) {
+    if (used_ + n > out_.size()) {
+      overflow_ = true;
+      return;
+    }
+    std::memcpy(out_.data() + used_, text, n);
+    used_ += n;
+  }
+  std::span<char> out_;
+  std::size_t used_ = 0;
+  bool first_ = true;
+  bool overflow_ = false;
+};
+
+}  // namespace
+
+Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& out, int queued_steps) {
+  Telemetry t;
+  t.tick = tick;
+  t.time_s = in.time_s;
+  t.state = out.state;
+  t.command = out.command;
+  t.refusal = out.refusal;
+  t.event = out.event;
+  t.grasp_established = out.grasp_established;
+  t.orientation_deg = rad_to_deg(out.orientation_rad);
+  for (int i = 0; i < kFingers; ++i) t.pad_force_n[i] = in.contacts[i].present ? in.contacts[i].force_n : 0.0;
+  t.grasp_force_n = out.grasp_force_n;
+  t.force_signal = out.force_signal;
+  t.friction_signal = out.current_friction.holds;
+  for (int i = 0; i < kFingers; ++i) {
+    t.joints_deg[2 * i] = rad_to_deg(in.joints[i].proximal_rad);
+    t.joints_deg[2 * i + 1] = rad_to_deg(in.joints[i].distal_rad);
+    t.targets_deg[2 * i] = rad_to_deg(out.targets[i].proximal_rad);
+    t.targets_deg[2 * i + 1] = rad_to_deg(out.targets[i].distal_rad);
+  }
+  t.squeeze_mm = out.squeeze_mm;
+  t.queued_steps = queued_steps;
+  return t;
+}
+
+std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
+  JsonWriter w(out);
+  w.key("tick"), w.integer(t.tick);
+  w.key("time_s"), w.number(t.time_s);
+  w.key("state"), w.string(to_string(t.state));
+  w.key("command"), w.string(to_string(t.command));
+  w.key("event"), w.string(to_string(t.event));
+  w.key("refusal"), w.string(to_string(t.refusal));
+  w.key("grasped"), w.boolean(t.grasp_established);
+  w.key("orientation_deg"), w.number(t.orientation_deg);
+  w.key("pad_force_n"), w.numbers(t.pad_force_n);
+  w.key("grasp_force_n"), w.number(t.grasp_force_n);
+  w.key("s_f"), w.boolean(t.force_signal);
+  w.key("s_g"), w.boolean(t.friction_signal);
+  w.key("joints_deg"), w.numbers(t.joints_deg);
+  w.key("targets_deg"), w.numbers(t.targets_deg);
+  w.key("squeeze_mm"), w.number(t.squeeze_mm);
+  w.key("queued_steps"), w.integer(static_cast<std::uint64_t>(t.queued_steps < 0 ? 0 : t.queued_steps));
+  return w.finish();
+}
+
+}  // namespace sdh::daemon

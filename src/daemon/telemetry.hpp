@@ -1,0 +1,43 @@
+#pragma once
+// One tick's telemetry as the real-time thread publishes it (a trivially copyable record for an
+// SPSC queue), and its JSON line for `watch` clients and recordings, written by a non-real-time
+// thread.
+
+#include "sdh/codes.hpp"
+#include "sdh/core.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace sdh::daemon {
+
+struct Telemetry {
+  std::uint64_t tick = 0;
+  double time_s = 0.0;           ///< monotonic, since the daemon started
+  State state = State::init;
+  Command command = Command::none;
+  Refusal refusal = Refusal::none;
+  Event event = Event::none;
+  bool grasp_established = false;
+  double orientation_deg = 0.0;
+  std::array<double, kFingers> pad_force_n{};
+  double grasp_force_n = 0.0;
+  bool force_signal = false;     ///< S_F
+  bool friction_signal = false;  ///< S_G of the current configuration
+  std::array<double, 4> joints_deg{};   ///< axes 1, 2, 5, 6 as measured
+  std::array<double, 4> targets_deg{};  ///< axes 1, 2, 5, 6 as commanded
+  double squeeze_mm = 0.0;
+  int queued_steps = 0;          ///< turn steps waiting for the core
+};
+
+/// Fills a record from the core's inputs and outputs of one tick.
+Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& out, int queued_steps);
+
+/// Writes `t` as one JSON object and a newline into `out`; returns the bytes written, or 0 when
+/// `out` is too small (kMaxJsonBytes always suffices). Allocation-free.
+std::size_t write_json_line(const Telemetry& t, std::span<char> out);
+constexpr std::size_t kMaxJsonBytes = 768;
+
+}  // namespace sdh::daemon
