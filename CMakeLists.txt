@@ -60,6 +60,7 @@ add_subdirectory(src/daemon)
 add_subdirectory(can)
 add_subdirectory(tests/support)
 add_subdirectory(tools)
+add_subdirectory(vcan-sim)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -1,0 +1,125 @@
+#pragma once
+// The emulated SDH2 joint controller's firmware: reads the host's requests from a ByteChannel
+// (the hand's end), acts on a JointPlant and answers as the firmware does, ASCII and binary on
+// the same stream. Replies leave a configurable latency after their request, released by poll()
+// without ever blocking. No allocation after construction, no exceptions.
+//
+// Quirks of the real firmware it keeps, because clients must cope with them:
+// - `m` is answered with the move's duration; nothing is sent when the move ends.
+// - A blank line (the host's " \r\n" resync) draws no reply.
+// - After a reconnect the line still holds what the previous client left: a half-received
+//   command and replies not yet sent (keep_stale_bytes_on_reconnect).
+// - Optionally the 0.0.2.16 bug: a binary write of fewer than 7 values zeroes the other axes.
+
+#include "sdh/link/byte_channel.hpp"
+#include "sdh/link/sdh2_hand_parser.hpp"
+#include "sdh/sim/delayed_bytes.hpp"
+#include "sdh/sim/joint_plant.hpp"
+
+#include <cstdint>
+#include <string_view>
+
+namespace sdh::sim {
+
+/// What the hand says about itself. The version and the limits are what real SDH2s report
+/// (Schunk's library and its release notes); the dates, id and serial number are the
+/// emulator's own, since they identify one physical hand. The texts are not copied: what they
+/// point to must outlive the server.
+struct Sdh2Identity {
+  std::string_view version = "0.0.3.1";
+  std::string_view version_date = "emulated";
+  std::string_view id = "sdh-teleop-emulator";
+  std::string_view serial_number = "0";
+  std::string_view soc = "emulated";
+  std::string_view soc_date = "emulated";
+  AxisValues velocity_limits_deg_s{83, 140, 200, 140, 200, 140, 200};
+  AxisValues acceleration_limits_deg_s2{5000, 400, 1500, 400, 1500, 400, 1500};
+  AxisValues min_angles_deg{0, -90, -90, -90, -90, -90, -90};
+  AxisValues max_angles_deg{90, 90, 90, 90, 90, 90, 90};
+};
+
+struct Sdh2ServerConfig {
+  Sdh2Identity identity{};
+  /// From a request's arrival to its reply. About 3–6 ms gives the ~160 cycles per second
+  /// Schunk measured over CAN.
+  double reply_latency_s = 0.004;
+  /// Firmware 0.0.2.16: a binary write with nb_valid < 7 sets the other axes to 0.
+  bool partial_binary_write_zeroes_others = false;
+  /// A real hand's line keeps a crashed client's half command and unsent replies across a
+  /// reconnect; false clears both when the channel comes back.
+  bool keep_stale_bytes_on_reconnect = true;
+  // Power-on state of the settings (the firmware's defaults: 40 °/s and 100 °/s²).
+  AxisValues initial_velocities_deg_s{40, 40, 40, 40, 40, 40, 40};
+  AxisValues initial_accelerations_deg_s2{100, 100, 100, 100, 100, 100, 100};
+  AxisValues initial_current_limits_a{0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
+  AxisValues initial_grip_currents_a{0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
+  AxisValues initial_hold_currents_a{0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1};
+  // The emulator's choice: the references do not say what the firmware powers up with.
+  sdh2::Controller initial_controller = sdh2::Controller::pose;
+  sdh2::VelocityProfile initial_profile = sdh2::VelocityProfile::ramp;
+  bool initially_powered = true;
+};
+
+struct Sdh2ServerCounters {
+  std::uint64_t requests = 0;       ///< parsed requests, refused ones included
+  std::uint64_t replies = 0;        ///< replies queued (errors included)
+  std::uint64_t error_replies = 0;  ///< E<n> lines and binary replies with a status other than ok
+  std::uint64_t moves = 0;          ///< `m` requests that started a move
+  std::uint64_t dropped_replies = 0;  ///< no room in the reply queue: the host sees a timeout
+  std::uint64_t reconnects = 0;
+};
+
+class Sdh2Server {
+ public:
+  /// `plant` must outlive the server. The plant receives the initial settings at once.
+  Sdh2Server(JointPlant& plant, const Sdh2ServerConfig& config = {});
+
+  /// One tick: reads what `channel` received, answers it, and sends the replies due by `now_s`
+  /// (a monotonic clock). The caller services the channel.
+  void poll(double now_s, link::ByteChannel& channel);
+
+  const Sdh2ServerCounters& counters() const { return counters_; }
+  sdh2::RequestCounters parser_counters() const { return parser_.counters(); }
+
+ private:
+  /// The writable per-axis settings, as the firmware keeps them.
+  struct Targets {
+    AxisValues angles_deg{};
+    AxisValues velocities_deg_s{};
+    AxisValues accelerations_deg_s2{};
+    AxisValues power{};
+    AxisValues current_limits_a{};
+    AxisValues grip_currents_a{};
+    AxisValues hold_currents_a{};
+  };
+  /// The answer to one request, before encoding.
+  struct Answer {
+    sdh2::ReturnCode status = sdh2::ReturnCode::ok;
+    std::array<double, sdh2::kMaxValues> values{};
+    std::size_t value_count = 0;
+    std::string_view text{};  ///< a text reply (`ver`)
+  };
+
+  void handle(const sdh2::ReceivedRequest& request, double now_s);
+  Answer answer(const sdh2::ReceivedRequest& request);
+  /// A read or write of a per-axis setting, checked against [min, max] per axis.
+  Answer setting(const sdh2::ReceivedRequest& request, AxisValues& setting, const AxisValues& min,
+                 const AxisValues& max);
+  /// Hands a changed setting to the plant.
+  void apply(sdh2::Command command);
+  void queue_reply(const sdh2::ReceivedRequest& request, const Answer& answer, double now_s);
+
+  JointPlant& plant_;
+  Sdh2ServerConfig config_;
+  sdh2::RequestParser parser_;
+  DelayedBytes replies_;
+  Targets targets_{};
+  sdh2::Controller controller_;
+  sdh2::VelocityProfile profile_;
+  /// When the last queued reply is due: the firmware answers one request after the other.
+  double last_due_s_ = 0.0;
+  bool was_connected_ = true;
+  Sdh2ServerCounters counters_{};
+};
+
+}  // namespace sdh::sim

@@ -1,0 +1,304 @@
+#include "sdh/sim/sdh2_server.hpp"
+
+#include "sdh/link/sdh2_hand_encode.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <type_traits>
+
+namespace sdh::sim {
+
+using sdh2::Command;
+using sdh2::Encoding;
+using sdh2::ReceivedRequest;
+using sdh2::ReturnCode;
+
+namespace {
+
+constexpr AxisValues kZeros{};
+constexpr AxisValues kOnes{1, 1, 1, 1, 1, 1, 1};
+
+AxisValues negated(const AxisValues& values) {
+  AxisValues out{};
+  for (std::size_t i = 0; i < kAxisCount; ++i) out[i] = -values[i];
+  return out;
+}
+
+/// Axis states and modes travel as numbers, like every other value.
+template <class T>
+double as_number(T value) {
+  if constexpr (std::is_enum_v<T>) {
+    return static_cast<double>(static_cast<int>(value));
+  } else {
+    return static_cast<double>(value);
+  }
+}
+
+bool is_axis_request(const ReceivedRequest& request) { return request.axis != sdh2::kAllAxes; }
+
+}  // namespace
+
+Sdh2Server::Sdh2Server(JointPlant& plant, const Sdh2ServerConfig& config)
+    : plant_(plant), config_(config), controller_(config.initial_controller), profile_(config.initial_profile) {
+  const Sdh2Identity& id = config_.identity;
+  // Power-on targets: where the hand is, clamped, so that a first `m` does not move it.
+  const AxisValues actual = plant_.actual_angles_deg();
+  for (std::size_t i = 0; i < kAxisCount; ++i)
+    targets_.angles_deg[i] = std::clamp(actual[i], id.min_angles_deg[i], id.max_angles_deg[i]);
+  targets_.velocities_deg_s = config_.initial_velocities_deg_s;
+  targets_.accelerations_deg_s2 = config_.initial_accelerations_deg_s2;
+  targets_.power = config_.initially_powered ? kOnes : kZeros;
+  targets_.current_limits_a = config_.initial_current_limits_a;
+  targets_.grip_currents_a = config_.initial_grip_currents_a;
+  targets_.hold_currents_a = config_.initial_hold_currents_a;
+  plant_.set_controller(controller_);
+  plant_.set_velocity_profile(profile_);
+  for (const Command command : {Command::p, Command::v, Command::a, Command::power, Command::ilim}) apply(command);
+}
+
+void Sdh2Server::poll(double now_s, link::ByteChannel& channel) {
+  const bool connected = channel.connected();
+  if (connected && !was_connected_) {
+    ++counters_.reconnects;
+    if (!config_.keep_stale_bytes_on_reconnect) {
+      parser_.discard_pending();
+      replies_.clear();
+    }
+  }
+  was_connected_ = connected;
+
+  std::array<std::uint8_t, 256> chunk{};
+  for (;;) {
+    const std::size_t room = std::min(chunk.size(), parser_.free_space());
+    const std::size_t n = room == 0 ? 0 : channel.receive(std::span(chunk).first(room));
+    if (n > 0) parser_.feed(std::span(chunk).first(n));
+    ReceivedRequest request;
+    bool any = false;
+    while (parser_.next(request)) {
+      handle(request, now_s);
+      any = true;
+    }
+    if (n == 0 && !any) break;
+  }
+  replies_.release(now_s, channel);
+}
+
+void Sdh2Server::handle(const ReceivedRequest& request, double now_s) {
+  ++counters_.requests;
+  const Answer reply = answer(request);
+  if (reply.status != ReturnCode::ok) ++counters_.error_replies;
+  queue_reply(request, reply, now_s);
+}
+
+Sdh2Server::Answer Sdh2Server::answer(const ReceivedRequest& request) {
+  Answer out;
+  if (request.error != ReturnCode::ok || !request.command) {
+    out.status = request.error != ReturnCode::ok ? request.error : ReturnCode::cmd_unknown;
+    return out;
+  }
+  const Sdh2Identity& id = config_.identity;
+  const Command command = *request.command;
+  const bool writes = request.value_count > 0;
+
+  auto measured = [&](const auto& values) {
+    if (is_axis_request(request)) {
+      out.values[0] = as_number(values[static_cast<std::size_t>(request.axis)]);
+      out.value_count = 1;
+    } else {
+      for (std::size_t i = 0; i < values.size(); ++i) out.values[i] = as_number(values[i]);
+      out.value_count = values.size();
+    }
+    return out;
+  };
+  auto read_only = [&](const auto& values) {
+    if (!writes) return measured(values);
+    out.status = ReturnCode::no_params_expected;
+    return out;
+  };
+  auto text = [&](std::string_view value) {
+    if (writes || is_axis_request(request)) {
+      out.status = writes ? ReturnCode::no_params_expected : ReturnCode::cmd_format_error;
+    } else {
+      out.text = value;
+    }
+    return out;
+  };
+  // A setting whose write is answered with a measurement (tpap, tvav).
+  auto set_then_read = [&](AxisValues& target, const AxisValues& min, const AxisValues& max, auto measure) {
+    if (writes) {
+      const Answer written = setting(request, target, min, max);
+      if (written.status != ReturnCode::ok) return written;
+    }
+    return measured(measure());
+  };
+  auto mode = [&](auto& current, int highest) {
+    if (writes) {
+      const double value = request.values[0];
+      // A binary write always carries the fixed 7 floats; the mode is the first.
+      const bool one_value = request.encoding == Encoding::binary || request.value_count == 1;
+      if (!one_value || is_axis_request(request)) {
+        out.status = ReturnCode::cmd_format_error;
+        return out;
+      }
+      if (value != std::floor(value) || value < 0 || value > highest) {
+        out.status = ReturnCode::range_error;
+        return out;
+      }
+      current = static_cast<std::remove_reference_t<decltype(current)>>(static_cast<int>(value));
+      apply(command);
+    }
+    out.values[0] = as_number(current);
+    out.value_count = 1;
+    return out;
+  };
+
+  switch (command) {
+    case Command::ver: return text(id.version);
+    case Command::ver_date: return text(id.version_date);
+    case Command::id: return text(id.id);
+    case Command::sn: return text(id.serial_number);
+    case Command::soc: return text(id.soc);
+    case Command::soc_date: return text(id.soc_date);
+    case Command::numaxis: return read_only(std::array<double, 1>{static_cast<double>(kAxisCount)});
+    case Command::vlim: return read_only(id.velocity_limits_deg_s);
+    case Command::alim: return read_only(id.acceleration_limits_deg_s2);
+    case Command::p_min: return read_only(id.min_angles_deg);
+    case Command::p_max: return read_only(id.max_angles_deg);
+    case Command::pos: return read_only(plant_.actual_angles_deg());
+    case Command::vel: return read_only(plant_.actual_velocities_deg_s());
+    case Command::rvel: return read_only(plant_.reference_velocities_deg_s());
+    case Command::state: return read_only(plant_.axis_states());
+    case Command::temp: return read_only(plant_.temperatures_c());
+    case Command::con: return mode(controller_, 2);
+    case Command::vp: return mode(profile_, 1);
+    case Command::p: return setting(request, targets_.angles_deg, id.min_angles_deg, id.max_angles_deg);
+    case Command::v:
+      return setting(request, targets_.velocities_deg_s, negated(id.velocity_limits_deg_s), id.velocity_limits_deg_s);
+    case Command::a: return setting(request, targets_.accelerations_deg_s2, kZeros, id.acceleration_limits_deg_s2);
+    case Command::power: return setting(request, targets_.power, kZeros, kOnes);
+    case Command::ilim: return setting(request, targets_.current_limits_a, kZeros, kOnes);
+    case Command::igrip: return setting(request, targets_.grip_currents_a, kZeros, kOnes);
+    case Command::ihold: return setting(request, targets_.hold_currents_a, kZeros, kOnes);
+    case Command::tpap:
+      return set_then_read(targets_.angles_deg, id.min_angles_deg, id.max_angles_deg,
+                           [this] { return plant_.actual_angles_deg(); });
+    case Command::tvav:
+      return set_then_read(targets_.velocities_deg_s, negated(id.velocity_limits_deg_s), id.velocity_limits_deg_s,
+                           [this] { return plant_.actual_velocities_deg_s(); });
+    case Command::m:
+      if (writes || is_axis_request(request)) {
+        out.status = ReturnCode::no_params_expected;
+        return out;
+      }
+      out.values[0] = plant_.start_move();
+      out.value_count = 1;
+      ++counters_.moves;
+      return out;
+    case Command::stop:
+      if (writes || is_axis_request(request)) {
+        out.status = ReturnCode::no_params_expected;
+        return out;
+      }
+      plant_.stop();
+      return out;
+    default:
+      // Known to the firmware, but nothing this emulator models (grasps, homing, PID, demo, …).
+      out.status = ReturnCode::feature_not_supported;
+      return out;
+  }
+}
+
+Sdh2Server::Answer Sdh2Server::setting(const ReceivedRequest& request, AxisValues& target, const AxisValues& min,
+                                       const AxisValues& max) {
+  Answer out;
+  if (request.value_count > 0) {
+    AxisValues next = target;
+    if (is_axis_request(request)) {
+      if (request.value_count != 1) {
+        out.status = ReturnCode::cmd_format_error;
+        return out;
+      }
+      next[static_cast<std::size_t>(request.axis)] = request.values[0];
+    } else {
+      if (request.value_count > kAxisCount) {
+        out.status = ReturnCode::cmd_format_error;
+        return out;
+      }
+      const bool zero_others =
+          request.encoding == Encoding::binary && config_.partial_binary_write_zeroes_others;
+      for (std::size_t i = 0; i < kAxisCount; ++i) {
+        if (i < request.value_count) {
+          next[i] = request.values[i];
+        } else if (zero_others) {
+          next[i] = 0.0;
+        }
+      }
+    }
+    // All or nothing: a refused write leaves every axis as it was.
+    for (std::size_t i = 0; i < kAxisCount; ++i) {
+      if (next[i] < min[i] || next[i] > max[i]) {
+        out.status = ReturnCode::range_error;
+        return out;
+      }
+    }
+    target = next;
+    if (request.command) apply(*request.command);
+  }
+  if (is_axis_request(request)) {
+    out.values[0] = target[static_cast<std::size_t>(request.axis)];
+    out.value_count = 1;
+  } else {
+    std::copy(target.begin(), target.end(), out.values.begin());
+    out.value_count = kAxisCount;
+  }
+  return out;
+}
+
+void Sdh2Server::apply(Command command) {
+  switch (command) {
+    case Command::p:
+    case Command::tpap: plant_.set_target_angles_deg(targets_.angles_deg); break;
+    case Command::v:
+    case Command::tvav: plant_.set_target_velocities_deg_s(targets_.velocities_deg_s); break;
+    case Command::a: plant_.set_target_accelerations_deg_s2(targets_.accelerations_deg_s2); break;
+    case Command::ilim: plant_.set_current_limits_a(targets_.current_limits_a); break;
+    case Command::con: plant_.set_controller(controller_); break;
+    case Command::vp: plant_.set_velocity_profile(profile_); break;
+    case Command::power: {
+      AxisFlags powered{};
+      for (std::size_t i = 0; i < kAxisCount; ++i) powered[i] = targets_.power[i] != 0.0;
+      plant_.set_power(powered);
+      break;
+    }
+    default: break;  // igrip and ihold matter only to the grasp commands, which are not modelled
+  }
+}
+
+void Sdh2Server::queue_reply(const ReceivedRequest& request, const Answer& reply, double now_s) {
+  std::array<std::uint8_t, 256> bytes{};
+  std::size_t size = 0;
+  const Command command = request.command.value_or(Command::ver);
+  if (request.encoding == Encoding::binary) {
+    // A binary reply carries at most the 7 floats of its fixed layout; a refusal carries none.
+    const std::size_t count = reply.status == ReturnCode::ok ? std::min(reply.value_count, kAxisCount) : 0;
+    size = sdh2::encode_binary_response(bytes, command, reply.status, std::span(reply.values).first(count));
+  } else if (reply.status != ReturnCode::ok) {
+    size = sdh2::encode_error_reply(bytes, reply.status);
+  } else if (!reply.text.empty()) {
+    size = sdh2::encode_ascii_text_reply(bytes, command, reply.text);
+  } else if (is_axis_request(request)) {
+    size = sdh2::encode_ascii_axis_reply(bytes, command, static_cast<std::uint8_t>(request.axis), reply.values[0]);
+  } else {
+    size = sdh2::encode_ascii_reply(bytes, command, std::span(reply.values).first(reply.value_count));
+  }
+  const double due_s = std::max(now_s, last_due_s_) + config_.reply_latency_s;
+  if (size == 0 || !replies_.push(std::span(bytes).first(size), due_s)) {
+    ++counters_.dropped_replies;
+    return;
+  }
+  last_due_s_ = due_s;
+  ++counters_.replies;
+}
+
+}  // namespace sdh::sim
