@@ -1,2 +1,3 @@
-# The hand emulator: protocol servers (physics follows in physics/).
+# The hand emulator: MuJoCo physics and sensors, and the SDH2 and DSACON32m protocol servers.
+add_subdirectory(physics)
 add_subdirectory(servers)

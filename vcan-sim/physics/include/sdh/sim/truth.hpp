@@ -1,0 +1,36 @@
+#pragma once
+// What really happens in the emulator, for tests and logs; never sent to the daemon.
+
+#include <array>
+#include <string>
+
+namespace sdh::sim {
+
+/// One pad of the two opposed fingers; index planar finger·2 + part (0 proximal, 1 distal).
+struct PadTruth {
+  bool contact = false;
+  double normal_force_n = 0.0;      ///< sum over the pad's contacts
+  double tangential_force_n = 0.0;  ///< magnitude of the summed in-plane friction force
+  double point_x_mm = 0.0;          ///< normal-force-weighted contact point, Σ_O
+  double point_z_mm = 0.0;
+  double along_mm = 0.0;            ///< the same point along the pad from its joint end
+  double slip_mm_s = 0.0;           ///< tangential speed of the object against the pad there
+};
+
+constexpr int kTruthPads = 4;
+
+struct GroundTruth {
+  double time_s = 0.0;
+  double object_x_mm = 0.0;
+  double object_z_mm = 0.0;
+  double object_angle_rad = 0.0;  ///< counter-clockwise, as φ
+  std::array<PadTruth, kTruthPads> pads{};
+  bool released = false;  ///< the hand-over fixture has let go (both fingers touched the object)
+  bool dropped = false;   ///< latched: the object left the fingers
+  double dropped_at_s = -1.0;
+};
+
+/// One JSON object on one line, keys in a fixed order, numbers with fixed precision.
+std::string truth_json_line(const GroundTruth& truth);
+
+}  // namespace sdh::sim

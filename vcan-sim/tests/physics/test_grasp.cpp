@@ -1,0 +1,122 @@
+// The emulator's validity as a grasp: holding, dropping, slipping outside the friction cone,
+// and a bounded force when the fingers are commanded into the object.
+
+#include "sim_rig.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using Catch::Detail::Approx;
+using namespace sdh;
+using namespace sdh::sim;
+using namespace sdh::sim::test;
+
+namespace {
+
+constexpr double kSqueezeFor2N_mm = 0.8;  // measured: 2.2–2.9 N/mm at the fingertip pads
+
+double displacement_mm(const GroundTruth& a, const GroundTruth& b) {
+  return std::hypot(a.object_x_mm - b.object_x_mm, a.object_z_mm - b.object_z_mm);
+}
+
+}  // namespace
+
+TEST_CASE("Every shipped object is held for 10 s by a 2 N pinch with creep below 0.5 mm") {
+  for (const std::string& name : shipped_scenarios()) {
+    CAPTURE(name);
+    const Scenario s = shipped(name);
+    Simulator sim(s);
+    sim.set_targets(flat_pinch(HandGeometry{}, s.object, kSqueezeFor2N_mm));
+    sim.start_move();
+    run(sim, 1.5);
+    const GroundTruth start = sim.truth();
+    REQUIRE(start.released);
+    CHECK(grasp_force_n(start) > 1.5);
+    CHECK(grasp_force_n(start) < 3.0);
+    run(sim, 10.0);
+    CHECK_FALSE(sim.truth().dropped);
+    CHECK(displacement_mm(sim.truth(), start) < 0.5);
+    CHECK(std::abs(sim.truth().object_angle_rad - start.object_angle_rad) < deg_to_rad(0.5));
+  }
+}
+
+TEST_CASE("Opening the fingers drops the object") {
+  for (const std::string& name : {std::string("wood_block"), std::string("plastic_cylinder")}) {
+    CAPTURE(name);
+    const Scenario s = shipped(name);
+    Simulator sim(s);
+    sim.set_targets(flat_pinch(HandGeometry{}, s.object, kSqueezeFor2N_mm));
+    sim.start_move();
+    run(sim, 1.5);
+    REQUIRE_FALSE(sim.truth().dropped);
+    sim.set_targets({deg_to_rad(90.0), deg_to_rad(-15.0), deg_to_rad(25.0), 0.0, 0.0, deg_to_rad(-15.0), deg_to_rad(25.0)});
+    sim.start_move();
+    run(sim, 1.0);
+    CHECK(sim.truth().dropped);
+    CHECK(sim.truth().object_z_mm < 90.0);
+  }
+}
+
+namespace {
+
+/// Holds a light cylinder between tilted pads and returns how far it moved in 2 s.
+double tilted_pinch_motion_mm(double tilt_rad, bool& dropped) {
+  Scenario s = shipped("plastic_cylinder");
+  // Light, so that gravity barely changes the cone the squeeze alone must stay within.
+  s.object.mass_kg = 0.003;
+  const TiltedPinch pinch = tilted_pinch(HandGeometry{}, s.object.radius_mm, tilt_rad, 1.0);
+  s.object.z_mm = pinch.object_z_mm;
+  Simulator sim(s);
+  sim.set_targets(pinch.targets_rad);
+  sim.start_move();
+  for (int i = 0; i < 300 && !sim.truth().released; ++i) sim.step(0.01);
+  REQUIRE(sim.truth().released);
+  run(sim, 0.05);
+  const GroundTruth start = sim.truth();
+  run(sim, 2.0);
+  dropped = sim.truth().dropped;
+  return displacement_mm(sim.truth(), start);
+}
+
+}  // namespace
+
+TEST_CASE("A grasp whose contact segment leaves the friction cone slips, inside it holds") {
+  const double alpha = std::atan(shipped("plastic_cylinder").object.mu_true);
+  bool dropped = false;
+  SECTION("inside by 5 degrees") {
+    CHECK(tilted_pinch_motion_mm(alpha - deg_to_rad(5.0), dropped) < 0.5);
+    CHECK_FALSE(dropped);
+  }
+  SECTION("outside by 5 degrees") {
+    CHECK(tilted_pinch_motion_mm(alpha + deg_to_rad(5.0), dropped) > 5.0);
+    CHECK(dropped);
+  }
+}
+
+TEST_CASE("A target inside the object gives a bounded force") {
+  const Scenario s = shipped("wood_block");
+  SECTION("1 mm inside: on the order of 1-3 N") {
+    Simulator sim(s);
+    sim.set_targets(flat_pinch(HandGeometry{}, s.object, 1.0));
+    sim.start_move();
+    run(sim, 1.5);
+    CHECK(grasp_force_n(sim.truth()) > 1.0);
+    CHECK(grasp_force_n(sim.truth()) < 3.5);
+  }
+  SECTION("15 mm inside: saturated by the current limit, no explosion") {
+    Simulator sim(s);
+    sim.set_targets(flat_pinch(HandGeometry{}, s.object, 15.0));
+    sim.start_move();
+    run(sim, 2.0);
+    const double force = grasp_force_n(sim.truth());
+    CHECK(std::isfinite(force));
+    CHECK(force > 5.0);
+    CHECK(force < 30.0);
+    CHECK(displacement_mm(sim.truth(), GroundTruth{.object_x_mm = 33.0, .object_z_mm = 112.0}) < 10.0);
+    // A lower current limit lowers the force: the torque, not the position error, is bounded.
+    sim.set_current_limits({0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2});
+    run(sim, 1.0);
+    CHECK(grasp_force_n(sim.truth()) < 0.6 * force);
+  }
+}

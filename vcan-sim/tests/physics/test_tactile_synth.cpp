@@ -1,0 +1,121 @@
+// Texel synthesis: what process_pad() reads back from the synthesised frames.
+
+#include "sim_rig.hpp"
+
+#include "sdh/tactile.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <span>
+
+using Catch::Detail::Approx;
+using namespace sdh;
+using namespace sdh::sim;
+using namespace sdh::sim::test;
+
+namespace {
+
+Contact read_pad(const TactileFrame& frame, int matrix) {
+  const HandGeometry hand;
+  const PadLayout& layout = matrix_layout(hand, matrix);
+  return process_pad(layout, TactileCalibration{},
+                     std::span<const std::uint16_t>(frame).subspan(matrix_offset(hand, matrix), layout.texel_count()));
+}
+
+/// Lets a synthesiser settle on one load for 0.5 s.
+TactileSynth settled(int matrix, double along_mm, double force_n) {
+  TactileSynth synth(HandGeometry{}, TactileCalibration{}, TactileConfig{}, 7);
+  for (int i = 0; i < 500; ++i) {
+    synth.clear_loads();
+    synth.add_load(matrix, along_mm, force_n);
+    synth.advance(0.001);
+  }
+  return synth;
+}
+
+}  // namespace
+
+TEST_CASE("The DSACON32m frame has six matrices in finger-part order") {
+  const HandGeometry hand;
+  CHECK(matrix_offset(hand, 1) == 84);
+  CHECK(matrix_offset(hand, 5) == 408);
+  CHECK(matrix_offset(hand, 5) + matrix_layout(hand, 5).texel_count() == kFrameTexels);
+}
+
+TEST_CASE("A synthesised load of 2 N or more reads back with its force and place") {
+  // Below that, rows sharing a contact can fall under the 80-count threshold.
+  for (double along_mm : {2.0, 9.3, 20.0, 22.1, 31.7, 42.0}) {
+    for (double force_n : {2.0, 3.0, 5.0}) {
+      CAPTURE(along_mm, force_n);
+      const TactileSynth synth = settled(1, along_mm, force_n);
+      const Contact c = read_pad(synth.frame(), 1);
+      REQUIRE(c.present);
+      CHECK(c.force_n == Approx(force_n).epsilon(0.10));
+      CHECK(c.along_mm == Approx(along_mm).margin(1.0));
+      CHECK(c.across_mm == Approx(0.0).margin(0.3));
+      CHECK_FALSE(read_pad(synth.frame(), 5).present);
+      CHECK_FALSE(read_pad(synth.frame(), 2).present);  // the thumb stays unloaded
+    }
+  }
+}
+
+TEST_CASE("Texels lag the load and come at the frame rate") {
+  TactileSynth synth(HandGeometry{}, TactileCalibration{}, TactileConfig{}, 3);
+  const auto peak = [&] { return *std::max_element(synth.frame().begin(), synth.frame().end()); };
+  int frames = 0;
+  double first_peak = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    synth.clear_loads();
+    synth.add_load(3, 20.0, 3.0);
+    const bool published = synth.advance(0.001);
+    if (published && frames == 0) first_peak = peak();
+    frames += published ? 1 : 0;
+  }
+  CHECK(frames == 30);
+  // The first frame comes 33 ms after the step, about one time constant (30 ms): 1 − e^(−1.1).
+  CHECK(first_peak / peak() == Approx(0.67).margin(0.05));
+}
+
+TEST_CASE("Texels saturate near 3500") {
+  const TactileSynth synth = settled(3, 20.0, 40.0);
+  CHECK(*std::max_element(synth.frame().begin(), synth.frame().end()) == 3500);
+  CHECK(read_pad(synth.frame(), 3).saturated > 0);
+}
+
+TEST_CASE("In a simulated pinch the pads read the true contact force and place") {
+  for (const std::string& name : {std::string("plastic_cylinder"), std::string("wood_cylinder"),
+                                  std::string("plastic_ellipse")}) {
+    CAPTURE(name);
+    const Scenario s = shipped(name);
+    Simulator sim(s);
+    sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.8));
+    sim.start_move();
+    run(sim, 1.5);
+    for (int finger = 0; finger < 2; ++finger) {
+      CAPTURE(finger);
+      const PadTruth& truth = sim.truth().pads[finger * 2 + 1];
+      const Contact c = read_pad(sim.tactile_frame(), finger == 0 ? 1 : 5);
+      REQUIRE(truth.contact);
+      REQUIRE(c.present);
+      CHECK(c.force_n == Approx(truth.normal_force_n).epsilon(0.10));
+      CHECK(c.along_mm == Approx(truth.along_mm).margin(1.0));
+    }
+  }
+}
+
+TEST_CASE("A box pressing on the pad's joint end reads in the first row") {
+  // Its flat side bears on the flat part's lower edge (the fingertip yields about the distal
+  // joint); texel centres stop 1.7 mm from the end, so the barycenter cannot go lower.
+  const Scenario s = shipped("wood_block");
+  Simulator sim(s);
+  sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.8));
+  sim.start_move();
+  run(sim, 1.5);
+  const PadTruth& truth = sim.truth().pads[1];
+  const Contact c = read_pad(sim.tactile_frame(), 1);
+  REQUIRE(c.present);
+  CHECK(truth.along_mm < 1.0);
+  CHECK(c.along_mm < 3.4);
+  CHECK(c.force_n == Approx(truth.normal_force_n).epsilon(0.10));
+}
