@@ -13,7 +13,6 @@
 
 #include <pthread.h>
 #include <sys/mman.h>
-#include <climits>
 
 using namespace sdh::rt;
 
@@ -84,11 +83,12 @@ TEST_CASE("loop: runs the body once per period and records both histograms", "[r
   PeriodicLoop loop(2'000'000);
   std::atomic<bool> stop{false};
   int calls = 0;
-  std::int64_t previous = 0, shortest_gap = INT64_MAX;
+  std::int64_t last = 0;
+  const std::int64_t start = monotonic_ns();
   loop.run(
       [&](std::int64_t now) {
-        if (previous) shortest_gap = std::min(shortest_gap, now - previous);
-        previous = now;
+        REQUIRE(now > last);
+        last = now;
         if (++calls == 25) stop = true;
       },
       stop);
@@ -96,9 +96,9 @@ TEST_CASE("loop: runs the body once per period and records both histograms", "[r
   CHECK(loop.stats().cycles == 25);
   CHECK(loop.stats().wakeup_latency.count() == 25);
   CHECK(loop.stats().loop_time.count() == 25);
-  // Absolute deadlines: a wake-up is never earlier than its deadline, so two cycles are never
-  // closer than a period minus the first one's lateness; on any machine more than half of it.
-  CHECK(shortest_gap > 1'000'000);
+  // Deadlines are absolute and a wake-up is never early: the 25th comes 25 periods after the
+  // start at the soonest, however late any of them was.
+  CHECK(last - start >= 25 * loop.period_ns());
 }
 
 TEST_CASE("real-time set-up: ignore does nothing, warn never refuses, enforce refuses on failure", "[rt]") {

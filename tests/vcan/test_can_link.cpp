@@ -14,6 +14,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,28 +41,50 @@ void run(const std::string& command) {
   REQUIRE(std::system(command.c_str()) == 0);
 }
 
-/// Output of a command started in the background, read once it has finished.
-class Background {
+/// candump -L running in the background on the stream's write ID, its output in a file. It is
+/// known to be listening once a probe frame on 0x7FF, sent until it shows up, is in the file.
+class Candump {
  public:
-  explicit Background(const std::string& command) : pipe_(::popen(command.c_str(), "r")) {
-    REQUIRE(pipe_ != nullptr);
-    // candump must have bound its socket before anything is sent.
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  Candump() {
+    char name[] = "/tmp/sdh-candump-XXXXXX";
+    const int fd = ::mkstemp(name);
+    REQUIRE(fd >= 0);
+    ::close(fd);
+    path_ = name;
+    const std::string bus = interface_name();
+    run("candump -L " + bus + ",02A:7FF,7FF:7FF >" + path_ + " 2>&1 & echo $! >" + path_ + ".pid");
+    for (int i = 0; i < 200 && output().find("7FF#") == std::string::npos; ++i) {
+      run("cansend " + bus + " 7FF#00");
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    REQUIRE(output().find("7FF#") != std::string::npos);
   }
-  ~Background() {
-    if (pipe_ != nullptr) ::pclose(pipe_);
+  ~Candump() {
+    std::system(("kill $(cat " + path_ + ".pid) 2>/dev/null; rm -f " + path_ + " " + path_ + ".pid").c_str());
   }
-  std::vector<std::string> lines() {
-    std::vector<std::string> out;
-    char line[512];
-    while (std::fgets(line, sizeof line, pipe_) != nullptr) out.emplace_back(line);
-    ::pclose(pipe_);
-    pipe_ = nullptr;
-    return out;
+  /// The 0x02A lines once `count` have arrived (or after five seconds).
+  std::vector<std::string> stream_lines(std::size_t count) {
+    std::vector<std::string> lines;
+    for (int i = 0; i < 100; ++i) {
+      lines.clear();
+      std::istringstream in(output());
+      for (std::string line; std::getline(in, line);) {
+        if (line.find(" 02A#") != std::string::npos) lines.push_back(line + "\n");
+      }
+      if (lines.size() >= count) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return lines;
   }
 
  private:
-  FILE* pipe_;
+  std::string output() const {
+    std::ifstream in(path_);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  std::string path_;
 };
 
 /// Services `channel` until it has nothing left to send or a second passes.
@@ -113,10 +137,10 @@ const std::vector<std::uint8_t> kSetTargets = {
 
 TEST_CASE("a 31-byte binary command goes out as 8, 8, 8 and 7-byte frames on 0x02A", "[vcan]") {
   CanByteChannel host = open_channel(StreamEnd::host);
-  Background dump(std::string("candump -L -n 4 -T 3000 ") + interface_name() + ",02A:7FF");
+  Candump dump;
   REQUIRE(host.send(kSetTargets) == kSetTargets.size());
   flush(host);
-  const std::vector<std::string> lines = dump.lines();
+  const std::vector<std::string> lines = dump.stream_lines(4);
   // candump -L prints "(seconds.micros) vcan0 02A#851D070000000000".
   const std::array<std::string, 4> expected{"02A#851D070000000000", "02A#0020C10000204100",
                                             "02A#0020C10000204100", "02A#0020C100002041"};
