@@ -57,3 +57,4 @@ target_compile_definitions(daemon_tests PRIVATE SDH_CONFIG_DIR="${CMAKE_SOURCE_D
 target_link_libraries(daemon_tests PRIVATE sdh_daemon catch_main)
 catch_discover_tests(daemon_tests TEST_PREFIX "daemon: ")
 include(${CMAKE_SOURCE_DIR}/vcan-sim/tests/servers/servers_tests.cmake)
+include(${CMAKE_SOURCE_DIR}/vcan-sim/tests/sim/sim_tests.cmake)

@@ -1,0 +1,14 @@
+# The hand emulator assembled: the physics behind the protocol servers' plant interfaces, and
+# the sdh-sim program that runs them live on CAN or TCP.
+add_library(sdh_sim_plants STATIC
+  src/simulator_joint_plant.cpp
+  src/simulator_tactile_plant.cpp
+)
+target_include_directories(sdh_sim_plants PUBLIC include)
+target_link_libraries(sdh_sim_plants PUBLIC sdh_sim sdh_sim_servers)
+
+add_library(sdh_sim_options STATIC src/sim_options.cpp)
+target_include_directories(sdh_sim_options PUBLIC include)
+
+add_executable(sdh-sim sdh_sim_main.cpp)
+target_link_libraries(sdh-sim PRIVATE sdh_sim_plants sdh_sim_options)

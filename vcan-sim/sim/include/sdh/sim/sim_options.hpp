@@ -1,0 +1,39 @@
+#pragma once
+// The sdh-sim command line: which scenario, which transport, where the ground truth goes, how
+// long to run and which byte faults to inject. Parsing only; nothing is opened here.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sdh::sim {
+
+enum class Transport : std::uint8_t { can, tcp };
+
+struct SimOptions {
+  std::string scenario_path;
+  Transport transport = Transport::can;
+  std::string interface = "vcan0";
+  std::uint16_t sdh2_port = 2323;
+  std::uint16_t tactile_port = 13000;
+  std::string truth_path;  ///< empty: no ground truth written
+  double seconds = 0.0;    ///< 0: until SIGINT or SIGTERM
+  double truth_rate_hz = 50.0;
+  /// Per-byte fault rates, applied to both directions of both streams.
+  double drop_rate = 0.0;
+  double corrupt_rate = 0.0;
+  std::uint64_t fault_seed = 1;
+};
+
+struct ParsedOptions {
+  std::optional<SimOptions> options;  ///< absent on an error or --help
+  std::string error;                  ///< empty with --help
+};
+
+/// `args` without the program name.
+ParsedOptions parse_sim_options(const std::vector<std::string>& args);
+
+extern const char* const kSimUsage;
+
+}  // namespace sdh::sim

@@ -1,0 +1,181 @@
+// sdh-sim: the hand emulator live. Physics steps at 1 kHz on the wall clock, paced by
+// clock_nanosleep on absolute CLOCK_MONOTONIC deadlines (so sleeping never accumulates drift),
+// and both protocol servers are polled every millisecond on the same clock.
+//
+// Ground truth is written from the main loop at --truth-rate (50 Hz). Buffered file output in the
+// paced loop is acceptable for now: a late tick is caught up by the next deadlines, and the
+// overruns are counted and reported at exit. A writer thread would take it off the loop.
+
+#include "sdh/link/can_byte_channel.hpp"
+#include "sdh/sim/dsacon_server.hpp"
+#include "sdh/sim/fault_channel.hpp"
+#include "sdh/sim/scenario.hpp"
+#include "sdh/sim/sdh2_server.hpp"
+#include "sdh/sim/sim_options.hpp"
+#include "sdh/sim/simulator.hpp"
+#include "sdh/sim/simulator_joint_plant.hpp"
+#include "sdh/sim/simulator_tactile_plant.hpp"
+#include "sdh/sim/tcp_listen_channel.hpp"
+#include "sdh/sim/truth.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace sdh::sim;
+
+constexpr long kTick_ns = 1'000'000;
+constexpr double kTick_s = 1e-3;
+/// Further behind than this (a stopped process, a long page fault) the loop starts afresh from
+/// now instead of running a burst of catch-up ticks.
+constexpr long kMaxLag_ns = 100'000'000;
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void request_stop(int) { g_stop = 1; }
+
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = request_stop;  // no SA_RESTART: the sleep returns at once
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+long long to_ns(const timespec& t) { return static_cast<long long>(t.tv_sec) * 1'000'000'000LL + t.tv_nsec; }
+timespec from_ns(long long ns) {
+  return {static_cast<time_t>(ns / 1'000'000'000LL), static_cast<long>(ns % 1'000'000'000LL)};
+}
+long long monotonic_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return to_ns(now);
+}
+
+struct Opened {
+  std::unique_ptr<sdh::link::ByteChannel> channel;
+  std::string error;
+};
+
+Opened open_stream(const SimOptions& options, sdh::link::CanStreamIds ids, std::uint16_t port) {
+  if (options.transport == Transport::tcp) {
+    auto opened = TcpListenChannel::open(port);
+    if (!opened.channel) return {nullptr, opened.error};
+    return {std::make_unique<TcpListenChannel>(std::move(*opened.channel)), ""};
+  }
+  auto opened = sdh::link::CanByteChannel::open(options.interface, ids, sdh::link::StreamEnd::hand);
+  if (!opened.channel) return {nullptr, opened.error};
+  return {std::make_unique<sdh::link::CanByteChannel>(std::move(*opened.channel)), ""};
+}
+
+FaultConfig fault_config(const SimOptions& options, std::uint64_t stream) {
+  FaultRates rates;
+  rates.drop = options.drop_rate;
+  rates.corrupt = options.corrupt_rate;
+  FaultConfig config;
+  config.outgoing = rates;
+  config.incoming = rates;
+  config.seed = options.fault_seed + stream;  // the two streams' faults independent
+  return config;
+}
+
+int run(const SimOptions& options) {
+  const Scenario scenario = load_scenario(options.scenario_path);
+  const SimConfig config{};
+  Simulator simulator(scenario, config);
+  SimulatorJointPlant joints(simulator);
+  SimulatorTactilePlant tactile(simulator, config.tactile.frame_rate_hz);
+
+  Opened sdh2_stream = open_stream(options, sdh::link::kSdh2CanIds, options.sdh2_port);
+  if (!sdh2_stream.channel) {
+    std::fprintf(stderr, "sdh-sim: %s\n", sdh2_stream.error.c_str());
+    return 1;
+  }
+  Opened tactile_stream = open_stream(options, sdh::link::kTactileCanIds, options.tactile_port);
+  if (!tactile_stream.channel) {
+    std::fprintf(stderr, "sdh-sim: %s\n", tactile_stream.error.c_str());
+    return 1;
+  }
+  std::ofstream truth;
+  if (!options.truth_path.empty()) {
+    truth.open(options.truth_path);
+    if (!truth) {
+      std::fprintf(stderr, "sdh-sim: cannot write the truth file %s\n", options.truth_path.c_str());
+      return 1;
+    }
+  }
+  // Rates of 0 pass every byte through unchanged, so the decorators are always there.
+  FaultChannel sdh2_channel(*sdh2_stream.channel, fault_config(options, 0));
+  FaultChannel tactile_channel(*tactile_stream.channel, fault_config(options, 1));
+  Sdh2Server sdh2_server(joints);
+  DsaconServer dsacon_server(tactile);
+
+  // The caller of a server services its channel: before, to take what arrived, and after, to
+  // put the replies on the wire within the same tick.
+  const auto serve = [](auto& server, FaultChannel& channel, double now_s) {
+    channel.set_time(now_s);
+    channel.service();
+    server.poll(now_s, channel);
+    channel.service();
+  };
+
+  install_stop_handlers();
+  std::printf("sdh-sim: %s on %s\n", scenario.name.c_str(),
+              options.transport == Transport::tcp ? "tcp 127.0.0.1" : options.interface.c_str());
+  std::fflush(stdout);
+
+  const auto truth_every_ticks = static_cast<long long>(std::lround(1000.0 / options.truth_rate_hz));
+  const long long start_ns = monotonic_ns();
+  const long long end_ns = options.seconds > 0.0 ? start_ns + std::llround(options.seconds * 1e9) : -1;
+  long long deadline_ns = start_ns;
+  long long ticks = 0;
+  long long overruns = 0;
+  while (g_stop == 0) {
+    deadline_ns += kTick_ns;
+    const timespec deadline = from_ns(deadline_ns);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
+    const long long now_ns = monotonic_ns();
+    if (end_ns >= 0 && now_ns >= end_ns) break;
+    if (now_ns - deadline_ns > kTick_ns) ++overruns;
+    if (now_ns - deadline_ns > kMaxLag_ns) deadline_ns = now_ns;
+
+    simulator.step(kTick_s);
+    const double now_s = static_cast<double>(now_ns) * 1e-9;
+    serve(sdh2_server, sdh2_channel, now_s);
+    serve(dsacon_server, tactile_channel, now_s);
+    if (truth.is_open() && ticks % truth_every_ticks == 0) truth << truth_json_line(simulator.truth());
+    ++ticks;
+  }
+  std::printf("sdh-sim: stopped after %.3f s of physics, %lld ticks (%lld late), %llu sdh2 requests, %llu frames\n",
+              simulator.time_s(), ticks, overruns,
+              static_cast<unsigned long long>(sdh2_server.counters().requests),
+              static_cast<unsigned long long>(dsacon_server.counters().frames_sent));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const ParsedOptions parsed = parse_sim_options(std::vector<std::string>(argv + 1, argv + argc));
+  if (!parsed.options) {
+    if (parsed.error.empty()) {
+      std::fputs(kSimUsage, stdout);
+      return 0;
+    }
+    std::fprintf(stderr, "sdh-sim: %s\n%s", parsed.error.c_str(), kSimUsage);
+    return 2;
+  }
+  try {
+    return run(*parsed.options);
+  } catch (const std::exception& e) {
+    // Scenario and model errors: load_scenario's message names the file and the problem.
+    std::fprintf(stderr, "sdh-sim: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,78 @@
+#include "sdh/sim/sim_options.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <string_view>
+
+namespace sdh::sim {
+
+const char* const kSimUsage =
+    "usage: sdh-sim --scenario FILE [--interface IFACE | --tcp] [--sdh2-port N] [--tactile-port N]\n"
+    "               [--truth FILE] [--truth-rate HZ] [--seconds N]\n"
+    "               [--drop-rate P] [--corrupt-rate P] [--fault-seed N]\n"
+    "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
+    "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
+    "  or with --tcp on 127.0.0.1 ports 2323 and 13000. --truth writes ground truth as JSON lines.\n"
+    "  --seconds 0 (the default) runs until SIGINT or SIGTERM. Rates are per byte, 0-1.\n";
+
+namespace {
+
+bool parse_double(std::string_view text, double& out) {
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return ec == std::errc{} && end == text.data() + text.size() && std::isfinite(out);
+}
+
+template <class Unsigned>
+bool parse_unsigned(std::string_view text, Unsigned& out) {
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return ec == std::errc{} && end == text.data() + text.size();
+}
+
+ParsedOptions failure(std::string message) { return {std::nullopt, std::move(message)}; }
+
+}  // namespace
+
+ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
+  SimOptions o;
+  bool interface_given = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& flag = args[i];
+    if (flag == "--help" || flag == "-h") return {std::nullopt, ""};
+    if (flag == "--tcp") {
+      o.transport = Transport::tcp;
+      continue;
+    }
+    if (i + 1 >= args.size()) return failure(flag + " needs a value");
+    const std::string& value = args[++i];
+    const auto bad = [&] { return failure("bad value for " + flag + ": '" + value + "'"); };
+    if (flag == "--scenario") {
+      o.scenario_path = value;
+    } else if (flag == "--interface") {
+      o.interface = value;
+      interface_given = true;
+    } else if (flag == "--sdh2-port") {
+      if (!parse_unsigned(value, o.sdh2_port)) return bad();
+    } else if (flag == "--tactile-port") {
+      if (!parse_unsigned(value, o.tactile_port)) return bad();
+    } else if (flag == "--truth") {
+      o.truth_path = value;
+    } else if (flag == "--truth-rate") {
+      if (!parse_double(value, o.truth_rate_hz) || o.truth_rate_hz <= 0.0 || o.truth_rate_hz > 1000.0) return bad();
+    } else if (flag == "--seconds") {
+      if (!parse_double(value, o.seconds) || o.seconds < 0.0) return bad();
+    } else if (flag == "--drop-rate") {
+      if (!parse_double(value, o.drop_rate) || o.drop_rate < 0.0 || o.drop_rate > 1.0) return bad();
+    } else if (flag == "--corrupt-rate") {
+      if (!parse_double(value, o.corrupt_rate) || o.corrupt_rate < 0.0 || o.corrupt_rate > 1.0) return bad();
+    } else if (flag == "--fault-seed") {
+      if (!parse_unsigned(value, o.fault_seed)) return bad();
+    } else {
+      return failure("unknown option " + flag);
+    }
+  }
+  if (o.scenario_path.empty()) return failure("--scenario is required");
+  if (interface_given && o.transport == Transport::tcp) return failure("--interface and --tcp exclude each other");
+  return {o, ""};
+}
+
+}  // namespace sdh::sim

@@ -1,0 +1,22 @@
+# Tests of the assembled emulator: the plants over the real physics in lockstep, the sdh-sim
+# command line, and sdh-sim live on vcan and TCP. Included from tests/CMakeLists.txt, where
+# catch_main and sdh_add_vcan_test() are defined.
+set(SDH_SIM_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
+set(SDH_SIM_SCENARIOS ${SDH_SIM_TEST_DIR}/../../scenarios)
+
+add_executable(sim_plant_tests ${SDH_SIM_TEST_DIR}/test_lockstep_session.cpp ${SDH_SIM_TEST_DIR}/test_sim_options.cpp
+               ${SDH_SIM_TEST_DIR}/test_simulator_plants.cpp)
+target_compile_definitions(sim_plant_tests PRIVATE SDH_SIM_SCENARIO_DIR="${SDH_SIM_SCENARIOS}")
+target_include_directories(sim_plant_tests PRIVATE ${SDH_SIM_TEST_DIR}/../servers ${SDH_SIM_TEST_DIR}/../physics)
+target_link_libraries(sim_plant_tests PRIVATE sdh_sim_plants sdh_sim_options catch_main)
+catch_discover_tests(sim_plant_tests TEST_PREFIX "sdh-sim: ")
+
+sdh_add_vcan_test(NAME "sdh-sim on vcan" COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-on-vcan $<TARGET_FILE:sdh-sim>
+                  ${SDH_SIM_SCENARIOS}/wood_block.toml TIMEOUT 120)
+
+add_test(NAME "sdh-sim: on tcp loopback"
+         COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-on-tcp $<TARGET_FILE:sdh-sim> ${SDH_SIM_SCENARIOS}/wood_block.toml)
+set_tests_properties("sdh-sim: on tcp loopback" PROPERTIES TIMEOUT 60)
+add_test(NAME "sdh-sim: exit statuses" COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-exit-statuses $<TARGET_FILE:sdh-sim>
+         ${SDH_SIM_SCENARIOS}/wood_block.toml)
+set_tests_properties("sdh-sim: exit statuses" PROPERTIES TIMEOUT 60)

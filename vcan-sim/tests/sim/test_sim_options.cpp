@@ -1,0 +1,50 @@
+// The sdh-sim command line: defaults, every flag, and the errors that make it exit 2.
+#include "sdh/sim/sim_options.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace sdh::sim;
+
+TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
+  const ParsedOptions parsed = parse_sim_options({"--scenario", "a.toml"});
+  REQUIRE(parsed.options);
+  CHECK(parsed.options->scenario_path == "a.toml");
+  CHECK(parsed.options->transport == Transport::can);
+  CHECK(parsed.options->interface == "vcan0");
+  CHECK(parsed.options->sdh2_port == 2323);
+  CHECK(parsed.options->tactile_port == 13000);
+  CHECK(parsed.options->seconds == 0.0);
+  CHECK(parsed.options->truth_path.empty());
+}
+
+TEST_CASE("sdh-sim options take every flag") {
+  const ParsedOptions parsed =
+      parse_sim_options({"--scenario", "b.toml", "--tcp", "--sdh2-port", "4000", "--tactile-port", "4001", "--truth",
+                         "t.jsonl", "--seconds", "2.5", "--drop-rate", "0.01", "--corrupt-rate", "0.002",
+                         "--fault-seed", "7", "--truth-rate", "10"});
+  REQUIRE(parsed.options);
+  const SimOptions& o = *parsed.options;
+  CHECK(o.transport == Transport::tcp);
+  CHECK(o.sdh2_port == 4000);
+  CHECK(o.tactile_port == 4001);
+  CHECK(o.truth_path == "t.jsonl");
+  CHECK(o.seconds == 2.5);
+  CHECK(o.drop_rate == 0.01);
+  CHECK(o.corrupt_rate == 0.002);
+  CHECK(o.fault_seed == 7);
+  CHECK(o.truth_rate_hz == 10.0);
+}
+
+TEST_CASE("sdh-sim options refuse what cannot be run") {
+  CHECK(parse_sim_options({}).error == "--scenario is required");
+  CHECK(parse_sim_options({"--scenario"}).error == "--scenario needs a value");
+  CHECK(parse_sim_options({"--scenario", "a", "--bogus", "1"}).error == "unknown option --bogus");
+  CHECK(parse_sim_options({"--scenario", "a", "--sdh2-port", "70000"}).error == "bad value for --sdh2-port: '70000'");
+  CHECK(parse_sim_options({"--scenario", "a", "--seconds", "-1"}).error == "bad value for --seconds: '-1'");
+  CHECK(parse_sim_options({"--scenario", "a", "--drop-rate", "2"}).error == "bad value for --drop-rate: '2'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--interface", "can0"}).error ==
+        "--interface and --tcp exclude each other");
+  const ParsedOptions help = parse_sim_options({"--help"});
+  CHECK_FALSE(help.options);
+  CHECK(help.error.empty());
+}
