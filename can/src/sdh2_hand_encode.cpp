@@ -59,11 +59,7 @@ std::size_t encode_ascii_axis_reply(std::span<std::uint8_t> out, Command command
   if (!valid(command) || axis >= kAxisCount) return 0;
   TextWriter w(out);
   w.put_upper(to_string(command));
-  w.put('(');
-  w.put_unsigned(axis);
-  w.put(")=");
-  w.put_number(value);
-  w.put("\r\n");
+  w.put_axis_assignment(axis, value);
   return w.written();
 }
 

@@ -62,6 +62,14 @@ void TextWriter::put_numbers(std::span<const double> values) {
   }
 }
 
+void TextWriter::put_axis_assignment(unsigned axis, double value) {
+  put('(');
+  put_unsigned(axis);
+  put(")=");
+  put_number(value);
+  put("\r\n");
+}
+
 std::string_view trim_blanks(std::string_view text) {
   const auto blank = [](char c) { return c == ' ' || c == '\t'; };
   while (!text.empty() && blank(text.front())) text.remove_prefix(1);

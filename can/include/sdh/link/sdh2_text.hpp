@@ -31,6 +31,8 @@ class TextWriter {
   void put_number(double value);
   /// Several numbers separated by commas.
   void put_numbers(std::span<const double> values);
+  /// "(axis)=value\r\n": the end of a single-axis write, and of the hand's reply to one.
+  void put_axis_assignment(unsigned axis, double value);
 
   bool ok() const { return ok_; }
   /// Bytes written, or 0 when anything failed.
