@@ -77,8 +77,12 @@ Opened open_stream(const SimOptions& options, sdh::link::CanStreamIds ids, std::
 FaultConfig fault_config(const SimOptions& options, std::uint64_t stream) {
   FaultRates rates;
   rates.drop = options.drop_rate;
+  rates.duplicate = options.duplicate_rate;
   rates.corrupt = options.corrupt_rate;
+  rates.delay = options.delay_rate;
+  rates.delay_s = options.delay_s;
   FaultConfig config;
+  config.silence = {options.silence_start_s, options.silence_end_s};
   config.outgoing = rates;
   config.incoming = rates;
   config.seed = options.fault_seed + stream;  // the two streams' faults independent
@@ -146,7 +150,8 @@ int run(const SimOptions& options) {
     if (now_ns - deadline_ns > kMaxLag_ns) deadline_ns = now_ns;
 
     simulator.step(kTick_s);
-    const double now_s = static_cast<double>(now_ns) * 1e-9;
+    // Servers and faults count from the start: --silence is given in seconds after it.
+    const double now_s = static_cast<double>(now_ns - start_ns) * 1e-9;
     serve(sdh2_server, sdh2_channel, now_s);
     serve(dsacon_server, tactile_channel, now_s);
     if (truth.is_open() && ticks % truth_every_ticks == 0) truth << truth_json_line(simulator.truth());

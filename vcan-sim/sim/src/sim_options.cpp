@@ -9,11 +9,14 @@ namespace sdh::sim {
 const char* const kSimUsage =
     "usage: sdh-sim --scenario FILE [--interface IFACE | --tcp] [--sdh2-port N] [--tactile-port N]\n"
     "               [--truth FILE] [--truth-rate HZ] [--seconds N]\n"
-    "               [--drop-rate P] [--corrupt-rate P] [--fault-seed N]\n"
+    "               [--drop-rate P] [--duplicate-rate P] [--corrupt-rate P] [--delay-rate P]\n"
+    "               [--delay-ms MS] [--silence START,END] [--fault-seed N]\n"
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
     "  or with --tcp on 127.0.0.1 ports 2323 and 13000. --truth writes ground truth as JSON lines.\n"
-    "  --seconds 0 (the default) runs until SIGINT or SIGTERM. Rates are per byte, 0-1.\n";
+    "  --seconds 0 (the default) runs until SIGINT or SIGTERM. Rates are per byte, 0-1; a delayed\n"
+    "  byte stalls its stream for --delay-ms (default 50); --silence makes both links carry nothing\n"
+    "  from START to END seconds after the start.\n";
 
 namespace {
 
@@ -64,6 +67,22 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
       if (!parse_double(value, o.drop_rate) || o.drop_rate < 0.0 || o.drop_rate > 1.0) return bad();
     } else if (flag == "--corrupt-rate") {
       if (!parse_double(value, o.corrupt_rate) || o.corrupt_rate < 0.0 || o.corrupt_rate > 1.0) return bad();
+    } else if (flag == "--duplicate-rate") {
+      if (!parse_double(value, o.duplicate_rate) || o.duplicate_rate < 0.0 || o.duplicate_rate > 1.0) return bad();
+    } else if (flag == "--delay-rate") {
+      if (!parse_double(value, o.delay_rate) || o.delay_rate < 0.0 || o.delay_rate > 1.0) return bad();
+    } else if (flag == "--delay-ms") {
+      double ms = 0.0;
+      if (!parse_double(value, ms) || ms <= 0.0 || ms > 10'000.0) return bad();
+      o.delay_s = ms / 1000.0;
+    } else if (flag == "--silence") {
+      // START,END in seconds after the start
+      const auto comma = value.find(',');
+      if (comma == std::string::npos || !parse_double(value.substr(0, comma), o.silence_start_s) ||
+          !parse_double(value.substr(comma + 1), o.silence_end_s) || o.silence_start_s < 0.0 ||
+          o.silence_end_s <= o.silence_start_s) {
+        return bad();
+      }
     } else if (flag == "--fault-seed") {
       if (!parse_unsigned(value, o.fault_seed)) return bad();
     } else {

@@ -21,7 +21,8 @@ TEST_CASE("sdh-sim options take every flag") {
   const ParsedOptions parsed =
       parse_sim_options({"--scenario", "b.toml", "--tcp", "--sdh2-port", "4000", "--tactile-port", "4001", "--truth",
                          "t.jsonl", "--seconds", "2.5", "--drop-rate", "0.01", "--corrupt-rate", "0.002",
-                         "--fault-seed", "7", "--truth-rate", "10"});
+                         "--fault-seed", "7", "--truth-rate", "10", "--duplicate-rate", "0.003", "--delay-rate",
+                         "0.004", "--delay-ms", "120", "--silence", "5,8.5"});
   REQUIRE(parsed.options);
   const SimOptions& o = *parsed.options;
   CHECK(o.transport == Transport::tcp);
@@ -33,6 +34,11 @@ TEST_CASE("sdh-sim options take every flag") {
   CHECK(o.corrupt_rate == 0.002);
   CHECK(o.fault_seed == 7);
   CHECK(o.truth_rate_hz == 10.0);
+  CHECK(o.duplicate_rate == 0.003);
+  CHECK(o.delay_rate == 0.004);
+  CHECK(o.delay_s == 0.12);
+  CHECK(o.silence_start_s == 5.0);
+  CHECK(o.silence_end_s == 8.5);
 }
 
 TEST_CASE("sdh-sim options refuse what cannot be run") {
@@ -42,6 +48,9 @@ TEST_CASE("sdh-sim options refuse what cannot be run") {
   CHECK(parse_sim_options({"--scenario", "a", "--sdh2-port", "70000"}).error == "bad value for --sdh2-port: '70000'");
   CHECK(parse_sim_options({"--scenario", "a", "--seconds", "-1"}).error == "bad value for --seconds: '-1'");
   CHECK(parse_sim_options({"--scenario", "a", "--drop-rate", "2"}).error == "bad value for --drop-rate: '2'");
+  CHECK(parse_sim_options({"--scenario", "a", "--silence", "8,5"}).error == "bad value for --silence: '8,5'");
+  CHECK(parse_sim_options({"--scenario", "a", "--silence", "5"}).error == "bad value for --silence: '5'");
+  CHECK(parse_sim_options({"--scenario", "a", "--delay-ms", "0"}).error == "bad value for --delay-ms: '0'");
   CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--interface", "can0"}).error ==
         "--interface and --tcp exclude each other");
   const ParsedOptions help = parse_sim_options({"--help"});

@@ -22,8 +22,15 @@ struct SimOptions {
   double truth_rate_hz = 50.0;
   /// Per-byte fault rates, applied to both directions of both streams.
   double drop_rate = 0.0;
+  double duplicate_rate = 0.0;
   double corrupt_rate = 0.0;
+  double delay_rate = 0.0;    ///< a byte that stalls its stream for delay_s
+  double delay_s = 0.05;
   std::uint64_t fault_seed = 1;
+  /// Both links carry nothing from silence_start_s to silence_end_s after the start: the hand
+  /// stops answering for a while. Equal values: never.
+  double silence_start_s = 0.0;
+  double silence_end_s = 0.0;
 };
 
 struct ParsedOptions {
