@@ -188,7 +188,7 @@ TEST_CASE("host and hand ends talk across the bus, both ways", "[vcan]") {
     got.insert(got.end(), more.begin(), more.end());
   }
   CHECK(got == sent);
-  // Each service sends at most the frame budget: 1000 bytes took at least 125 / 16 services.
+  // 1000 bytes go out as 125 full frames: the stream fills every frame it can.
   CHECK(host.socket().counters().frames_sent == 125);
   const std::array<std::uint8_t, 4> reply{0x85, 0x1d, 0x07, 0x00};
   hand.send(reply);

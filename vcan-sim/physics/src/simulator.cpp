@@ -1,5 +1,7 @@
 #include "sdh/sim/simulator.hpp"
 
+#include "sdh/sdh_axes.hpp"
+
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -10,8 +12,8 @@ namespace sdh::sim {
 namespace {
 
 constexpr double kMm = 1000.0;  // m → mm
-/// SDH2 axis of each simulated joint: planar finger f, part p (0 proximal, 1 distal).
-constexpr int kAxisOf[2][2] = {{1, 2}, {5, 6}};
+/// SDH2 axis of each simulated joint: planar finger f, part p (0 proximal, 1 distal), the core's mapping.
+constexpr const auto& kAxisOf = kFingerAxes;
 /// DSACON32m matrix of planar finger f's part p: SDH2 finger 0 or 2, matrix finger·2 + part.
 constexpr int matrix_of(int finger, int part) { return (finger == 0 ? 0 : 2) * 2 + part; }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the emulator's tests: the shipped scenarios and grasps placed by geometry.
 
+#include "sdh/sdh_axes.hpp"
 #include "sdh/sim/simulator.hpp"
 
 #include <cmath>
@@ -32,6 +33,14 @@ inline std::array<double, kAxes> flat_pinch(const HandGeometry& hand, const Obje
 /// Runs the simulator for `duration_s` in 10 ms steps.
 inline void run(Simulator& sim, double duration_s) {
   for (double t = 0.0; t < duration_s - 1e-9; t += 0.01) sim.step(0.01);
+}
+
+/// Where the core's kinematics put a contact `along_mm` along finger `finger`'s fingertip pad,
+/// from the simulated encoders: what the daemon would compute.
+inline Vec2 core_contact_point(const HandGeometry& hand, const JointReadings& r, int finger, double along_mm) {
+  const auto& axes = kFingerAxes[finger];
+  const FingerJoints q{r.angle_rad[axes[0]], r.angle_rad[axes[1]]};
+  return forward_contact(hand, finger, q, virtual_link(pad_point(hand.tip_pad, along_mm).position_mm));
 }
 
 inline double grasp_force_n(const GroundTruth& t) {

@@ -35,10 +35,7 @@ TEST_CASE("Simulated fingertip contacts lie where the core's kinematics put them
       CAPTURE(finger);
       const PadTruth& t = sim.truth().pads[finger * 2 + 1];
       REQUIRE(t.contact);
-      const int proximal_axis = finger == 0 ? 1 : 5;
-      const FingerJoints q{r.angle_rad[proximal_axis], r.angle_rad[proximal_axis + 1]};
-      const PadPoint p = pad_point(hand.tip_pad, t.along_mm);
-      const Vec2 world = forward_contact(hand, finger, q, virtual_link(p.position_mm));
+      const Vec2 world = core_contact_point(hand, r, finger, t.along_mm);
       // The capsule chords sag 0.03 mm inside the arc; contacts sit within MuJoCo's penetration.
       CHECK(world.x() == Approx(t.point_x_mm).margin(0.15));
       CHECK(world.y() == Approx(t.point_z_mm).margin(0.15));
@@ -66,9 +63,7 @@ TEST_CASE("A box touched by the fingertips' arcs: contacts where the core puts t
       REQUIRE(t.contact);
       // On the arc, about where its normal is horizontal (the fingertip yields a little).
       CHECK(t.along_mm == Approx(hand.tip_pad.flat_length_mm + hand.tip_pad.arc_radius_mm * bend_rad).margin(2.0));
-      const int proximal_axis = finger == 0 ? 1 : 5;
-      const FingerJoints q{r.angle_rad[proximal_axis], r.angle_rad[proximal_axis + 1]};
-      const Vec2 world = forward_contact(hand, finger, q, virtual_link(pad_point(hand.tip_pad, t.along_mm).position_mm));
+      const Vec2 world = core_contact_point(hand, r, finger, t.along_mm);
       CHECK(world.x() == Approx(t.point_x_mm).margin(0.15));
       CHECK(world.y() == Approx(t.point_z_mm).margin(0.15));
       const PadLayout& layout = hand.distal_pad;
