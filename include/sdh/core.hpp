@@ -52,6 +52,13 @@ class Core {
 
   Outputs step(const Inputs& in);
 
+  /// After a restart of the daemon, the hand's firmware may still hold an object with the
+  /// targets it was last sent. Before the first command, when both pads feel at least
+  /// lost_force_n, this takes `held_targets` as the core's own and enters S_grasp with a fresh
+  /// orientation reference, as if the grasp had just been made; otherwise it changes nothing.
+  /// Returns whether it resumed. Call it before step() on the first fresh readings.
+  bool resume_grasp(const Inputs& in, const OpposedJoints& held_targets);
+
   State state() const { return state_; }
   const CoreConfig& config() const { return config_; }
 

@@ -149,6 +149,18 @@ Outputs Core::step(const Inputs& in) {
   return out;
 }
 
+bool Core::resume_grasp(const Inputs& in, const OpposedJoints& held_targets) {
+  if (state_ != State::init || grasp_established_ || !finite(held_targets)) return false;
+  const Measurement m = measure(in);
+  if (!m.both || m.force_n < config_.params.lost_force_n) return false;
+  targets_ = held_targets;
+  have_targets_ = true;
+  last_time_s_ = in.time_s;
+  have_time_ = true;
+  enter_grasp(in, m);
+  return true;
+}
+
 bool Core::handle_command(const Inputs& in, Outputs& out) {
   const bool holding = state_ == State::grasp || state_ == State::turn_cw ||
                        state_ == State::turn_ccw || state_ == State::move;

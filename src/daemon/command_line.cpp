@@ -35,7 +35,7 @@ ParseResult parse_command_line(std::string_view line) {
   const std::string_view word = next_word(rest);
   if (word.empty()) return {std::nullopt, CommandError::unknown_command, {}, true};
 
-  Command command;
+  ParsedCommand command;
   bool known = false;
   for (const auto& [name, verb] : kVerbs) {
     if (word == name) {
@@ -69,6 +69,21 @@ ParseResult parse_command_line(std::string_view line) {
 const char* to_string(Verb verb) {
   for (const auto& [name, v] : kVerbs) {
     if (v == verb) return name.data();
+  }
+  return "unknown";
+}
+
+const char* to_string(CommandError error) {
+  switch (error) {
+    case CommandError::unknown_command: return "unknown_command";
+    case CommandError::bad_argument: return "bad_argument";
+    case CommandError::line_too_long: return "line_too_long";
+    case CommandError::faulted: return "faulted";
+    case CommandError::queue_full: return "queue_full";
+    case CommandError::refused: return "refused";
+    case CommandError::fault_persists: return "fault_persists";
+    case CommandError::not_ready: return "not_ready";
+    case CommandError::busy: return "busy";
   }
   return "unknown";
 }

@@ -1,6 +1,7 @@
 #include "telemetry.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <cstring>
 
 namespace sdh::daemon {
@@ -30,6 +31,7 @@ class JsonWriter {
     append(buffer, static_cast<std::size_t>(r.ptr - buffer));
   }
   void number(double v) {
+    if (!std::isfinite(v)) return raw("null");  // JSON has no infinity: "no reading yet"
     char buffer[32];
     // Three decimals: finer than the texel pitch and encoder resolution can tell apart.
     const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed, 3);
@@ -110,6 +112,19 @@ std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
   w.key("targets_deg"), w.numbers(t.targets_deg);
   w.key("squeeze_mm"), w.number(t.squeeze_mm);
   w.key("queued_steps"), w.integer(static_cast<std::uint64_t>(t.queued_steps < 0 ? 0 : t.queued_steps));
+  w.key("faults"), w.raw("[");
+  bool first = true;
+  for (const Fault fault : kAllFaults) {
+    if (!t.faults.has(fault)) continue;
+    if (!first) w.raw(",");
+    w.string(to_string(fault));
+    first = false;
+  }
+  w.raw("]");
+  w.key("joint_link"), w.string(to_string(t.joint_link));
+  w.key("tactile_link"), w.string(to_string(t.tactile_link));
+  w.key("joints_age_s"), w.number(t.joints_age_s);
+  w.key("tactile_age_s"), w.number(t.tactile_age_s);
   return w.finish();
 }
 

@@ -3,6 +3,9 @@
 // SPSC queue), and its JSON line for `watch` clients and recordings, written by a non-real-time
 // thread.
 
+#include "faults.hpp"
+#include "link_phase.hpp"
+
 #include "sdh/codes.hpp"
 #include "sdh/core.hpp"
 
@@ -30,6 +33,11 @@ struct Telemetry {
   std::array<double, 4> targets_deg{};  ///< axes 1, 2, 5, 6 as commanded
   double squeeze_mm = 0.0;
   int queued_steps = 0;          ///< turn steps waiting for the core
+  FaultSet faults{};             ///< latched
+  LinkPhase joint_link = LinkPhase::down;
+  LinkPhase tactile_link = LinkPhase::down;
+  double joints_age_s = 0.0;     ///< age of the joint reading; infinite before the first
+  double tactile_age_s = 0.0;    ///< age of the tactile frame; infinite before the first
 };
 
 /// Fills a record from the core's inputs and outputs of one tick.
@@ -38,6 +46,6 @@ Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& ou
 /// Writes `t` as one JSON object and a newline into `out`; returns the bytes written, or 0 when
 /// `out` is too small (kMaxJsonBytes always suffices). Allocation-free.
 std::size_t write_json_line(const Telemetry& t, std::span<char> out);
-constexpr std::size_t kMaxJsonBytes = 768;
+constexpr std::size_t kMaxJsonBytes = 1024;
 
 }  // namespace sdh::daemon

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <limits>
 #include <string>
 #include <type_traits>
 
@@ -35,7 +36,44 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
         "{\"tick\":42,\"time_s\":12.500,\"state\":\"grasp\",\"command\":\"cw\",\"event\":\"turn_refused\","
         "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"pad_force_n\":[2.250,0.000],"
         "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
-        "\"targets_deg\":[-10.000,20.000,5.000,-2.500],\"squeeze_mm\":1.000,\"queued_steps\":3}\n");
+        "\"targets_deg\":[-10.000,20.000,5.000,-2.500],\"squeeze_mm\":1.000,\"queued_steps\":3,"
+        "\"faults\":[],\"joint_link\":\"down\",\"tactile_link\":\"down\",\"joints_age_s\":0.000,"
+        "\"tactile_age_s\":0.000}\n");
+}
+
+TEST_CASE("latched faults, link phases and missing readings in the JSON line", "[telemetry]") {
+  Telemetry t;
+  t.faults.add(Fault::tactile_stale);
+  t.faults.add(Fault::hand_link_timeout);
+  t.joint_link = LinkPhase::up;
+  t.tactile_link = LinkPhase::bringup;
+  t.joints_age_s = 0.012;
+  t.tactile_age_s = std::numeric_limits<double>::infinity();
+  std::array<char, kMaxJsonBytes> buffer{};
+  const std::size_t n = write_json_line(t, buffer);
+  REQUIRE(n > 0);
+  const std::string line(buffer.data(), n);
+  CHECK_THAT(line, Catch::Matchers::Contains(
+                       "\"faults\":[\"hand_link_timeout\",\"tactile_stale\"],\"joint_link\":\"up\","
+                       "\"tactile_link\":\"bringup\",\"joints_age_s\":0.012,\"tactile_age_s\":null}"));
+}
+
+TEST_CASE("the longest record fits kMaxJsonBytes", "[telemetry]") {
+  Telemetry t;
+  t.tick = std::numeric_limits<std::uint64_t>::max();
+  for (const Fault fault : kAllFaults) t.faults.add(fault);
+  t.time_s = t.orientation_deg = t.grasp_force_n = t.squeeze_mm = -1e15;  // wider ones print as null
+  t.pad_force_n.fill(-1e15);
+  t.joints_deg.fill(-1e15);
+  t.targets_deg.fill(-1e15);
+  t.joints_age_s = t.tactile_age_s = -1e15;
+  t.queued_steps = std::numeric_limits<int>::max();
+  t.state = State::turn_ccw;
+  t.refusal = Refusal::already_grasped;
+  t.event = Event::nothing_grasped;
+  t.joint_link = t.tactile_link = LinkPhase::bringup;
+  std::array<char, kMaxJsonBytes> buffer{};
+  CHECK(write_json_line(t, buffer) > 0);
 }
 
 TEST_CASE("a buffer too small gives nothing rather than a cut line", "[telemetry]") {

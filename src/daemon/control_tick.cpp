@@ -1,0 +1,285 @@
+#include "control_tick.hpp"
+
+#include "sdh/sdh_axes.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace sdh::daemon {
+
+namespace {
+
+/// Reports go out about four times a second: enough for `status`, cheap for the thread.
+constexpr double kReportsPerSecond = 4.0;
+/// Requests answered per tick at most, so a flood of commands cannot stretch a tick.
+constexpr int kMaxRequestsPerTick = 16;
+/// A measured angle this far past a limit is a fault; encoders read a little past a limit the
+/// axis was driven against.
+constexpr double kJointLimitTolerance_deg = 0.5;
+
+TactileLinkConfig tactile_config(const DaemonConfig& config) {
+  TactileLinkConfig t;
+  t.distal_pad = config.core.hand.distal_pad;
+  t.calibration = config.core.tactile;
+  return t;
+}
+
+bool holding(State state) {
+  return state == State::grasp || state == State::turn_cw || state == State::turn_ccw || state == State::move;
+}
+
+Command turn_of(Verb verb) { return verb == Verb::cw ? Command::turn_cw : Command::turn_ccw; }
+
+}  // namespace
+
+ControlTick::ControlTick(const DaemonConfig& config, ControlQueues& queues)
+    : config_(config),
+      queues_(queues),
+      core_(config.core),
+      joint_link_(JointLinkConfig{}),
+      tactile_link_(tactile_config(config)),
+      turns_(config.max_queued_steps) {}
+
+void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
+  ++counters_.ticks;
+  joint_link_.poll(now_s, joints.channel);
+  tactile_link_.poll(now_s, tactile.channel);
+  if (const std::optional<HandError> error = joint_link_.take_hand_error()) last_hand_error_ = *error;
+
+  const Inputs fresh = make_inputs(now_s);
+  if (!ready_ && joint_link_.phase() == LinkPhase::up && tactile_link_.has_contacts()) ready_ = true;
+  latch(present_causes(now_s, joints, tactile));
+
+  const std::optional<OperatorRequest> core_request = take_requests();
+  Inputs in = fresh;
+  if (core_request) {
+    in.command = core_request->verb == Verb::close ? Command::close : Command::open;
+    if (in.command == Command::open) cancel_turns();
+  } else if (ready_ && faults_.empty() && core_.state() == State::grasp) {
+    if (const std::optional<Command> turn = turns_.pop()) in.command = *turn;
+  }
+
+  if (ready_ && faults_.empty()) {
+    if (counters_.core_steps == 0 && core_.resume_grasp(in, joint_link_.held_targets())) resumed_grasp_ = true;
+    last_out_ = core_.step(in);
+    ++counters_.core_steps;
+    if (last_out_.targets_changed) joint_link_.set_targets(last_out_.targets);
+    if (last_out_.event == Event::turn_refused || !holding(last_out_.state)) cancel_turns();
+  }
+
+  if (core_request) {
+    OperatorReply r = reply_to(*core_request);
+    if (last_out_.refusal != Refusal::none) {
+      r.ok = false;
+      r.error = CommandError::refused;
+      r.refusal = last_out_.refusal;
+    }
+    reply(r);
+  }
+  publish(in, now_s);
+  if (++ticks_since_report_ >= static_cast<std::uint64_t>(config_.loop_rate_hz / kReportsPerSecond)) {
+    ticks_since_report_ = 0;
+    report();
+  }
+}
+
+Inputs ControlTick::make_inputs(double now_s) const {
+  Inputs in;
+  in.time_s = now_s;
+  constexpr double kNever = std::numeric_limits<double>::infinity();
+  if (const auto& angles = joint_link_.angles_deg()) {
+    in.joints = planar_from_axes_deg(*angles);
+    in.joints_age_s = now_s - joint_link_.reading_s();
+  } else {
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    in.joints = {FingerJoints{kNaN, kNaN}, FingerJoints{kNaN, kNaN}};
+    in.joints_age_s = kNever;
+  }
+  if (tactile_link_.has_contacts()) {
+    in.contacts = tactile_link_.contacts();
+    in.tactile_age_s = now_s - tactile_link_.contacts_s();
+  } else {
+    in.tactile_age_s = kNever;
+  }
+  return in;
+}
+
+FaultSet ControlTick::present_causes(double now_s, const LinkIo& joints, const LinkIo& tactile) {
+  FaultSet causes;
+  if (joints.bus_off || tactile.bus_off) causes.add(Fault::bus_off);
+  // Timeouts count only once a link has delivered: before that the hand is still coming up.
+  if (joint_link_.angles_deg() && now_s - joint_link_.reading_s() > config_.joint_link_timeout_s) {
+    causes.add(Fault::hand_link_timeout);
+  }
+  if (tactile_link_.has_contacts() && now_s - tactile_link_.contacts_s() > config_.tactile_stale_s) {
+    causes.add(Fault::tactile_stale);
+  }
+  if (joint_link_.counters().hand_errors != hand_errors_seen_) {
+    hand_errors_seen_ = joint_link_.counters().hand_errors;
+    causes.add(Fault::hand_error);  // momentary: latched now, and clear finds it gone
+  }
+  if (ready_ && joint_link_.angles_deg()) {
+    const SdhAxesDeg& angles = *joint_link_.angles_deg();
+    for (const auto& finger : kFingerAxes) {
+      for (const int axis : finger) {
+        if (angles[axis] < joint_link_.min_angles_deg()[axis] - kJointLimitTolerance_deg ||
+            angles[axis] > joint_link_.max_angles_deg()[axis] + kJointLimitTolerance_deg) {
+          causes.add(Fault::joint_limit);
+        }
+      }
+    }
+  }
+  return causes;
+}
+
+void ControlTick::latch(FaultSet causes) {
+  causes_ = causes;
+  const bool was_clear = faults_.empty();
+  for (const Fault fault : kAllFaults) {
+    if (causes.has(fault)) faults_.add(fault);
+  }
+  if (was_clear && !faults_.empty()) cancel_turns();
+}
+
+std::optional<OperatorRequest> ControlTick::take_requests() {
+  std::optional<OperatorRequest> for_core;
+  for (int i = 0; i < kMaxRequestsPerTick; ++i) {
+    std::optional<OperatorRequest> request = deferred_;
+    deferred_.reset();
+    if (!request) request = queues_.requests.try_pop();
+    if (!request) break;
+    ++counters_.requests;
+    switch (request->verb) {
+      case Verb::stop: {
+        OperatorReply r = reply_to(*request);
+        r.cancelled = turns_.steps();
+        cancel_turns();
+        reply(r);
+        break;
+      }
+      case Verb::clear: answer_clear(*request); break;
+      case Verb::cw:
+      case Verb::ccw: answer_turn(*request); break;
+      case Verb::close:
+      case Verb::open: {
+        OperatorReply r = reply_to(*request);
+        if (!faults_.empty() || !ready_) {
+          r.ok = false;
+          r.error = faults_.empty() ? CommandError::not_ready : CommandError::faulted;
+          r.faults = faults_;
+          reply(r);
+          break;
+        }
+        if (for_core) {
+          deferred_ = request;  // the core takes one command per tick; this one waits for the next
+          return for_core;
+        }
+        for_core = request;
+        break;
+      }
+      default: {  // status, watch and help belong to the socket thread: a bug there if seen here
+        OperatorReply r = reply_to(*request);
+        r.ok = false;
+        r.error = CommandError::unknown_command;
+        reply(r);
+        break;
+      }
+    }
+  }
+  return for_core;
+}
+
+void ControlTick::answer_turn(const OperatorRequest& request) {
+  OperatorReply r = reply_to(request);
+  r.steps = request.steps;
+  r.queued = turns_.steps();
+  r.max_queued = turns_.max_steps();
+  r.ok = false;
+  if (!faults_.empty()) {
+    r.error = CommandError::faulted;
+    r.faults = faults_;
+  } else if (!ready_) {
+    r.error = CommandError::not_ready;
+  } else if (!holding(core_.state())) {
+    r.error = CommandError::refused;
+    r.refusal = Refusal::not_grasped;
+  } else if (!turns_.push(turn_of(request.verb), request.steps)) {
+    r.error = CommandError::queue_full;
+  } else {
+    r.ok = true;
+    r.queued = turns_.steps();
+  }
+  reply(r);
+}
+
+void ControlTick::answer_clear(const OperatorRequest& request) {
+  OperatorReply r = reply_to(request);
+  FaultSet persisting;
+  for (const Fault fault : kAllFaults) {
+    if (!faults_.has(fault)) continue;
+    if (causes_.has(fault)) {
+      persisting.add(fault);
+    } else {
+      faults_.remove(fault);
+    }
+  }
+  if (!persisting.empty()) {
+    r.ok = false;
+    r.error = CommandError::fault_persists;
+    r.faults = persisting;
+  }
+  reply(r);
+}
+
+OperatorReply ControlTick::reply_to(const OperatorRequest& request) const {
+  OperatorReply r;
+  r.id = request.id;
+  r.verb = request.verb;
+  r.hand_error = last_hand_error_;
+  return r;
+}
+
+void ControlTick::reply(const OperatorReply& r) {
+  if (!queues_.replies.try_push(r)) ++counters_.replies_dropped;
+}
+
+void ControlTick::cancel_turns() { counters_.steps_cancelled += static_cast<std::uint64_t>(turns_.cancel()); }
+
+void ControlTick::publish(const Inputs& in, double now_s) {
+  telemetry_ = make_telemetry(counters_.ticks, in, last_out_, turns_.steps());
+  telemetry_.time_s = now_s;
+  telemetry_.faults = faults_;
+  telemetry_.joint_link = joint_link_.phase();
+  telemetry_.tactile_link = tactile_link_.phase();
+  telemetry_.joints_age_s = in.joints_age_s;
+  telemetry_.tactile_age_s = in.tactile_age_s;
+  if (!queues_.telemetry.try_push(telemetry_)) ++counters_.telemetry_dropped;
+}
+
+void ControlTick::report() {
+  LoopReport r;
+  r.rate_hz = config_.loop_rate_hz;
+  if (loop_stats_ != nullptr) {
+    r.cycles = loop_stats_->cycles;
+    r.overruns = loop_stats_->overruns;
+    r.skipped_periods = loop_stats_->skipped_periods;
+    r.wakeup_p50_us = loop_stats_->wakeup_latency.percentile_us(0.5);
+    r.wakeup_p99_us = loop_stats_->wakeup_latency.percentile_us(0.99);
+    r.wakeup_max_us = static_cast<double>(loop_stats_->wakeup_latency.max_ns()) / 1000.0;
+    r.loop_p50_us = loop_stats_->loop_time.percentile_us(0.5);
+    r.loop_p99_us = loop_stats_->loop_time.percentile_us(0.99);
+    r.loop_max_us = static_cast<double>(loop_stats_->loop_time.max_ns()) / 1000.0;
+  }
+  r.telemetry_dropped = counters_.telemetry_dropped;
+  r.joint_link = joint_link_.counters();
+  r.joint_retries = joint_link_.exchange().counters().retries;
+  r.joint_timeouts = joint_link_.exchange().counters().timeouts;
+  r.tactile_frames = tactile_link_.counters().frames;
+  r.tactile_invalid_frames = tactile_link_.client().counters().invalid_frames;
+  r.tactile_restarts = tactile_link_.counters().restarts;
+  r.last_hand_error = last_hand_error_;
+  r.resumed_grasp = resumed_grasp_;
+  queues_.reports.try_push(r);  // a full queue means the socket thread has not caught up: skip
+}
+
+}  // namespace sdh::daemon

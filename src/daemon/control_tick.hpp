@@ -1,0 +1,109 @@
+#pragma once
+// One control tick of sdh-teleopd, everything the real-time thread does: service both hand links,
+// latch faults, take the operator's requests, run the core, hand its targets to the joint link,
+// and publish telemetry. Allocation-free, lock-free and non-blocking after construction; all time
+// comes in as an argument, so tests drive it in lockstep with the emulator.
+//
+// Policies (README "The command socket"):
+// - Before both links have delivered their first readings the core is not stepped and motion
+//   commands are answered `not_ready`.
+// - A fault latches when its cause appears. While any is latched the core is not stepped (the
+//   firmware holds the last targets: the object stays where it is), waiting turn steps are
+//   dropped and motion commands are answered `faulted`. `clear` removes faults whose cause is gone.
+// - The core takes one command per tick: a close or open, or else the next waiting turn step once
+//   the previous one has finished (state S_grasp). A turn the core refuses drops the steps still
+//   waiting, since the next ones would meet the same limit; so does losing the object or opening.
+// - On the first tick with fresh readings, a grasp the firmware still holds from before a restart
+//   is resumed (Core::resume_grasp).
+
+#include "config.hpp"
+#include "control_messages.hpp"
+#include "faults.hpp"
+#include "joint_link.hpp"
+#include "tactile_link.hpp"
+#include "turn_queue.hpp"
+
+#include "sdh/core.hpp"
+#include "sdh/link/byte_channel.hpp"
+#include "sdh/rt/periodic_loop.hpp"
+
+#include <cstdint>
+#include <optional>
+
+namespace sdh::daemon {
+
+/// One link as the tick sees it: its byte stream and whether its CAN controller is bus-off.
+struct LinkIo {
+  link::ByteChannel& channel;
+  bool bus_off = false;
+};
+
+struct ControlCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t core_steps = 0;
+  std::uint64_t requests = 0;
+  std::uint64_t telemetry_dropped = 0;  ///< the telemetry queue was full
+  std::uint64_t replies_dropped = 0;    ///< the reply queue was full: that client sees no answer
+  std::uint64_t steps_cancelled = 0;    ///< waiting turn steps dropped by stop, faults, refusals
+};
+
+class ControlTick {
+ public:
+  /// `config` must have passed load_config (or parse_config); `queues` must outlive the tick.
+  ControlTick(const DaemonConfig& config, ControlQueues& queues);
+
+  /// The loop whose statistics go into the reports; the same thread's, or null for none.
+  void report_loop(const rt::LoopStats* stats) { loop_stats_ = stats; }
+
+  void run(double now_s, LinkIo joints, LinkIo tactile);
+
+  const Core& core() const { return core_; }
+  FaultSet faults() const { return faults_; }
+  bool ready() const { return ready_; }
+  bool resumed_grasp() const { return resumed_grasp_; }
+  const JointLink& joint_link() const { return joint_link_; }
+  const TactileLink& tactile_link() const { return tactile_link_; }
+  const Telemetry& last_telemetry() const { return telemetry_; }
+  /// The core's outputs of the last step it took.
+  const Outputs& last_outputs() const { return last_out_; }
+  const ControlCounters& counters() const { return counters_; }
+  int queued_steps() const { return turns_.steps(); }
+
+ private:
+  Inputs make_inputs(double now_s) const;
+  FaultSet present_causes(double now_s, const LinkIo& joints, const LinkIo& tactile);
+  void latch(FaultSet causes);
+  /// Answers what can be answered now; returns the close or open the core takes this tick.
+  std::optional<OperatorRequest> take_requests();
+  void answer_turn(const OperatorRequest& request);
+  void answer_clear(const OperatorRequest& request);
+  void reply(const OperatorReply& reply);
+  OperatorReply reply_to(const OperatorRequest& request) const;
+  void cancel_turns();
+  void publish(const Inputs& in, double now_s);
+  void report();
+
+  DaemonConfig config_;
+  ControlQueues& queues_;
+  Core core_;
+  JointLink joint_link_;
+  TactileLink tactile_link_;
+  TurnQueue turns_;
+  const rt::LoopStats* loop_stats_ = nullptr;
+
+  bool ready_ = false;
+  bool resumed_grasp_ = false;
+  FaultSet faults_{};
+  FaultSet causes_{};
+  HandError last_hand_error_{};
+  std::uint64_t hand_errors_seen_ = 0;
+  /// A close or open taken from the queue when the core already had a command this tick.
+  std::optional<OperatorRequest> deferred_;
+
+  Outputs last_out_{};
+  Telemetry telemetry_{};
+  std::uint64_t ticks_since_report_ = 0;
+  ControlCounters counters_{};
+};
+
+}  // namespace sdh::daemon

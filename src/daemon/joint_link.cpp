@@ -1,0 +1,223 @@
+#include "joint_link.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sdh::daemon {
+
+namespace {
+
+using sdh2::Command;
+using sdh2::Outcome;
+
+// Tags say what a result answers: a bring-up step, or one part of a cycle.
+constexpr std::uint32_t kTagBringup = 0x100;
+constexpr std::uint32_t kTagTargets = 1;
+constexpr std::uint32_t kTagMove = 2;
+constexpr std::uint32_t kTagPosition = 3;
+
+/// A failed bring-up is tried again after this: an absent hand is asked once a second.
+constexpr double kBringupRetry_s = 1.0;
+
+bool all_values(const sdh2::Reply& reply) {
+  if (reply.value_count < sdh2::kAxisCount || reply.non_finite_mask != 0) return false;
+  return std::all_of(reply.values.begin(), reply.values.begin() + sdh2::kAxisCount,
+                     [](double v) { return std::isfinite(v); });
+}
+
+bool same(const OpposedJoints& a, const OpposedJoints& b) {
+  for (int f = 0; f < kFingers; ++f) {
+    if (a[f].proximal_rad != b[f].proximal_rad || a[f].distal_rad != b[f].distal_rad) return false;
+  }
+  return true;
+}
+
+SdhAxesDeg axes_of(const sdh2::Reply& reply) {
+  SdhAxesDeg axes{};
+  std::copy_n(reply.values.begin(), axes.size(), axes.begin());
+  return axes;
+}
+
+}  // namespace
+
+JointLink::JointLink(const JointLinkConfig& config) : config_(config), exchange_(config.exchange) {}
+
+void JointLink::set_targets(const OpposedJoints& targets) {
+  wanted_ = targets;
+  have_wanted_ = true;
+}
+
+std::optional<HandError> JointLink::take_hand_error() {
+  std::optional<HandError> error = hand_error_;
+  hand_error_.reset();
+  return error;
+}
+
+void JointLink::poll(double now_s, link::ByteChannel& channel) {
+  const bool connected = channel.connected();
+  if (!connected) {
+    phase_ = LinkPhase::down;
+    was_connected_ = false;
+    return;
+  }
+  if (!was_connected_) begin_bringup();
+  was_connected_ = true;
+  if (retry_at_s_ >= 0.0 && now_s >= retry_at_s_) begin_bringup();
+
+  // poll() hands back one result per call; a tick takes the few a burst of replies may decide.
+  for (int i = 0; i < 4; ++i) {
+    const std::optional<sdh2::Result> result = exchange_.poll(now_s, channel);
+    if (!result) break;
+    on_result(*result, now_s);
+  }
+  if (phase_ == LinkPhase::up && exchange_.idle()) submit_cycle(now_s);
+}
+
+void JointLink::begin_bringup() {
+  // A fresh exchange: requests queued for the previous connection mean nothing to this one.
+  exchange_ = sdh2::Exchange(config_.exchange);
+  exchange_.request_resync();
+  phase_ = LinkPhase::bringup;
+  retry_at_s_ = -1.0;
+  have_sent_ = false;
+  move_end_s_ = 0.0;
+  step_ = Step::ver;
+  ++counters_.bringups;
+  submit_step();
+}
+
+void JointLink::bringup_failed(double now_s) {
+  retry_at_s_ = now_s + kBringupRetry_s;
+}
+
+void JointLink::submit_step() {
+  const std::uint32_t tag = kTagBringup + static_cast<std::uint32_t>(step_);
+  SdhAxesDeg values{};
+  switch (step_) {
+    case Step::ver: exchange_.submit(sdh2::ascii_read_request(Command::ver, tag)); return;
+    case Step::p_min: exchange_.submit(sdh2::ascii_read_request(Command::p_min, tag)); return;
+    case Step::p_max: exchange_.submit(sdh2::ascii_read_request(Command::p_max, tag)); return;
+    case Step::vlim: exchange_.submit(sdh2::ascii_read_request(Command::vlim, tag)); return;
+    case Step::alim: exchange_.submit(sdh2::ascii_read_request(Command::alim, tag)); return;
+    case Step::held_targets: exchange_.submit(sdh2::binary_read_request(Command::p, tag)); return;
+    case Step::position: exchange_.submit(sdh2::binary_read_request(Command::pos, tag)); return;
+    case Step::controller: {
+      const double pose[] = {static_cast<double>(sdh2::Controller::pose)};
+      exchange_.submit(sdh2::ascii_write_request(Command::con, pose, tag));
+      return;
+    }
+    case Step::profile: {
+      const double ramp[] = {static_cast<double>(sdh2::VelocityProfile::ramp)};
+      exchange_.submit(sdh2::ascii_write_request(Command::vp, ramp, tag));
+      return;
+    }
+    case Step::velocities:
+      for (std::size_t a = 0; a < values.size(); ++a) {
+        const double wanted = a == kBaseRotationAxis ? config_.base_velocity_deg_s : config_.finger_velocity_deg_s;
+        values[a] = std::min(wanted, velocity_limits_deg_s_[a]);
+      }
+      exchange_.submit(sdh2::binary_write_request(Command::v, values, tag));
+      return;
+    case Step::accelerations:
+      for (std::size_t a = 0; a < values.size(); ++a) {
+        const double wanted =
+            a == kBaseRotationAxis ? config_.base_acceleration_deg_s2 : config_.finger_acceleration_deg_s2;
+        values[a] = std::min(wanted, acceleration_limits_deg_s2_[a]);
+      }
+      exchange_.submit(sdh2::binary_write_request(Command::a, values, tag));
+      return;
+    case Step::power:
+      values.fill(1.0);
+      exchange_.submit(sdh2::binary_write_request(Command::power, values, tag));
+      return;
+    case Step::base_targets:
+      exchange_.submit(sdh2::binary_write_request(Command::p, command_deg_, tag));
+      return;
+    case Step::base_move: exchange_.submit(sdh2::ascii_read_request(Command::m, tag)); return;
+    case Step::done: return;
+  }
+}
+
+bool JointLink::take_bringup_reply(const sdh2::Reply& reply) {
+  switch (step_) {
+    case Step::ver: {
+      const std::string_view text = reply.text_view();
+      version_length_ = std::min(text.size(), version_.size());
+      std::copy_n(text.begin(), version_length_, version_.begin());
+      return version_length_ > 0;
+    }
+    case Step::p_min: return all_values(reply) && (min_deg_ = axes_of(reply), true);
+    case Step::p_max: return all_values(reply) && (max_deg_ = axes_of(reply), true);
+    case Step::vlim: return all_values(reply) && (velocity_limits_deg_s_ = axes_of(reply), true);
+    case Step::alim: return all_values(reply) && (acceleration_limits_deg_s2_ = axes_of(reply), true);
+    case Step::held_targets:
+      if (!all_values(reply)) return false;
+      command_deg_ = axes_of(reply);
+      held_targets_ = planar_from_axes_deg(command_deg_);
+      command_deg_[kBaseRotationAxis] = kOpposedBaseRotationDeg;
+      return true;
+    case Step::position:
+      if (!all_values(reply)) return false;
+      angles_deg_ = axes_of(reply);
+      return true;
+    default: return true;  // settings: the reply only confirms them
+  }
+}
+
+void JointLink::on_result(const sdh2::Result& result, double now_s) {
+  if (result.outcome == Outcome::firmware_error) {
+    ++counters_.hand_errors;
+    hand_error_ = HandError{result.command, result.firmware_code};
+  } else if (result.outcome == Outcome::no_reply) {
+    ++counters_.failed_requests;
+  }
+
+  if (result.tag >= kTagBringup) {
+    if (phase_ != LinkPhase::bringup || result.tag != kTagBringup + static_cast<std::uint32_t>(step_)) return;
+    if (result.outcome != Outcome::completed || !take_bringup_reply(result.reply)) return bringup_failed(now_s);
+    if (step_ == Step::position) reading_s_ = now_s;
+    step_ = static_cast<Step>(static_cast<std::uint8_t>(step_) + 1);
+    // The base moves only when it is not already facing the fingers together.
+    if (step_ == Step::base_targets && angles_deg_ &&
+        std::abs((*angles_deg_)[kBaseRotationAxis] - kOpposedBaseRotationDeg) <= config_.base_tolerance_deg) {
+      step_ = Step::done;
+    }
+    if (step_ == Step::done) {
+      phase_ = LinkPhase::up;
+    } else {
+      submit_step();
+    }
+    return;
+  }
+
+  if (result.outcome != Outcome::completed) return;
+  switch (result.tag) {
+    case kTagMove:
+      sent_ = sending_;
+      have_sent_ = true;
+      ++counters_.target_writes;
+      // `m` answers with the move's duration; the next targets wait for it to end.
+      move_end_s_ = now_s + (std::isfinite(result.reply.values[0]) ? std::max(0.0, result.reply.values[0]) : 0.0);
+      break;
+    case kTagPosition:
+      if (all_values(result.reply)) {
+        angles_deg_ = axes_of(result.reply);
+        reading_s_ = now_s;
+        ++counters_.readings;
+      }
+      break;
+    default: break;
+  }
+}
+
+void JointLink::submit_cycle(double now_s) {
+  if (have_wanted_ && (!have_sent_ || !same(wanted_, sent_)) && now_s >= move_end_s_) {
+    sending_ = wanted_;
+    axes_deg_from_planar(sending_, command_deg_);
+    exchange_.submit(sdh2::binary_write_request(Command::p, command_deg_, kTagTargets));
+    exchange_.submit(sdh2::ascii_read_request(Command::m, kTagMove));
+  }
+  exchange_.submit(sdh2::binary_read_request(Command::pos, kTagPosition));
+}
+
+}  // namespace sdh::daemon

@@ -1,0 +1,132 @@
+#pragma once
+// The daemon's side of the SDH2 joint controller: brings the hand up, then keeps a fresh reading
+// of the seven axes and carries the core's joint targets to the firmware. Driven once per control
+// tick; never blocks, never allocates after construction.
+//
+// Bring-up (again after every reconnect): resync, `ver`, the limits (`p_min`, `p_max`, `vlim`,
+// `alim`), the firmware's present targets (`p`, so that a grasp it holds from before a restart
+// is kept exactly), the pose controller (`con=0`), the sin² profile (`vp=0`), move velocities
+// and accelerations within the limits, power on every axis, and the base rotation to 90° when it
+// is not there. Commands the firmware implements in binary go in binary, the rest in ASCII, as
+// Schunk's library sends them, so a real hand answers everything.
+//
+// Once up, at most one cycle is on the line: `pos`, or `p` + `m` + `pos` when the targets have
+// changed since they were last sent. Targets are a mailbox: only the latest is ever sent, so a
+// slow link delays motion but never replays stale targets.
+
+#include "link_phase.hpp"
+
+#include "sdh/link/byte_channel.hpp"
+#include "sdh/link/sdh2_exchange.hpp"
+#include "sdh/sdh_axes.hpp"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace sdh::daemon {
+
+
+struct JointLinkConfig {
+  sdh2::ExchangeConfig exchange{};
+  /// Velocity and acceleration of every coordinated move (`v`, `a`), clamped to the hand's own
+  /// limits (`vlim`, `alim`). The core paces closing and turning itself with small target steps;
+  /// these only bound how fast each step is carried out.
+  double finger_velocity_deg_s = 60.0;
+  double finger_acceleration_deg_s2 = 1500.0;
+  double base_velocity_deg_s = 20.0;
+  double base_acceleration_deg_s2 = 100.0;
+  /// The base rotation is moved to 90° at bring-up when it is further than this from it.
+  double base_tolerance_deg = 1.0;
+};
+
+/// Something the firmware refused: which request, and its return code.
+struct HandError {
+  sdh2::Command command = sdh2::Command::ver;
+  sdh2::ReturnCode code = sdh2::ReturnCode::ok;
+};
+
+struct JointLinkCounters {
+  std::uint64_t bringups = 0;       ///< bring-ups started (the first and every reconnect)
+  std::uint64_t readings = 0;       ///< `pos` replies taken
+  std::uint64_t target_writes = 0;  ///< `p` + `m` cycles completed
+  std::uint64_t hand_errors = 0;    ///< requests the firmware refused
+  std::uint64_t failed_requests = 0;  ///< requests that got no reply after every attempt
+};
+
+class JointLink {
+ public:
+  explicit JointLink(const JointLinkConfig& config = {});
+
+  /// One tick: handles replies, starts the next request. `now_s` is monotonic.
+  void poll(double now_s, link::ByteChannel& channel);
+
+  /// The latest targets for the four modelled axes; sent when the link is up and they differ from
+  /// what was sent last. The other axes keep what the firmware held at bring-up (the base at 90°).
+  void set_targets(const OpposedJoints& targets);
+
+  LinkPhase phase() const { return phase_; }
+  /// The firmware's version text, once `ver` has been answered.
+  std::string_view version() const { return {version_.data(), version_length_}; }
+  const SdhAxesDeg& min_angles_deg() const { return min_deg_; }
+  const SdhAxesDeg& max_angles_deg() const { return max_deg_; }
+  /// The targets the firmware held at bring-up, axes 1, 2, 5, 6 in the planar model: what a
+  /// grasp from before a restart is held with.
+  const OpposedJoints& held_targets() const { return held_targets_; }
+
+  /// The latest reading and when it arrived; nullopt before the first.
+  const std::optional<SdhAxesDeg>& angles_deg() const { return angles_deg_; }
+  double reading_s() const { return reading_s_; }
+
+  /// The refusal that came in since the last call, if any (then forgotten).
+  std::optional<HandError> take_hand_error();
+
+  const JointLinkCounters& counters() const { return counters_; }
+  const sdh2::Exchange& exchange() const { return exchange_; }
+
+ private:
+  enum class Step : std::uint8_t {
+    ver, p_min, p_max, vlim, alim, held_targets, position, controller, profile, velocities,
+    accelerations, power, base_targets, base_move, done,
+  };
+
+  void begin_bringup();
+  void submit_step();
+  void on_result(const sdh2::Result& result, double now_s);
+  /// Takes a bring-up reply; false when it is unusable.
+  bool take_bringup_reply(const sdh2::Reply& reply);
+  void bringup_failed(double now_s);
+  void submit_cycle(double now_s);
+
+  JointLinkConfig config_;
+  sdh2::Exchange exchange_;
+  LinkPhase phase_ = LinkPhase::down;
+  bool was_connected_ = false;
+  Step step_{};              ///< the bring-up step outstanding
+  double retry_at_s_ = -1.0; ///< a failed bring-up starts again then; negative: none waiting
+
+  std::array<char, 32> version_{};
+  std::size_t version_length_ = 0;
+  SdhAxesDeg min_deg_{};
+  SdhAxesDeg max_deg_{};
+  SdhAxesDeg velocity_limits_deg_s_{};
+  SdhAxesDeg acceleration_limits_deg_s2_{};
+  /// All seven axes as they will be written: the held axes, the base, and the core's targets.
+  SdhAxesDeg command_deg_{};
+  OpposedJoints held_targets_{};
+
+  OpposedJoints wanted_{};
+  bool have_wanted_ = false;
+  OpposedJoints sending_{};  ///< the targets of the `p` + `m` on the line
+  OpposedJoints sent_{};     ///< the targets of the last `m` the firmware took
+  bool have_sent_ = false;
+  double move_end_s_ = 0.0;  ///< when the move the last `m` started ends
+
+  std::optional<SdhAxesDeg> angles_deg_;
+  double reading_s_ = 0.0;
+  std::optional<HandError> hand_error_;
+  JointLinkCounters counters_{};
+};
+
+}  // namespace sdh::daemon

@@ -1,0 +1,75 @@
+#include "tactile_link.hpp"
+
+#include "sdh/sdh_axes.hpp"
+
+namespace sdh::daemon {
+
+namespace {
+
+/// The SDH2 finger (0, 1, 2) that carries the planar model's finger `i`.
+constexpr std::size_t sdh2_finger(int i) { return static_cast<std::size_t>((kFingerAxes[i][0] - 1) / 2); }
+
+}  // namespace
+
+TactileLink::TactileLink(const TactileLinkConfig& config) : config_(config), client_(config.client) {}
+
+LinkPhase TactileLink::phase() const {
+  if (!was_connected_) return LinkPhase::down;
+  return client_.state() == dsacon::ClientState::streaming && layout_ok_ ? LinkPhase::up : LinkPhase::bringup;
+}
+
+void TactileLink::poll(double now_s, link::ByteChannel& channel) {
+  const bool connected = channel.connected();
+  if (connected && !was_connected_ && ever_connected_) {
+    client_.restart();  // a new connection: the controller may have been power-cycled
+    ++counters_.restarts;
+    layout_checked_ = false;
+  }
+  was_connected_ = connected;
+  ever_connected_ = ever_connected_ || connected;
+  if (!connected) return;
+
+  if (client_.state() == dsacon::ClientState::failed) {
+    if (failed_at_s_ < 0.0) failed_at_s_ = now_s;
+    if (now_s - failed_at_s_ < config_.restart_after_s) return;
+    client_.restart();
+    ++counters_.restarts;
+    failed_at_s_ = -1.0;
+    layout_checked_ = false;
+  }
+
+  client_.poll(now_s, channel);
+  if (client_.state() != dsacon::ClientState::streaming) return;
+  if (!layout_checked_) {
+    layout_checked_ = true;
+    layout_ok_ = layout_matches();
+    if (!layout_ok_) ++counters_.layout_mismatches;
+  }
+  const dsacon::TactileFrame* frame = client_.latest_frame();
+  if (!layout_ok_ || frame == nullptr || client_.frame_received_s() == last_frame_s_) return;
+  last_frame_s_ = client_.frame_received_s();
+  reduce_frame(*frame);
+  contacts_s_ = last_frame_s_;
+  has_contacts_ = true;
+}
+
+bool TactileLink::layout_matches() const {
+  for (int i = 0; i < kFingers; ++i) {
+    const dsacon::MatrixSize size =
+        client_.layout().size(dsacon::matrix_index(sdh2_finger(i), dsacon::Part::distal));
+    if (size.cells_x != config_.distal_pad.cols || size.cells_y != config_.distal_pad.rows) return false;
+  }
+  return true;
+}
+
+void TactileLink::reduce_frame(const dsacon::TactileFrame& frame) {
+  for (int i = 0; i < kFingers; ++i) {
+    const std::size_t matrix = dsacon::matrix_index(sdh2_finger(i), dsacon::Part::distal);
+    contacts_[i] = process_pad(config_.distal_pad, config_.calibration,
+                               dsacon::matrix_texels(frame, client_.layout(), matrix));
+    counters_.invalid_texels += static_cast<std::uint64_t>(contacts_[i].invalid);
+  }
+  ++counters_.frames;
+}
+
+}  // namespace sdh::daemon

@@ -1,0 +1,68 @@
+#pragma once
+// The daemon's side of the DSACON32m tactile controller: the client's bring-up and push-mode
+// stream, reduced to what the core feels: the contact on each modelled fingertip pad (SDH2
+// fingers 0 and 2, their distal matrices) and when the frame it came from arrived. A failed
+// bring-up is started again after a pause, forever: a tactile controller that boots late or is
+// power-cycled comes back without a restart of the daemon. Never blocks, never allocates.
+
+#include "joint_link.hpp"
+
+#include "sdh/link/byte_channel.hpp"
+#include "sdh/link/dsacon_client.hpp"
+#include "sdh/tactile.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace sdh::daemon {
+
+struct TactileLinkConfig {
+  dsacon::ClientConfig client{};
+  PadLayout distal_pad{};
+  TactileCalibration calibration{};
+  /// After the client fails, its bring-up starts again after this.
+  double restart_after_s = 1.0;
+};
+
+struct TactileLinkCounters {
+  std::uint64_t frames = 0;           ///< frames reduced to contacts
+  std::uint64_t restarts = 0;         ///< bring-ups started again after a failure or a reconnect
+  std::uint64_t layout_mismatches = 0;  ///< streams whose fingertip matrices are not the pad's size
+  std::uint64_t invalid_texels = 0;   ///< texels process_pad refused, summed over frames
+};
+
+class TactileLink {
+ public:
+  explicit TactileLink(const TactileLinkConfig& config = {});
+
+  void poll(double now_s, link::ByteChannel& channel);
+
+  LinkPhase phase() const;
+  /// The contacts of the newest frame (paper fingers 0 and 1) and when it arrived; meaningful once
+  /// has_contacts().
+  bool has_contacts() const { return has_contacts_; }
+  const std::array<Contact, kFingers>& contacts() const { return contacts_; }
+  double contacts_s() const { return contacts_s_; }
+
+  const dsacon::Client& client() const { return client_; }
+  const TactileLinkCounters& counters() const { return counters_; }
+
+ private:
+  bool layout_matches() const;
+  void reduce_frame(const dsacon::TactileFrame& frame);
+
+  TactileLinkConfig config_;
+  dsacon::Client client_;
+  bool was_connected_ = false;
+  bool ever_connected_ = false;
+  double failed_at_s_ = -1.0;  ///< negative: not failed
+  bool layout_checked_ = false;
+  bool layout_ok_ = false;
+  double last_frame_s_ = -1.0;
+  bool has_contacts_ = false;
+  std::array<Contact, kFingers> contacts_{};
+  double contacts_s_ = 0.0;
+  TactileLinkCounters counters_{};
+};
+
+}  // namespace sdh::daemon

@@ -1,0 +1,23 @@
+# The daemon's control tick against the emulator in lockstep, and its allocation count.
+# Included from tests/CMakeLists.txt, where catch_main is defined.
+set(SDH_DAEMON_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
+
+add_executable(daemon_control_tests ${SDH_DAEMON_TEST_DIR}/test_control_lockstep.cpp
+               ${SDH_DAEMON_TEST_DIR}/test_turn_queue.cpp ${SDH_DAEMON_TEST_DIR}/test_faults.cpp)
+target_compile_definitions(daemon_control_tests PRIVATE
+                           SDH_SIM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios")
+target_link_libraries(daemon_control_tests PRIVATE sdh_daemon sdh_sim_plants catch_main)
+catch_discover_tests(daemon_control_tests TEST_PREFIX "daemon control: ")
+
+# Counts every heap allocation in the process, so it lives in its own binary, left out of
+# sanitizer builds (the sanitizers replace malloc themselves).
+if(NOT SDH_SANITIZE)
+  add_executable(daemon_control_allocation_tests ${SDH_DAEMON_TEST_DIR}/test_control_allocations.cpp
+                 ${SDH_DAEMON_TEST_DIR}/../support/allocation_counter.cpp
+                 ${SDH_DAEMON_TEST_DIR}/../support/allocation_counter_check.cpp)
+  target_compile_definitions(daemon_control_allocation_tests PRIVATE
+                             SDH_SIM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios")
+  target_include_directories(daemon_control_allocation_tests PRIVATE ${SDH_DAEMON_TEST_DIR}/../support)
+  target_link_libraries(daemon_control_allocation_tests PRIVATE sdh_daemon sdh_sim_plants catch_main)
+  catch_discover_tests(daemon_control_allocation_tests TEST_PREFIX "daemon control alloc: ")
+endif()

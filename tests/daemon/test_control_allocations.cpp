@@ -1,0 +1,38 @@
+// The control tick allocates nothing on the heap: over a whole session against the emulated hand
+// (bring-up, close, turns both ways, a fault and its clearing, open), counted around each tick
+// only, since the emulator and the test's own bookkeeping may allocate.
+#include "allocation_counter.hpp"
+#include "control_rig.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace daemon_test;
+
+TEST_CASE("the control tick makes no heap allocation over a whole session") {
+  ControlRig rig("wood_cylinder");
+  std::size_t allocations = 0;
+  int ticks = 0;
+  rig.before_tick = [] { sdh::test::start_counting_allocations(); };
+  rig.after_tick = [&] {
+    allocations += sdh::test::stop_counting_allocations();
+    ++ticks;
+  };
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
+  REQUIRE(rig.request(Verb::close).ok);
+  REQUIRE(rig.run_until(15.0, [&] { return rig.state() == State::grasp; }));
+  REQUIRE(rig.request(Verb::ccw, 4).ok);
+  rig.run_for(3.0);
+  REQUIRE(rig.request(Verb::cw, 4).ok);
+  rig.run_for(3.0);
+  rig.tactile_silent = true;
+  REQUIRE(rig.run_until(2.0, [&] { return !rig.control->faults().empty(); }));
+  CHECK_FALSE(rig.request(Verb::clear).ok);
+  rig.tactile_silent = false;
+  rig.run_for(1.0);
+  CHECK(rig.request(Verb::clear).ok);
+  REQUIRE(rig.request(Verb::stop).ok);
+  REQUIRE(rig.request(Verb::open).ok);
+  rig.run_for(3.0);
+  CHECK(ticks > 1000);  // about 15 s at 100 Hz
+  CHECK(allocations == 0);
+}

@@ -1,0 +1,168 @@
+// The control tick against the emulated hand in lockstep: bring-up, the operator's commands,
+// faults and their clearing, and a restart that finds the grasp still held. "Never drops" is the
+// emulator's ground truth, which the daemon never sees.
+#include "control_rig.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace daemon_test;
+using Catch::Detail::Approx;
+
+namespace {
+
+/// Brings the hand up and grasps the scenario's object.
+void grasp(ControlRig& rig) {
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
+  const OperatorReply close = rig.request(Verb::close);
+  REQUIRE(close.ok);
+  REQUIRE(rig.run_until(15.0, [&] { return rig.state() == State::grasp; }));
+  REQUIRE_FALSE(rig.dropped());
+}
+
+/// Waits until every queued turn step has been carried out and the core holds again.
+bool turns_done(ControlRig& rig, double timeout_s) {
+  return rig.run_until(timeout_s, [&] { return rig.control->queued_steps() == 0 && rig.state() == State::grasp; });
+}
+
+}  // namespace
+
+TEST_CASE("motion commands before the hand is up are answered not_ready") {
+  ControlRig rig("wood_cylinder");
+  const OperatorReply close = rig.request(Verb::close);
+  CHECK_FALSE(close.ok);
+  CHECK(close.error == CommandError::not_ready);
+  const OperatorReply cw = rig.request(Verb::cw, 3);
+  CHECK(cw.error == CommandError::not_ready);
+  CHECK(rig.control->joint_link().phase() != LinkPhase::up);
+}
+
+TEST_CASE("bring-up reads the hand, grasp, turn both ways and open without dropping the object") {
+  ControlRig rig("wood_cylinder");
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
+  CHECK(rig.control->joint_link().version() == "0.0.3.1");
+  CHECK(rig.control->joint_link().max_angles_deg()[1] == Approx(90.0));
+  CHECK(rig.telemetry().joint_link == LinkPhase::up);
+  CHECK(rig.telemetry().tactile_link == LinkPhase::up);
+  CHECK(rig.telemetry().faults.empty());
+
+  const OperatorReply turn_early = rig.request(Verb::ccw, 2);
+  CHECK(turn_early.error == CommandError::refused);
+  CHECK(turn_early.refusal == Refusal::not_grasped);
+
+  grasp(rig);
+  const double grasped_deg = rig.telemetry().orientation_deg;
+  CHECK(rig.telemetry().grasp_force_n > 1.0);
+
+  // Each step is carried out (S_turn → S_move → S_grasp) or refused with a reason; the core's
+  // estimate follows the measured contacts. How well it tracks the object's true angle is a
+  // measurement of the method on this emulator, not a property of the daemon.
+  const OperatorReply ccw = rig.request(Verb::ccw, 8);
+  REQUIRE(ccw.ok);
+  CHECK(ccw.steps == 8);
+  CHECK(ccw.queued >= 1);
+  REQUIRE(turns_done(rig, 20.0));
+  const int ccw_moves = rig.count(Event::move_done) + rig.count(Event::move_timeout);
+  CHECK(ccw_moves + rig.count(Event::turn_refused) >= 1);
+  CHECK(ccw_moves >= 2);
+  CHECK(std::abs(rig.telemetry().orientation_deg - grasped_deg) > 0.25);
+  CHECK_FALSE(rig.dropped());
+
+  REQUIRE(rig.request(Verb::cw, 16).ok);
+  REQUIRE(turns_done(rig, 30.0));
+  CHECK(rig.count(Event::move_done) + rig.count(Event::move_timeout) >= ccw_moves + 2);
+  CHECK_FALSE(rig.dropped());
+
+  const OperatorReply again = rig.request(Verb::close);
+  CHECK(again.error == CommandError::refused);
+  CHECK(again.refusal == Refusal::already_grasped);
+
+  REQUIRE(rig.request(Verb::open).ok);
+  CHECK(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
+  CHECK(rig.control->counters().replies_dropped == 0);
+}
+
+TEST_CASE("a burst beyond the queue bound is refused whole, and stop cancels what waits") {
+  DaemonConfig config;
+  config.max_queued_steps = 10;
+  ControlRig rig("wood_cylinder", config);
+  grasp(rig);
+  REQUIRE(rig.request(Verb::cw, 6).ok);
+  const OperatorReply full = rig.request(Verb::cw, 6);
+  CHECK(full.error == CommandError::queue_full);
+  CHECK(full.max_queued == 10);
+  const int waiting = rig.control->queued_steps();
+  CHECK(waiting <= 6);
+  const OperatorReply stop = rig.request(Verb::stop);
+  CHECK(stop.ok);
+  CHECK(stop.cancelled == waiting);
+  CHECK(rig.control->queued_steps() == 0);
+  rig.run_for(1.0);
+  CHECK(rig.state() == State::grasp);
+  CHECK_FALSE(rig.dropped());
+}
+
+TEST_CASE("a silent joint controller latches hand_link_timeout, the object stays held, clear resumes") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  REQUIRE(rig.request(Verb::ccw, 20).ok);
+  rig.run_for(0.3);
+  rig.joints_silent = true;
+  REQUIRE(rig.run_until(2.0, [&] { return rig.control->faults().has(Fault::hand_link_timeout); }));
+  CHECK(rig.control->queued_steps() == 0);  // faults drop the waiting steps
+  const OperatorReply turn = rig.request(Verb::cw);
+  CHECK(turn.error == CommandError::faulted);
+  CHECK(turn.faults.has(Fault::hand_link_timeout));
+  const OperatorReply early = rig.request(Verb::clear);
+  CHECK(early.error == CommandError::fault_persists);
+  rig.run_for(3.0);
+  CHECK_FALSE(rig.dropped());  // the firmware held its last targets
+
+  rig.joints_silent = false;
+  REQUIRE(rig.run_until(5.0, [&] { return rig.telemetry().joints_age_s < 0.1; }));
+  const OperatorReply clear = rig.request(Verb::clear);
+  CHECK(clear.ok);
+  CHECK(rig.control->faults().empty());
+  rig.run_for(1.0);
+  REQUIRE(rig.state() == State::grasp);
+  REQUIRE(rig.request(Verb::cw, 2).ok);
+  CHECK(turns_done(rig, 10.0));
+  CHECK_FALSE(rig.dropped());
+}
+
+TEST_CASE("a silent tactile controller latches tactile_stale and nothing moves") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  rig.tactile_silent = true;
+  REQUIRE(rig.run_until(2.0, [&] { return rig.control->faults().has(Fault::tactile_stale); }));
+  CHECK(rig.request(Verb::open).error == CommandError::faulted);
+  rig.run_for(2.0);
+  CHECK_FALSE(rig.dropped());
+  CHECK(rig.state() == State::grasp);
+}
+
+TEST_CASE("a restarted daemon finds the grasp the firmware still holds and resumes it") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  REQUIRE(rig.request(Verb::ccw, 4).ok);
+  REQUIRE(turns_done(rig, 10.0));
+  rig.run_for(0.5);
+
+  // A new daemon on the same hand: the old one's targets are still the firmware's.
+  rig.control = std::make_unique<ControlTick>(rig.config, rig.queues);
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready() && rig.control->counters().core_steps > 0; }));
+  CHECK(rig.control->resumed_grasp());
+  CHECK(rig.state() == State::grasp);
+  CHECK(rig.telemetry().orientation_deg == Approx(0.0).margin(0.3));  // a fresh reference
+  rig.run_for(2.0);
+  CHECK_FALSE(rig.dropped());
+  REQUIRE(rig.request(Verb::cw, 4).ok);
+  CHECK(turns_done(rig, 10.0));
+  CHECK_FALSE(rig.dropped());
+}
+
+TEST_CASE("a fresh daemon on an empty hand stays in init") {
+  ControlRig rig("wood_cylinder");
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready() && rig.control->counters().core_steps > 0; }));
+  CHECK_FALSE(rig.control->resumed_grasp());
+  CHECK(rig.state() == State::init);
+}
