@@ -1,0 +1,139 @@
+#include "reply_text.hpp"
+
+#include "sdh/link/sdh2_commands.hpp"
+
+#include <array>
+#include <cstdio>
+#include <string_view>
+
+namespace sdh::daemon {
+
+namespace {
+
+std::string err(CommandError code, std::string_view message) {
+  std::string s = "err ";
+  s += std::to_string(static_cast<int>(code));
+  s += ' ';
+  s += message;
+  s += '\n';
+  return s;
+}
+
+std::string fault_names(FaultSet faults) {
+  std::array<char, 128> names{};
+  faults.write_names(names);
+  return names.data();
+}
+
+std::string format(const char* pattern, double value) {
+  std::array<char, 48> buffer{};
+  std::snprintf(buffer.data(), buffer.size(), pattern, value);
+  return buffer.data();
+}
+
+}  // namespace
+
+std::string parse_error_reply(const ParseResult& parsed) {
+  switch (parsed.error) {
+    case CommandError::unknown_command:
+      return err(parsed.error, "unknown command '" + std::string(parsed.offending) + "'; try help");
+    case CommandError::bad_argument:
+      return err(parsed.error, "bad argument '" + std::string(parsed.offending) + "'; cw and ccw take 1-" +
+                                   std::to_string(kMaxStepsPerCommand) + " steps, status takes --json");
+    case CommandError::line_too_long:
+      return err(parsed.error, "line longer than " + std::to_string(kMaxLineBytes) + " bytes, ignored");
+    default: return err(parsed.error, to_string(parsed.error));
+  }
+}
+
+std::string operator_reply(const OperatorReply& r) {
+  const std::string verb = to_string(r.verb);
+  if (r.ok) {
+    switch (r.verb) {
+      case Verb::cw:
+      case Verb::ccw: return "ok " + verb + " " + std::to_string(r.steps) + " queued=" + std::to_string(r.queued) + "\n";
+      case Verb::stop: return "ok stop cancelled=" + std::to_string(r.cancelled) + "\n";
+      default: return "ok " + verb + "\n";
+    }
+  }
+  switch (r.error) {
+    case CommandError::faulted: {
+      std::string message = verb + " refused while faulted: " + fault_names(r.faults);
+      if (r.faults.has(Fault::hand_error)) {
+        message += " (the hand answered " + std::string(sdh2::to_string(r.hand_error.command)) + " with E" +
+                   std::to_string(static_cast<int>(r.hand_error.code)) + " " + sdh2::to_string(r.hand_error.code) + ")";
+      }
+      return err(r.error, message + "; clear once the cause is gone");
+    }
+    case CommandError::queue_full:
+      return err(r.error, verb + " " + std::to_string(r.steps) + " does not fit: " + std::to_string(r.queued) +
+                              " steps waiting, " + std::to_string(r.max_queued) + " at most");
+    case CommandError::refused: return err(r.error, verb + " refused: " + to_string(r.refusal));
+    case CommandError::fault_persists: return err(r.error, "still present: " + fault_names(r.faults));
+    case CommandError::not_ready: return err(r.error, verb + " refused: the hand is not up yet");
+    default: return err(r.error, verb + ": " + to_string(r.error));
+  }
+}
+
+std::string busy_reply(Verb verb) {
+  return err(CommandError::busy, std::string(to_string(verb)) + " not taken: the control thread's queue is full; try again");
+}
+
+std::string help_reply() { return "ok close open cw [n] ccw [n] stop status [--json] watch clear help\n"; }
+
+std::string watch_reply() { return "ok watch\n"; }
+
+std::string status_reply(const Telemetry& t) {
+  std::string s = "ok state=";
+  s += to_string(t.state);
+  s += t.grasp_established ? " grasped=yes" : " grasped=no";
+  s += format(" phi_deg=%.3f", t.orientation_deg);
+  s += format(" force_n=%.2f", t.pad_force_n[0]);
+  s += format(",%.2f", t.pad_force_n[1]);
+  s += " faults=" + fault_names(t.faults);
+  s += " links=";
+  s += to_string(t.joint_link);
+  s += ',';
+  s += to_string(t.tactile_link);
+  s += " queued=" + std::to_string(t.queued_steps);
+  s += '\n';
+  return s;
+}
+
+std::string watch_line(const Telemetry& telemetry) {
+  std::array<char, kMaxJsonBytes> buffer{};
+  const std::size_t n = write_json_line(telemetry, buffer);
+  return std::string(buffer.data(), n);
+}
+
+std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const ServerCounters& server) {
+  std::string record = watch_line(t);
+  // The watch record without its closing "}\n", then the two objects only status carries.
+  record.resize(record.size() - 2);
+  const auto field = [](const char* name, std::uint64_t value) {
+    return std::string("\"") + name + "\":" + std::to_string(value);
+  };
+  const auto number = [](const char* name, double value) { return std::string("\"") + name + "\":" + format("%.1f", value); };
+  std::string s = "ok " + record;
+  s += ",\"loop\":{" + number("rate_hz", loop.rate_hz) + "," + field("cycles", loop.cycles) + "," +
+       field("overruns", loop.overruns) + "," + field("skipped_periods", loop.skipped_periods) + ",\"wakeup_us\":{" +
+       number("p50", loop.wakeup_p50_us) + "," + number("p99", loop.wakeup_p99_us) + "," +
+       number("max", loop.wakeup_max_us) + "},\"loop_us\":{" + number("p50", loop.loop_p50_us) + "," +
+       number("p99", loop.loop_p99_us) + "," + number("max", loop.loop_max_us) + "}}";
+  s += ",\"counters\":{" + field("joint_readings", loop.joint_link.readings) + "," +
+       field("joint_target_writes", loop.joint_link.target_writes) + "," +
+       field("joint_bringups", loop.joint_link.bringups) + "," + field("joint_hand_errors", loop.joint_link.hand_errors) +
+       "," + field("joint_failed_requests", loop.joint_link.failed_requests) + "," +
+       field("joint_retries", loop.joint_retries) + "," + field("joint_timeouts", loop.joint_timeouts) + "," +
+       field("tactile_frames", loop.tactile_frames) + "," + field("tactile_invalid_frames", loop.tactile_invalid_frames) +
+       "," + field("tactile_restarts", loop.tactile_restarts) + "," +
+       field("telemetry_dropped", loop.telemetry_dropped) + "," + field("connections", server.connections) + "," +
+       field("clients", server.clients) + "," + field("lines", server.lines) + "," +
+       field("bad_lines", server.bad_lines) + "," + field("busy", server.busy) + "," +
+       field("watch_lines_dropped", server.watch_lines_dropped) + "," +
+       field("slow_clients_dropped", server.slow_clients_dropped) + "}";
+  s += loop.resumed_grasp ? ",\"resumed_grasp\":true}\n" : ",\"resumed_grasp\":false}\n";
+  return s;
+}
+
+}  // namespace sdh::daemon

@@ -1,0 +1,41 @@
+#pragma once
+// The text the command socket sends: `ok …` and `err CODE message` replies, the `status` line and
+// its JSON form, exactly as README "The command socket" documents them. Runs on the socket
+// thread, which may allocate; every reply ends with a newline.
+
+#include "command_line.hpp"
+#include "control_messages.hpp"
+#include "telemetry.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace sdh::daemon {
+
+/// What the socket thread itself counts, for `status --json`.
+struct ServerCounters {
+  std::uint64_t connections = 0;   ///< accepted, ever
+  std::uint64_t clients = 0;       ///< connected now
+  std::uint64_t lines = 0;         ///< command lines read
+  std::uint64_t bad_lines = 0;     ///< answered with err 1, 2 or 3
+  std::uint64_t busy = 0;          ///< answered with err 9
+  std::uint64_t watch_lines_dropped = 0;  ///< not sent to slow watchers
+  std::uint64_t slow_clients_dropped = 0; ///< disconnected because their replies did not fit
+};
+
+/// `err CODE message` for a line the parser refused.
+std::string parse_error_reply(const ParseResult& parsed);
+/// The reply to a request the control thread decided.
+std::string operator_reply(const OperatorReply& reply);
+/// `err 9 …`: the queue to the control thread was full.
+std::string busy_reply(Verb verb);
+std::string help_reply();
+std::string watch_reply();
+/// `ok state=… grasped=… phi_deg=… force_n=F1,F2 faults=… links=J,T queued=Q`
+std::string status_reply(const Telemetry& telemetry);
+/// `ok {…}`: the watch record, then "loop" and "counters".
+std::string status_json_reply(const Telemetry& telemetry, const LoopReport& loop, const ServerCounters& server);
+/// The watch record as a JSON line.
+std::string watch_line(const Telemetry& telemetry);
+
+}  // namespace sdh::daemon

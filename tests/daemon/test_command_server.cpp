@@ -1,0 +1,273 @@
+// The command socket's server on a real Unix socket: lines in, replies out in command order,
+// what it answers itself, watch fan-out, bounded lines and buffers. The control thread's side of
+// the queues is played by the test, which answers requests as the control tick would.
+#include "command_server.hpp"
+#include "line_assembler.hpp"
+
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+using namespace sdh;
+using namespace sdh::daemon;
+
+namespace {
+
+struct Listener {
+  Listener() {
+    char pattern[] = "/tmp/sdh-server-test-XXXXXX";
+    dir = mkdtemp(pattern);
+    path = dir + "/command.sock";
+    fd = socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+    REQUIRE(bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0);
+    REQUIRE(listen(fd, 16) == 0);
+  }
+  ~Listener() {
+    close(fd);
+    unlink(path.c_str());
+    rmdir(dir.c_str());
+  }
+  std::string dir, path;
+  int fd = -1;
+};
+
+/// A blocking client with a receive timeout, reading whole lines.
+struct TestClient {
+  explicit TestClient(const std::string& path) {
+    fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    std::strncpy(address.sun_path, path.c_str(), sizeof address.sun_path - 1);
+    REQUIRE(connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0);
+    timeval timeout{0, 20'000};
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  }
+  ~TestClient() { close(fd); }
+  void send_text(const std::string& text) const { REQUIRE(::send(fd, text.data(), text.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(text.size())); }
+  /// Reads what has arrived; returns false when the server closed the connection.
+  bool read_available() {
+    char buffer[4096];
+    const ssize_t n = recv(fd, buffer, sizeof buffer, 0);
+    if (n == 0) return false;
+    if (n > 0) received.append(buffer, static_cast<std::size_t>(n));
+    return true;
+  }
+  /// Complete lines received so far, consumed.
+  std::vector<std::string> lines() {
+    std::vector<std::string> out;
+    std::size_t end;
+    while ((end = received.find('\n')) != std::string::npos) {
+      out.push_back(received.substr(0, end));
+      received.erase(0, end + 1);
+    }
+    return out;
+  }
+  int fd = -1;
+  std::string received;
+};
+
+struct Rig {
+  Rig() : queues(std::make_unique<ControlQueues>()), server(listener.fd, *queues, ServerSettings{}, {}) {
+    server.set_control_running(true);
+  }
+  /// Serves until `client` has `count` complete lines, answering requests with `answer`.
+  std::vector<std::string> serve(TestClient& client, std::size_t count,
+                                 const std::function<OperatorReply(const OperatorRequest&)>& answer = {}) {
+    std::vector<std::string> got;
+    for (int i = 0; i < 500 && got.size() < count; ++i) {
+      server.poll(1);
+      while (auto request = queues->requests.try_pop()) {
+        requests.push_back(*request);
+        if (answer) REQUIRE(queues->replies.try_push(answer(*request)));
+      }
+      server.poll(0);
+      if (!client.read_available()) break;
+      for (auto& line : client.lines()) got.push_back(line);
+    }
+    return got;
+  }
+  Listener listener;
+  std::unique_ptr<ControlQueues> queues;
+  CommandServer server;
+  std::vector<OperatorRequest> requests;
+};
+
+OperatorReply ok_reply(const OperatorRequest& request) {
+  OperatorReply r;
+  r.id = request.id;
+  r.verb = request.verb;
+  r.steps = request.steps;
+  r.queued = request.steps;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("the server answers help, status and bad lines itself, with stable codes") {
+  Rig rig;
+  TestClient client(rig.listener.path);
+  client.send_text("help\nstatus\nfrobnicate\ncw 0\n\r\n   \nstatus --json\n");
+  const auto lines = rig.serve(client, 5);
+  REQUIRE(lines.size() == 5);
+  CHECK(lines[0] == "ok close open cw [n] ccw [n] stop status [--json] watch clear help");
+  CHECK(lines[1].rfind("ok state=init grasped=no phi_deg=0.000 force_n=0.00,0.00 faults=none links=down,down queued=0", 0) == 0);
+  CHECK(lines[2] == "err 1 unknown command 'frobnicate'; try help");
+  CHECK(lines[3].rfind("err 2 bad argument '0'", 0) == 0);
+  CHECK(lines[4].rfind("ok {\"tick\":0,", 0) == 0);
+  CHECK(lines[4].find("\"loop\":{\"rate_hz\":") != std::string::npos);
+  CHECK(lines[4].back() == '}');
+  CHECK(rig.requests.empty());
+  CHECK(rig.server.counters().bad_lines == 2);
+}
+
+TEST_CASE("motion commands go to the control thread and replies keep the client's order") {
+  Rig rig;
+  TestClient client(rig.listener.path);
+  client.send_text("cw 3\nhelp\nccw\nstop\n");
+  const auto lines = rig.serve(client, 4, ok_reply);
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[0] == "ok cw 3 queued=3");
+  CHECK(lines[1].rfind("ok close open", 0) == 0);  // answered at once, sent after the cw reply
+  CHECK(lines[2] == "ok ccw 1 queued=1");
+  CHECK(lines[3] == "ok stop cancelled=0");
+  REQUIRE(rig.requests.size() == 3);
+  CHECK(rig.requests[0].verb == Verb::cw);
+  CHECK(rig.requests[0].steps == 3);
+}
+
+TEST_CASE("the control thread's refusals become err lines with their codes") {
+  Rig rig;
+  TestClient client(rig.listener.path);
+  client.send_text("cw 60\nclose\nclear\n");
+  const auto lines = rig.serve(client, 3, [](const OperatorRequest& request) {
+    OperatorReply r = ok_reply(request);
+    r.ok = false;
+    if (request.verb == Verb::cw) {
+      r.error = CommandError::queue_full;
+      r.queued = 45;
+      r.max_queued = 50;
+    } else if (request.verb == Verb::close) {
+      r.error = CommandError::refused;
+      r.refusal = Refusal::already_grasped;
+    } else {
+      r.error = CommandError::fault_persists;
+      r.faults.add(Fault::tactile_stale);
+    }
+    return r;
+  });
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0] == "err 5 cw 60 does not fit: 45 steps waiting, 50 at most");
+  CHECK(lines[1] == "err 6 close refused: already_grasped");
+  CHECK(lines[2] == "err 7 still present: tactile_stale");
+}
+
+TEST_CASE("motion commands before the control thread runs are answered not_ready") {
+  Rig rig;
+  rig.server.set_control_running(false);
+  TestClient client(rig.listener.path);
+  client.send_text("close\n");
+  const auto lines = rig.serve(client, 1);
+  REQUIRE(lines.size() == 1);
+  CHECK(lines[0] == "err 8 close refused: the hand is not up yet");
+}
+
+TEST_CASE("an overlong line is refused once and the next line is served") {
+  Rig rig;
+  TestClient client(rig.listener.path);
+  client.send_text(std::string(300, 'x') + "\nhelp\n");
+  const auto lines = rig.serve(client, 2);
+  REQUIRE(lines.size() == 2);
+  CHECK(lines[0] == "err 3 line longer than 256 bytes, ignored");
+  CHECK(lines[1].rfind("ok close", 0) == 0);
+}
+
+TEST_CASE("watchers get one JSON line per telemetry record; others get none") {
+  Rig rig;
+  TestClient watcher(rig.listener.path);
+  TestClient other(rig.listener.path);
+  watcher.send_text("watch\n");
+  REQUIRE(rig.serve(watcher, 1) == std::vector<std::string>{"ok watch"});
+  for (std::uint64_t tick = 1; tick <= 3; ++tick) {
+    Telemetry t;
+    t.tick = tick;
+    REQUIRE(rig.queues->telemetry.try_push(t));
+  }
+  const auto lines = rig.serve(watcher, 3);
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0].rfind("{\"tick\":1,", 0) == 0);
+  CHECK(lines[2].rfind("{\"tick\":3,", 0) == 0);
+  other.read_available();
+  CHECK(other.lines().empty());
+  CHECK(rig.server.latest_telemetry().tick == 3);
+}
+
+TEST_CASE("a client that stops reading loses watch lines, then is dropped, and nobody else waits") {
+  ServerSettings small;
+  small.max_output_bytes = 4096;
+  Listener listener;
+  auto queues = std::make_unique<ControlQueues>();
+  CommandServer server(listener.fd, *queues, small, {});
+  TestClient sleeper(listener.path);
+  int size = 4096;
+  setsockopt(sleeper.fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+  sleeper.send_text("watch\n");
+  for (int i = 0; i < 2000; ++i) {
+    Telemetry t;
+    t.tick = static_cast<std::uint64_t>(i);
+    queues->telemetry.try_push(t);
+    server.poll(0);
+  }
+  CHECK(server.counters().watch_lines_dropped > 0);
+  // Replies that cannot fit either: the client is cut off.
+  std::string many;
+  for (int i = 0; i < 400; ++i) many += "help\n";
+  sleeper.send_text(many);
+  for (int i = 0; i < 50; ++i) server.poll(1);
+  CHECK(server.counters().slow_clients_dropped == 1);
+  CHECK(server.counters().clients == 0);
+
+  TestClient other(listener.path);
+  other.send_text("help\n");
+  std::vector<std::string> lines;
+  for (int i = 0; i < 100 && lines.empty(); ++i) {
+    server.poll(1);
+    other.read_available();
+    lines = other.lines();
+  }
+  REQUIRE(lines.size() == 1);
+}
+
+TEST_CASE("replies still go out after the client has finished sending") {
+  Rig rig;
+  TestClient client(rig.listener.path);
+  client.send_text("status\n");
+  shutdown(client.fd, SHUT_WR);
+  const auto lines = rig.serve(client, 1);
+  REQUIRE(lines.size() == 1);
+  CHECK(lines[0].rfind("ok state=", 0) == 0);
+}
+
+TEST_CASE("line assembler: CRLF, chunking, overlong lines") {
+  LineAssembler lines;
+  std::vector<std::pair<std::string, bool>> got;
+  const auto collect = [&](std::string_view line, bool too_long) { got.emplace_back(std::string(line), too_long); };
+  const std::string input = "cw 3\r\nst" "atus\n" + std::string(400, 'y') + "\nhelp\n";
+  for (char c : input) lines.feed(std::span<const char>(&c, 1), collect);
+  REQUIRE(got.size() == 4);
+  CHECK(got[0] == std::make_pair(std::string("cw 3"), false));
+  CHECK(got[1] == std::make_pair(std::string("status"), false));
+  CHECK(got[2].second);
+  CHECK(got[3] == std::make_pair(std::string("help"), false));
+  CHECK(lines.pending() == 0);
+}
