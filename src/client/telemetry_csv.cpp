@@ -1,0 +1,110 @@
+#include "telemetry_csv.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace sdh::client {
+
+namespace {
+
+/// One row under construction; every cell goes through here so the separators stay right.
+class Row {
+ public:
+  void cell(std::string_view text) {
+    if (!first_) row_ += ',';
+    first_ = false;
+    row_ += csv_cell(text);
+  }
+  void number(double v) {
+    if (std::isnan(v)) return cell("nan");
+    // Shortest text that reads back as the same double: the daemon's three decimals survive.
+    char buffer[32];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+    cell(std::string_view(buffer, static_cast<std::size_t>(r.ptr - buffer)));
+  }
+  void number(const std::optional<double>& v) { v ? number(*v) : cell(""); }
+  void count(const std::optional<std::uint64_t>& v) { cell(v ? std::to_string(*v) : ""); }
+  void text(const std::optional<std::string>& v) { cell(v ? *v : ""); }
+  void flag(const std::optional<bool>& v) { cell(v ? (*v ? "1" : "0") : ""); }
+  template <std::size_t N>
+  void numbers(const std::optional<std::array<double, N>>& v) {
+    for (std::size_t i = 0; i < N; ++i) v ? number((*v)[i]) : cell("");
+  }
+  void names(const std::optional<std::vector<std::string>>& v) {
+    std::string joined;
+    if (v) {
+      for (const std::string& name : *v) joined += (joined.empty() ? "" : " ") + name;
+    }
+    cell(joined);
+  }
+  std::string finish() { return row_ + '\n'; }
+
+ private:
+  std::string row_;
+  bool first_ = true;
+};
+
+}  // namespace
+
+std::string csv_header() {
+  Row h;
+  for (const char* name :
+       {"tick", "time_s", "state", "command", "event", "refusal", "grasped", "orientation_deg",
+        "pad_force_n_1", "pad_force_n_2", "grasp_force_n", "s_f", "s_g"}) {
+    h.cell(name);
+  }
+  for (const char* array : {"joints_deg", "targets_deg"}) {
+    for (int i = 1; i <= 4; ++i) h.cell(std::string(array) + "_" + std::to_string(i));
+  }
+  for (const char* name : {"squeeze_mm", "queued_steps", "faults", "joint_link", "tactile_link",
+                           "joints_age_s", "tactile_age_s"}) {
+    h.cell(name);
+  }
+  return h.finish();
+}
+
+std::string csv_row(const TelemetryRecord& r) {
+  Row row;
+  row.count(r.tick);
+  row.number(r.time_s);
+  row.text(r.state);
+  row.text(r.command);
+  row.text(r.event);
+  row.text(r.refusal);
+  row.flag(r.grasped);
+  row.number(r.orientation_deg);
+  row.numbers(r.pad_force_n);
+  row.number(r.grasp_force_n);
+  row.flag(r.s_f);
+  row.flag(r.s_g);
+  row.numbers(r.joints_deg);
+  row.numbers(r.targets_deg);
+  row.number(r.squeeze_mm);
+  row.count(r.queued_steps);
+  row.names(r.faults);
+  row.text(r.joint_link);
+  row.text(r.tactile_link);
+  row.number(r.joints_age_s);
+  row.number(r.tactile_age_s);
+  return row.finish();
+}
+
+std::string csv_cell(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + '"';
+}
+
+bool RecordWindow::keeps(const TelemetryRecord& record) {
+  if (complete_) return false;
+  if (!seconds_ || !record.time_s || std::isnan(*record.time_s)) return true;
+  if (!first_time_s_) first_time_s_ = record.time_s;
+  complete_ = *record.time_s - *first_time_s_ >= *seconds_;
+  return !complete_;
+}
+
+}  // namespace sdh::client

@@ -1,0 +1,99 @@
+// Telemetry to CSV: the header, rows with arrays split into columns, quoting, and the window of
+// `record --seconds`.
+#include "telemetry_csv.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <limits>
+#include <string>
+
+using namespace sdh::client;
+
+namespace {
+
+std::size_t cells(const std::string& row) {
+  return static_cast<std::size_t>(std::count(row.begin(), row.end(), ',')) + 1;
+}
+
+TelemetryRecord at(double time_s) {
+  TelemetryRecord r;
+  r.time_s = time_s;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("the header names every column, arrays one column per element", "[client][csv]") {
+  CHECK(
+      csv_header() ==
+      "tick,time_s,state,command,event,refusal,grasped,orientation_deg,pad_force_n_1,pad_force_n_2,"
+      "grasp_force_n,s_f,s_g,joints_deg_1,joints_deg_2,joints_deg_3,joints_deg_4,targets_deg_1,targets_deg_2,"
+      "targets_deg_3,targets_deg_4,squeeze_mm,queued_steps,faults,joint_link,tactile_link,joints_age_s,"
+      "tactile_age_s\n");
+}
+
+TEST_CASE("a full record's row", "[client][csv]") {
+  TelemetryRecord r;
+  r.tick = 42;
+  r.time_s = 12.5;
+  r.state = "grasp";
+  r.command = "cw";
+  r.event = "turn_refused";
+  r.refusal = "friction";
+  r.grasped = true;
+  r.orientation_deg = -14.88;
+  r.pad_force_n = {{2.25, 0.0}};
+  r.grasp_force_n = 1.125;
+  r.s_f = false;
+  r.s_g = true;
+  r.joints_deg = {{-10.0, 20.0, 5.0, -2.5}};
+  r.targets_deg = {{-9.0, 21.0, 6.0, -1.5}};
+  r.squeeze_mm = 1.0;
+  r.queued_steps = 3;
+  r.faults = std::vector<std::string>{"tactile_stale", "bus_off"};
+  r.joint_link = "up";
+  r.tactile_link = "bringup";
+  r.joints_age_s = 0.002;
+  r.tactile_age_s = 0.25;
+  const std::string row = csv_row(r);
+  CHECK(row ==
+        "42,12.5,grasp,cw,turn_refused,friction,1,-14.88,2.25,0,1.125,0,1,-10,20,5,-2.5,-9,21,6,-1.5,1,3,"
+        "tactile_stale bus_off,up,bringup,0.002,0.25\n");
+  CHECK(cells(row) == cells(csv_header()));
+}
+
+TEST_CASE("absent fields are empty cells, NaN is nan, no faults an empty cell", "[client][csv]") {
+  TelemetryRecord r;
+  r.tick = 1;
+  r.orientation_deg = std::numeric_limits<double>::quiet_NaN();
+  r.faults = std::vector<std::string>{};
+  const std::string row = csv_row(r);
+  CHECK(cells(row) == cells(csv_header()));
+  CHECK(row == "1,,,,,,,nan,,,,,,,,,,,,,,,,,,,,\n");
+}
+
+TEST_CASE("cells with separators or quotes are quoted", "[client][csv]") {
+  CHECK(csv_cell("plain") == "plain");
+  CHECK(csv_cell("") == "");
+  CHECK(csv_cell("a,b") == "\"a,b\"");
+  CHECK(csv_cell("say \"hi\"") == "\"say \"\"hi\"\"\"");
+  CHECK(csv_cell("two\nlines") == "\"two\nlines\"");
+  TelemetryRecord r;
+  r.state = "odd,state";
+  CHECK(csv_row(r).find(",\"odd,state\",") != std::string::npos);
+}
+
+TEST_CASE("record --seconds keeps S seconds of daemon time from the first record", "[client][csv]") {
+  RecordWindow window(0.25);
+  CHECK(window.keeps(at(10.0)));
+  CHECK(window.keeps(at(10.1)));
+  CHECK(window.keeps(TelemetryRecord{}));  // no time: cannot tell, kept
+  CHECK(window.keeps(at(10.2)));
+  CHECK_FALSE(window.keeps(at(10.3)));
+  CHECK_FALSE(window.keeps(at(10.1)));  // complete stays complete
+
+  RecordWindow unbounded(std::nullopt);
+  CHECK(unbounded.keeps(at(0.0)));
+  CHECK(unbounded.keeps(at(1e6)));
+}
