@@ -8,6 +8,7 @@ add_library(sdh_client STATIC
   request.cpp
   telemetry_csv.cpp
   telemetry_record.cpp
+  ui_model.cpp
 )
 target_include_directories(sdh_client PUBLIC .)
 target_link_libraries(sdh_client PRIVATE nlohmann_json::nlohmann_json)

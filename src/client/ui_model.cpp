@@ -1,0 +1,237 @@
+#include "ui_model.hpp"
+
+#include "reply.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace sdh::client {
+
+const char* const kKeyHelp = "c close   o open   a/← ccw   d/→ cw   s/space stop   x clear faults   q quit";
+
+namespace {
+
+constexpr const char* kAbsent = "–";  // an en dash: the daemon did not send this field
+
+std::string fixed(const std::optional<double>& v, int decimals, const char* unit = "") {
+  if (!v) return kAbsent;
+  if (std::isnan(*v)) return "nan";
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f%s", decimals, *v, unit);
+  return buffer;
+}
+
+std::string text(const std::optional<std::string>& v) { return v ? *v : kAbsent; }
+
+std::string yes_no(const std::optional<bool>& v) { return v ? (*v ? "yes" : "no") : kAbsent; }
+
+template <std::size_t N>
+std::string angles(const std::optional<std::array<double, N>>& v) {
+  std::string out;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (i) out += "  ";
+    out += fixed(v ? std::optional<double>((*v)[i]) : std::nullopt, 2, "°");
+  }
+  return out;
+}
+
+std::string at_time(const std::optional<TelemetryRecord>& t) {
+  return t && t->time_s ? " at " + fixed(t->time_s, 2, " s") : "";
+}
+
+std::string command_text(const Request& request) {
+  std::string line = to_line(request);
+  line.pop_back();
+  return line;
+}
+
+/// Q of "cw N queued=Q", if the reply has it.
+std::optional<int> queued_of(std::string_view ok_text) {
+  const std::size_t at = ok_text.find("queued=");
+  if (at == std::string_view::npos) return std::nullopt;
+  const std::string_view digits = ok_text.substr(at + 7);
+  int q = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), q);
+  if (ec != std::errc{} || end == digits.data()) return std::nullopt;
+  return q;
+}
+
+}  // namespace
+
+Request UiModel::on_connected() {
+  connected_ = true;
+  changed_ = true;
+  failed_attempts_ = 0;
+  connection_text_ = "connected to " + socket_path_;
+  const Request watch{Verb::watch};
+  matcher_.sent(watch);
+  return watch;
+}
+
+void UiModel::on_disconnected(const std::string& reason) {
+  connected_ = false;
+  changed_ = true;
+  telemetry_.reset();
+  queued_steps_ = 0;
+  connection_text_ = "connection lost: " + reason;
+  const std::size_t lost = matcher_.forget_waiting();
+  if (lost > 0) set_error(std::to_string(lost) + " command(s) got no reply: the connection was lost");
+}
+
+void UiModel::on_unreachable(const std::string& reason) {
+  changed_ = true;
+  ++failed_attempts_;
+  connection_text_ =
+      "daemon not reachable, retrying (attempt " + std::to_string(failed_attempts_) + "): " + reason;
+}
+
+int UiModel::waiting_turn_steps() const { return queued_steps_ + matcher_.unanswered_turn_steps(); }
+
+std::optional<Request> UiModel::on_action(Action action) {
+  Request r;
+  switch (action) {
+    case Action::close: r.verb = Verb::close; break;
+    case Action::open: r.verb = Verb::open; break;
+    case Action::cw: r.verb = Verb::cw; break;
+    case Action::ccw: r.verb = Verb::ccw; break;
+    case Action::stop: r.verb = Verb::stop; break;
+    case Action::clear: r.verb = Verb::clear; break;
+  }
+  if (!connected_) {
+    set_error(command_text(r) + " not sent: the daemon is not reachable");
+    return std::nullopt;
+  }
+  if (is_turn(r.verb) && waiting_turn_steps() >= kMaxWaitingTurnSteps) {
+    ++skipped_turn_keys_;
+    changed_ = true;
+    return std::nullopt;
+  }
+  // A new command: the last refusal answered the one before.
+  refusal_.clear();
+  changed_ = true;
+  matcher_.sent(r);
+  return r;
+}
+
+void UiModel::on_send_failed(const Request& request, const std::string& reason) {
+  set_error(command_text(request) + " not sent: " + reason);
+}
+
+void UiModel::on_line(std::string_view line) {
+  const Match m = matcher_.on_line(line);
+  switch (m.outcome) {
+    case MatchOutcome::answered: return on_reply(m);
+    case MatchOutcome::mismatched:
+      return set_error("reply '" + std::string(line) + "' does not answer '" + command_text(*m.request) +
+                       "'");
+    case MatchOutcome::unsolicited: return set_error("a reply to no command: '" + std::string(line) + "'");
+    case MatchOutcome::telemetry: return on_telemetry(line);
+  }
+}
+
+void UiModel::on_reply(const Match& m) {
+  changed_ = true;
+  const std::string command = command_text(*m.request);
+  if (m.line.kind == LineKind::err) {
+    const std::string message = std::string(m.line.text);
+    last_reply_ = command + ": err " + std::to_string(m.line.error_code);
+    set_error(command + ": err " + std::to_string(m.line.error_code) + " " +
+              error_code_name(m.line.error_code) + (message.empty() ? "" : ": " + message));
+    if (m.line.error_code == kErrRefused) refusal_ = message;
+    return;
+  }
+  last_reply_ = command + ": ok " + std::string(m.line.text);
+  if (is_turn(m.request->verb)) {
+    if (const auto q = queued_of(m.line.text)) queued_steps_ = *q;
+  }
+}
+
+void UiModel::on_telemetry(std::string_view line) {
+  TelemetryParse parsed = parse_telemetry_line(line);
+  if (!parsed.record) {
+    ++bad_telemetry_lines_;
+    return set_error("telemetry line skipped (" + parsed.error + ")");
+  }
+  changed_ = true;
+  telemetry_ = std::move(parsed.record);
+  if (telemetry_->queued_steps) queued_steps_ = static_cast<int>(*telemetry_->queued_steps);
+  if (telemetry_->refusal && *telemetry_->refusal != "none") {
+    refusal_ = *telemetry_->refusal + at_time(telemetry_);
+  }
+  if (telemetry_->event && *telemetry_->event != "none") {
+    last_event_ = *telemetry_->event + at_time(telemetry_);
+  }
+}
+
+void UiModel::set_error(std::string text) {
+  last_error_ = std::move(text);
+  changed_ = true;
+}
+
+std::vector<ViewRow> UiModel::rows() const {
+  // Every row is always there, with dashes for what is not known, so nothing jumps around.
+  static const TelemetryRecord kNothing;
+  const TelemetryRecord& t = telemetry_ ? *telemetry_ : kNothing;
+  std::vector<ViewRow> rows;
+  rows.push_back({"daemon", connection_text_, connected_ ? Tone::good : Tone::alert});
+  rows.push_back({"state",
+                  connected_ && !telemetry_
+                      ? "waiting for telemetry"
+                      : text(t.state) + "   grasped " + yes_no(t.grasped) + "   command " + text(t.command),
+                  Tone::normal});
+  rows.push_back({"orientation φ", fixed(t.orientation_deg, 2, "°"), Tone::normal});
+  const auto pad = [&](std::size_t i) {
+    return t.pad_force_n ? std::optional<double>((*t.pad_force_n)[i]) : std::nullopt;
+  };
+  rows.push_back({"forces",
+                  "pad 0 " + fixed(pad(0), 2, " N") + "   pad 2 " + fixed(pad(1), 2, " N") + "   grasp " +
+                      fixed(t.grasp_force_n, 2, " N") + "   squeeze " + fixed(t.squeeze_mm, 2, " mm"),
+                  Tone::normal});
+  // Holding while the current configuration fails the friction check is worth the eye.
+  const bool slipping = t.grasped.value_or(false) && !t.s_g.value_or(true);
+  rows.push_back(
+      {"S_F / S_G", yes_no(t.s_f) + " / " + yes_no(t.s_g), slipping ? Tone::warning : Tone::normal});
+  rows.push_back({"joints 1 2 5 6", angles(t.joints_deg), Tone::normal});
+  rows.push_back({"targets", angles(t.targets_deg), Tone::normal});
+
+  std::string faults = kAbsent;
+  Tone faults_tone = Tone::normal;
+  if (t.faults && t.faults->empty()) {
+    faults = "none";
+    faults_tone = Tone::good;
+  } else if (t.faults) {
+    faults.clear();
+    for (const std::string& f : *t.faults) faults += (faults.empty() ? "" : ", ") + f;
+    faults += "   (x clears them once their cause is gone)";
+    faults_tone = Tone::alert;
+  }
+  rows.push_back({"faults", faults, faults_tone});
+
+  Tone links_tone = Tone::normal;
+  if (t.joint_link || t.tactile_link) {
+    links_tone =
+        t.joint_link.value_or("") == "up" && t.tactile_link.value_or("") == "up" ? Tone::good : Tone::warning;
+  }
+  rows.push_back({"links",
+                  "joint " + text(t.joint_link) + " (reading " + fixed(t.joints_age_s, 3, " s") +
+                      " old)   tactile " + text(t.tactile_link) + " (frame " +
+                      fixed(t.tactile_age_s, 3, " s") + " old)",
+                  links_tone});
+
+  std::string queued = std::to_string(queued_steps_) + " turn step(s)";
+  if (skipped_turn_keys_ > 0) {
+    queued += "   (" + std::to_string(skipped_turn_keys_) + " turn key(s) not sent while " +
+              std::to_string(kMaxWaitingTurnSteps) + " waited)";
+  }
+  rows.push_back({"queued", queued, Tone::normal});
+  rows.push_back(
+      {"refusal", refusal_.empty() ? "none" : refusal_, refusal_.empty() ? Tone::normal : Tone::warning});
+  rows.push_back({"last event", last_event_.empty() ? "none" : last_event_, Tone::normal});
+  rows.push_back({"last reply", last_reply_.empty() ? "none" : last_reply_, Tone::normal});
+  rows.push_back({"last error", last_error_.empty() ? "none" : last_error_,
+                  last_error_.empty() ? Tone::normal : Tone::alert});
+  return rows;
+}
+
+}  // namespace sdh::client
