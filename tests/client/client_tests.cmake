@@ -3,6 +3,7 @@
 set(SDH_CLIENT_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(client_tests
+  ${SDH_CLIENT_TEST_DIR}/test_client_options.cpp
   ${SDH_CLIENT_TEST_DIR}/test_line_splitter.cpp
   ${SDH_CLIENT_TEST_DIR}/test_reply.cpp
   ${SDH_CLIENT_TEST_DIR}/test_telemetry_csv.cpp
