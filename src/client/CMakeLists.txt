@@ -1,11 +1,17 @@
-# The operator's client sdh-teleop: the protocol logic in a library for the tests.
+# The operator's client sdh-teleop: the protocol logic in a library for the tests, the ncurses
+# view and main in the program.
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED)
+set(CURSES_NEED_NCURSES TRUE)
+set(CURSES_NEED_WIDE TRUE)  # UTF-8 on screen: φ, °, arrows
+find_package(Curses REQUIRED)
 
 add_library(sdh_client STATIC
   client_options.cpp
   line_splitter.cpp
+  one_shot.cpp
   receive_lines.cpp
+  reconnect_backoff.cpp
   reply.cpp
   reply_matcher.cpp
   request.cpp
@@ -17,3 +23,7 @@ add_library(sdh_client STATIC
 )
 target_include_directories(sdh_client PUBLIC .)
 target_link_libraries(sdh_client PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(sdh-teleop main.cpp interactive.cpp ui_screen.cpp)
+target_include_directories(sdh-teleop PRIVATE ${CURSES_INCLUDE_DIRS})
+target_link_libraries(sdh-teleop PRIVATE sdh_client ${CURSES_LIBRARIES})

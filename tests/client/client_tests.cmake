@@ -1,10 +1,13 @@
-# Unit tests of the operator's client sdh-teleop. Included from tests/CMakeLists.txt, where
-# catch_main is defined.
+# Tests of the operator's client sdh-teleop: its protocol pieces and view model as unit tests,
+# and the program end to end against a scripted fake daemon. Included from tests/CMakeLists.txt,
+# where catch_main is defined.
 set(SDH_CLIENT_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
+find_package(Threads REQUIRED)  # the fake daemon plays its script on a thread
 
 add_executable(client_tests
   ${SDH_CLIENT_TEST_DIR}/test_client_options.cpp
   ${SDH_CLIENT_TEST_DIR}/test_line_splitter.cpp
+  ${SDH_CLIENT_TEST_DIR}/test_reconnect_backoff.cpp
   ${SDH_CLIENT_TEST_DIR}/test_reply.cpp
   ${SDH_CLIENT_TEST_DIR}/test_telemetry_csv.cpp
   ${SDH_CLIENT_TEST_DIR}/test_telemetry_record.cpp
@@ -12,3 +15,13 @@ add_executable(client_tests
 )
 target_link_libraries(client_tests PRIVATE sdh_client catch_main)
 catch_discover_tests(client_tests TEST_PREFIX "client: ")
+
+add_executable(client_e2e_tests
+  ${SDH_CLIENT_TEST_DIR}/client_process.cpp
+  ${SDH_CLIENT_TEST_DIR}/fake_daemon.cpp
+  ${SDH_CLIENT_TEST_DIR}/test_sdh_teleop.cpp
+)
+target_compile_definitions(client_e2e_tests PRIVATE SDH_TELEOP_BINARY="$<TARGET_FILE:sdh-teleop>")
+target_link_libraries(client_e2e_tests PRIVATE catch_main Threads::Threads)
+add_dependencies(client_e2e_tests sdh-teleop)
+catch_discover_tests(client_e2e_tests TEST_PREFIX "client e2e: ")
