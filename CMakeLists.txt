@@ -60,6 +60,7 @@ add_subdirectory(src/daemon)
 add_subdirectory(can)
 add_subdirectory(tests/support)
 add_subdirectory(tools)
+include(bench/loop_latency.cmake)
 add_subdirectory(vcan-sim)
 
 include(CTest)

@@ -49,6 +49,7 @@ sdh_add_vcan_test(NAME "sdh-candump on live traffic" COMMAND ${CMAKE_CURRENT_SOU
 add_executable(rt_tests rt/test_rt.cpp)
 target_link_libraries(rt_tests PRIVATE sdh_rt catch_main)
 catch_discover_tests(rt_tests TEST_PREFIX "rt: ")
+include(${CMAKE_SOURCE_DIR}/bench/tests/loop_latency_tests.cmake)
 include(${CMAKE_SOURCE_DIR}/vcan-sim/tests/physics/physics_tests.cmake)
 
 # The daemon's pieces.

@@ -1,0 +1,12 @@
+# Tests of sdh-loop-latency's pieces. Included from tests/CMakeLists.txt, where catch_main is
+# defined.
+set(SDH_LOOP_LATENCY_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
+
+add_executable(loop_latency_tests
+  ${SDH_LOOP_LATENCY_TEST_DIR}/test_cyclictest_histogram.cpp
+  ${SDH_LOOP_LATENCY_TEST_DIR}/test_loop_latency_options.cpp
+)
+target_compile_definitions(loop_latency_tests PRIVATE
+  SDH_CYCLICTEST_DATA_DIR="${SDH_LOOP_LATENCY_TEST_DIR}/data")
+target_link_libraries(loop_latency_tests PRIVATE sdh_loop_latency catch_main)
+catch_discover_tests(loop_latency_tests TEST_PREFIX "loop latency: ")
