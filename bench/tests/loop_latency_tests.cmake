@@ -3,8 +3,10 @@
 set(SDH_LOOP_LATENCY_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(loop_latency_tests
+  ${SDH_LOOP_LATENCY_TEST_DIR}/test_child_process.cpp
   ${SDH_LOOP_LATENCY_TEST_DIR}/test_cyclictest_histogram.cpp
   ${SDH_LOOP_LATENCY_TEST_DIR}/test_loop_latency_options.cpp
+  ${SDH_LOOP_LATENCY_TEST_DIR}/test_proc_scheduling.cpp
 )
 target_compile_definitions(loop_latency_tests PRIVATE
   SDH_CYCLICTEST_DATA_DIR="${SDH_LOOP_LATENCY_TEST_DIR}/data")
