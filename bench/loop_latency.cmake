@@ -3,8 +3,9 @@
 add_library(sdh_loop_latency STATIC
   ${CMAKE_CURRENT_LIST_DIR}/child_process.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cyclictest_histogram.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/grasp_turn_tick.cpp
   ${CMAKE_CURRENT_LIST_DIR}/loop_latency_options.cpp
   ${CMAKE_CURRENT_LIST_DIR}/proc_scheduling.cpp
 )
 target_include_directories(sdh_loop_latency PUBLIC ${CMAKE_CURRENT_LIST_DIR})
-target_link_libraries(sdh_loop_latency PUBLIC sdh_rt)
+target_link_libraries(sdh_loop_latency PUBLIC sdh_rt sdh_core sdh_test_support)

@@ -12,3 +12,13 @@ target_compile_definitions(loop_latency_tests PRIVATE
   SDH_CYCLICTEST_DATA_DIR="${SDH_LOOP_LATENCY_TEST_DIR}/data")
 target_link_libraries(loop_latency_tests PRIVATE sdh_loop_latency catch_main)
 catch_discover_tests(loop_latency_tests TEST_PREFIX "loop latency: ")
+
+# Counts every heap allocation in the process, so it lives in its own binary, left out of
+# sanitizer builds (the sanitizers replace malloc themselves).
+if(NOT SDH_SANITIZE)
+  add_executable(loop_latency_allocation_tests ${SDH_LOOP_LATENCY_TEST_DIR}/test_grasp_turn_tick.cpp
+    ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp
+    ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter_check.cpp)
+  target_link_libraries(loop_latency_allocation_tests PRIVATE sdh_loop_latency catch_main)
+  catch_discover_tests(loop_latency_allocation_tests TEST_PREFIX "loop latency alloc: ")
+endif()
