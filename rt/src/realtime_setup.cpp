@@ -8,7 +8,6 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <vector>
 
 namespace sdh::rt {
 
@@ -51,13 +50,22 @@ RealtimeReport apply_realtime_settings(const RealtimeSettings& settings) {
   }
 
   if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-    report.memory_locked = true;
     // Keep freed memory in the process and serve large blocks from the heap, so the reserve
     // below stays mapped and locked.
     ::mallopt(M_TRIM_THRESHOLD, -1);
     ::mallopt(M_MMAP_MAX, 0);
-    std::vector<unsigned char> reserve(settings.heap_reserve_bytes);
-    for (std::size_t i = 0; i < reserve.size(); i += 4096) reserve[i] = 1;
+    // Under MCL_FUTURE the reserve must fit in RLIMIT_MEMLOCK too (unless CAP_IPC_LOCK). When it
+    // does not, the locked process would be left without room to allocate: unlock instead.
+    if (void* reserve = std::malloc(settings.heap_reserve_bytes); reserve != nullptr) {
+      volatile char* pages = static_cast<volatile char*>(reserve);
+      for (std::size_t i = 0; i < settings.heap_reserve_bytes; i += 4096) pages[i] = 1;
+      std::free(reserve);
+      report.memory_locked = true;
+    } else {
+      ::munlockall();
+      note(report, "mlockall with a heap reserve of " + std::to_string(settings.heap_reserve_bytes >> 20) +
+                       " MiB", ENOMEM, "raise LimitMEMLOCK= or grant CAP_IPC_LOCK; memory left unlocked");
+    }
   } else {
     note(report, "mlockall", errno, "raise LimitMEMLOCK= or grant CAP_IPC_LOCK");
   }

@@ -1,5 +1,5 @@
 // Real-time support: the SPSC queue across threads, histogram percentiles, the periodic loop's
-// overrun policy, and real-time set-up in each mode.
+// overrun policy, and real-time set-up in each mode and under a locked-memory limit.
 #include "sdh/rt/latency_histogram.hpp"
 #include "sdh/rt/periodic_loop.hpp"
 #include "sdh/rt/realtime_setup.hpp"
@@ -7,12 +7,21 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 #include <thread>
 
+#include <linux/capability.h>
 #include <pthread.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace sdh::rt;
 
@@ -125,3 +134,60 @@ TEST_CASE("real-time set-up: ignore does nothing, warn never refuses, enforce re
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
   munlockall();
 }
+
+// Not under AddressSanitizer: its shadow memory maps terabytes, which no locked-memory limit fits.
+#if !defined(__SANITIZE_ADDRESS__)
+namespace {
+constexpr const char* kMemlockChild = "real-time set-up under a locked-memory limit in a fresh process";
+}
+
+// Run by the test below in a fresh process of this binary (hidden: [.]), whose mappings are still
+// small: cyclic tests before it leave thread stacks mapped that would not fit under the limit.
+TEST_CASE(kMemlockChild, "[.][rt]") {
+  // Without CAP_IPC_LOCK, mlockall must fit under RLIMIT_MEMLOCK; the limit is set just above what
+  // is mapped, so mlockall succeeds and the 16 MiB reserve does not fit.
+  __user_cap_header_struct header{_LINUX_CAPABILITY_VERSION_3, 0};
+  __user_cap_data_struct caps[2]{};
+  REQUIRE(syscall(SYS_capget, &header, caps) == 0);
+  caps[0].effective &= ~(1u << CAP_IPC_LOCK);
+  caps[0].permitted &= ~(1u << CAP_IPC_LOCK);
+  REQUIRE(syscall(SYS_capset, &header, caps) == 0);
+  std::ifstream status("/proc/self/status");
+  rlim_t mapped_bytes = 0;
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmSize:", 0) == 0) mapped_bytes = rlim_t{std::stoul(line.substr(7))} << 10;
+  }
+  rlimit limit{};
+  REQUIRE(getrlimit(RLIMIT_MEMLOCK, &limit) == 0);
+  limit.rlim_cur = limit.rlim_max = std::min<rlim_t>(limit.rlim_max, mapped_bytes + (4u << 20));
+  REQUIRE(setrlimit(RLIMIT_MEMLOCK, &limit) == 0);
+  INFO("mapped " << (mapped_bytes >> 10) << " KiB, locked-memory limit " << (limit.rlim_cur >> 10) << " KiB");
+  REQUIRE(limit.rlim_cur > mapped_bytes + (1u << 20));
+
+  RealtimeSettings s;
+  s.mode = RealtimeMode::warn;
+  s.heap_reserve_bytes = 16u << 20;
+  const RealtimeReport report = apply_realtime_settings(s);
+  CHECK(report.ok);
+  CHECK_FALSE(report.memory_locked);
+  CHECK(report.problems.find("mlockall with a heap reserve of 16 MiB") != std::string::npos);
+  // Unlocked again, the process can still allocate what the limit would have refused.
+  void* later = std::malloc(32u << 20);
+  CHECK(later != nullptr);
+  std::free(later);
+}
+
+TEST_CASE("real-time set-up: a heap reserve beyond the locked-memory limit unlocks instead of failing", "[rt]") {
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    // --warn NoTests: a name that matched nothing would otherwise exit 0.
+    ::execl("/proc/self/exe", "rt_tests", "--warn", "NoTests", kMemlockChild, static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  REQUIRE(waitpid(child, &status, 0) == child);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);  // Catch's exit status: the failed assertions
+}
+#endif
