@@ -1,10 +1,13 @@
-# Tests of sdh-loop-latency's pieces. Included from tests/CMakeLists.txt, where catch_main is
-# defined.
+# Tests of sdh-loop-latency's pieces: the cyclictest output parser on captured real output, the
+# command lines, /proc reading, child processes, the table, cyclictest run for a second, and the
+# loop body. Included from tests/CMakeLists.txt, where catch_main is defined.
 set(SDH_LOOP_LATENCY_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(loop_latency_tests
   ${SDH_LOOP_LATENCY_TEST_DIR}/test_child_process.cpp
   ${SDH_LOOP_LATENCY_TEST_DIR}/test_cyclictest_histogram.cpp
+  ${SDH_LOOP_LATENCY_TEST_DIR}/test_cyclictest_side.cpp
+  ${SDH_LOOP_LATENCY_TEST_DIR}/test_latency_table.cpp
   ${SDH_LOOP_LATENCY_TEST_DIR}/test_loop_latency_options.cpp
   ${SDH_LOOP_LATENCY_TEST_DIR}/test_proc_scheduling.cpp
 )
