@@ -28,14 +28,8 @@ GraspTurnTick::GraspTurnTick(const CoreConfig& config)
 
 void GraspTurnTick::tick(double time_s) {
   in_.time_s = time_s;
-  in_.joints = plant_.joints();
-  const std::array<Contact, kFingers> truth = plant_.contacts();
-  for (int i = 0; i < kFingers; ++i) {
-    const test::ContactBlob blob{.along_mm = truth[i].along_mm,
-                                 .force_n = truth[i].present ? truth[i].force_n : 0.0};
-    test::synthesize_pad(config_.hand.distal_pad, config_.tactile, blob, pads_[i], &rng_, kTexelNoiseCounts);
-    in_.contacts[i] = process_pad(config_.hand.distal_pad, config_.tactile, pads_[i]);
-  }
+  in_.joints = plant_.joints();  // the SDH2 answers a joint read every tick
+  take_tactile_frame(time_s);
   in_.command = operator_key();
 
   const Outputs out = core_.step(in_);
@@ -52,6 +46,29 @@ void GraspTurnTick::tick(double time_s) {
   }
   last_state_ = out.state;
   ++counts_.ticks;
+}
+
+void GraspTurnTick::take_tactile_frame(double time_s) {
+  constexpr double kFramePeriod_s = 1.0 / kTactileFrameRate_hz;
+  if (have_frame_ && time_s < next_frame_s_) {
+    in_.tactile_age_s = time_s - frame_time_s_;
+    return;
+  }
+  // Frames come on the controller's own clock: the next one a period after the last was due, or
+  // a period from now after a gap.
+  next_frame_s_ = have_frame_ && time_s - next_frame_s_ < kFramePeriod_s ? next_frame_s_ + kFramePeriod_s
+                                                                        : time_s + kFramePeriod_s;
+  const std::array<Contact, kFingers> truth = plant_.contacts();
+  for (int i = 0; i < kFingers; ++i) {
+    const test::ContactBlob blob{.along_mm = truth[i].along_mm,
+                                 .force_n = truth[i].present ? truth[i].force_n : 0.0};
+    test::synthesize_pad(config_.hand.distal_pad, config_.tactile, blob, pads_[i], &rng_, kTexelNoiseCounts);
+    in_.contacts[i] = process_pad(config_.hand.distal_pad, config_.tactile, pads_[i]);
+  }
+  frame_time_s_ = time_s;
+  have_frame_ = true;
+  in_.tactile_age_s = 0.0;
+  ++counts_.tactile_frames;
 }
 
 Command GraspTurnTick::operator_key() {

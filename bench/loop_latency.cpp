@@ -111,11 +111,11 @@ int run(const LoopLatencyOptions& options) {
     std::printf("cyclictest not measured: %s\n", cyclictest.problem().c_str());
   }
   const TickCounts& done = tick->counts();
-  std::printf("control tick: %llu ticks, %llu grasps, %llu turns started, %llu refused, %llu releases\n",
-              static_cast<unsigned long long>(done.ticks), static_cast<unsigned long long>(done.grasps),
-              static_cast<unsigned long long>(done.turns_started),
-              static_cast<unsigned long long>(done.turns_refused),
-              static_cast<unsigned long long>(done.opened));
+  const auto n = [](std::uint64_t count) { return static_cast<unsigned long long>(count); };
+  std::printf("control tick: %llu ticks (%llu with a tactile frame), %llu grasps, %llu turns started, "
+              "%llu refused, %llu releases\n",
+              n(done.ticks), n(done.tactile_frames), n(done.grasps), n(done.turns_started), n(done.turns_refused),
+              n(done.opened));
   if (g_interrupted.load()) {
     std::printf("interrupted before %d s: the figures cover the time measured\n", options.seconds);
   }
