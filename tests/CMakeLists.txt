@@ -56,5 +56,6 @@ add_executable(daemon_tests daemon/test_command_line.cpp daemon/test_config.cpp 
 target_compile_definitions(daemon_tests PRIVATE SDH_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
 target_link_libraries(daemon_tests PRIVATE sdh_daemon catch_main)
 catch_discover_tests(daemon_tests TEST_PREFIX "daemon: ")
+include(daemon/systemd.cmake)
 include(${CMAKE_SOURCE_DIR}/vcan-sim/tests/servers/servers_tests.cmake)
 include(${CMAKE_SOURCE_DIR}/vcan-sim/tests/sim/sim_tests.cmake)

@@ -3,3 +3,6 @@ find_package(tomlplusplus REQUIRED)
 add_library(sdh_daemon STATIC command_line.cpp config.cpp telemetry.cpp)
 target_include_directories(sdh_daemon PUBLIC .)
 target_link_libraries(sdh_daemon PUBLIC sdh_core sdh_rt sdh_link tomlplusplus::tomlplusplus)
+
+# Its systemd side: what it tells systemd and journald, and the command socket systemd passes it.
+target_sources(sdh_daemon PRIVATE watchdog_gate.cpp)
