@@ -5,4 +5,7 @@ target_include_directories(sdh_daemon PUBLIC .)
 target_link_libraries(sdh_daemon PUBLIC sdh_core sdh_rt sdh_link tomlplusplus::tomlplusplus)
 
 # Its systemd side: what it tells systemd and journald, and the command socket systemd passes it.
-target_sources(sdh_daemon PRIVATE watchdog_gate.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+target_sources(sdh_daemon PRIVATE service_notifier.cpp watchdog_gate.cpp)
+target_link_libraries(sdh_daemon PRIVATE PkgConfig::LIBSYSTEMD)

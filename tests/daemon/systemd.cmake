@@ -3,6 +3,8 @@
 set(SDH_SYSTEMD_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(daemon_systemd_tests
+  ${SDH_SYSTEMD_TEST_DIR}/notify_listener.cpp
+  ${SDH_SYSTEMD_TEST_DIR}/test_service_notifier.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_watchdog_gate.cpp
 )
 target_link_libraries(daemon_systemd_tests PRIVATE sdh_daemon catch_main)
