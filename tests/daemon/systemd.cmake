@@ -1,20 +1,28 @@
 # Tests of the daemon's systemd side (src/daemon) and of its units (systemd/), with systemd's own
 # tools wherever there is one. Included from tests/CMakeLists.txt, where catch_main is defined.
 set(SDH_SYSTEMD_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
+find_program(SDH_SYSTEMD_SOCKET_ACTIVATE systemd-socket-activate REQUIRED)
 
 # Small programs that run one piece as the daemon will, for tests that play systemd around them.
 add_executable(notifier_probe ${SDH_SYSTEMD_TEST_DIR}/notifier_probe.cpp)
 target_link_libraries(notifier_probe PRIVATE sdh_daemon)
+add_executable(listen_socket_probe ${SDH_SYSTEMD_TEST_DIR}/listen_socket_probe.cpp)
+target_link_libraries(listen_socket_probe PRIVATE sdh_daemon)
 
 add_executable(daemon_systemd_tests
   ${SDH_SYSTEMD_TEST_DIR}/child_process.cpp
   ${SDH_SYSTEMD_TEST_DIR}/notify_listener.cpp
+  ${SDH_SYSTEMD_TEST_DIR}/test_listen_socket.cpp
+  ${SDH_SYSTEMD_TEST_DIR}/test_peer_credentials.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_service_notifier.cpp
+  ${SDH_SYSTEMD_TEST_DIR}/test_socket_activation.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_watchdog_gate.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_watchdog_under_systemd.cpp
 )
 target_compile_definitions(daemon_systemd_tests PRIVATE
-  SDH_NOTIFIER_PROBE="$<TARGET_FILE:notifier_probe>")
-add_dependencies(daemon_systemd_tests notifier_probe)
+  SDH_NOTIFIER_PROBE="$<TARGET_FILE:notifier_probe>"
+  SDH_LISTEN_SOCKET_PROBE="$<TARGET_FILE:listen_socket_probe>"
+  SDH_SYSTEMD_SOCKET_ACTIVATE="${SDH_SYSTEMD_SOCKET_ACTIVATE}")
+add_dependencies(daemon_systemd_tests notifier_probe listen_socket_probe)
 target_link_libraries(daemon_systemd_tests PRIVATE sdh_daemon catch_main)
 catch_discover_tests(daemon_systemd_tests TEST_PREFIX "systemd: ")
