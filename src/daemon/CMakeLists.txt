@@ -7,6 +7,6 @@ target_link_libraries(sdh_daemon PUBLIC sdh_core sdh_rt sdh_link tomlplusplus::t
 # Its systemd side: what it tells systemd and journald, and the command socket systemd passes it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-target_sources(sdh_daemon PRIVATE fd_description.cpp listen_socket.cpp peer_credentials.cpp
+target_sources(sdh_daemon PRIVATE fd_description.cpp journal_log.cpp listen_socket.cpp peer_credentials.cpp
                                   service_notifier.cpp watchdog_gate.cpp)
 target_link_libraries(sdh_daemon PRIVATE PkgConfig::LIBSYSTEMD)

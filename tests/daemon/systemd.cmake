@@ -8,10 +8,13 @@ add_executable(notifier_probe ${SDH_SYSTEMD_TEST_DIR}/notifier_probe.cpp)
 target_link_libraries(notifier_probe PRIVATE sdh_daemon)
 add_executable(listen_socket_probe ${SDH_SYSTEMD_TEST_DIR}/listen_socket_probe.cpp)
 target_link_libraries(listen_socket_probe PRIVATE sdh_daemon)
+add_executable(journal_log_probe ${SDH_SYSTEMD_TEST_DIR}/journal_log_probe.cpp)
+target_link_libraries(journal_log_probe PRIVATE sdh_daemon)
 
 add_executable(daemon_systemd_tests
   ${SDH_SYSTEMD_TEST_DIR}/child_process.cpp
   ${SDH_SYSTEMD_TEST_DIR}/notify_listener.cpp
+  ${SDH_SYSTEMD_TEST_DIR}/test_journal_log.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_listen_socket.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_peer_credentials.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_service_notifier.cpp
@@ -26,3 +29,7 @@ target_compile_definitions(daemon_systemd_tests PRIVATE
 add_dependencies(daemon_systemd_tests notifier_probe listen_socket_probe)
 target_link_libraries(daemon_systemd_tests PRIVATE sdh_daemon catch_main)
 catch_discover_tests(daemon_systemd_tests TEST_PREFIX "systemd: ")
+
+add_test(NAME "systemd: journal_log on a private journald"
+         COMMAND ${SDH_SYSTEMD_TEST_DIR}/journal-on-journald $<TARGET_FILE:journal_log_probe>)
+set_tests_properties("systemd: journal_log on a private journald" PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)

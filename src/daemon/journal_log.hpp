@@ -1,0 +1,66 @@
+#pragma once
+// The daemon's log for its non-real-time threads: one entry per call, with a priority and a few
+// KEY=value fields that journalctl can select on (`journalctl -u sdh-teleopd FAULT=bus_off`).
+//
+// Where an entry goes is decided once, the way systemd documents it (systemd.exec(5),
+// $JOURNAL_STREAM): when stderr is the stream systemd connected to the journal, the entry is
+// sent to journald as structured fields (sd_journal_send); otherwise, or when journald cannot
+// be reached, it is one readable line on stderr:
+//   sdh-teleopd: warning: tactile link down (FAULT=tactile_stale CODE=2)
+//
+// How the daemon uses it:
+//   journal_log(LogPriority::warning, "tactile link down", {{"FAULT", "tactile_stale"}, {"CODE", "2"}});
+// The real-time thread never calls it (it formats on the heap and makes system calls): it
+// publishes events through its queues, and a non-real-time thread logs them. Any thread may
+// call it; entries are never interleaved.
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace sdh::daemon {
+
+/// The syslog priorities the daemon uses, with syslog's values (LOG_ERR ... LOG_DEBUG).
+enum class LogPriority : std::uint8_t { err = 3, warning = 4, notice = 5, info = 6, debug = 7 };
+
+const char* to_string(LogPriority priority);  ///< "error", "warning", "notice", "info", "debug"
+
+/// One extra journal field. Keys are journal field names: A–Z, 0–9 and '_', not starting with
+/// '_' or a digit, at most 64 characters. Values are any text.
+struct LogField {
+  std::string_view key;
+  std::string_view value;
+};
+
+/// The identifier of every entry (SYSLOG_IDENTIFIER=, and the stderr line's first word).
+inline constexpr std::string_view kLogIdentifier = "sdh-teleopd";
+
+/// Logs one entry. A field whose key is not a valid journal field name is left out of it, and
+/// an error entry names the key and the message it belonged to (counted by rejected_log_fields).
+void journal_log(LogPriority priority, std::string_view message, std::span<const LogField> fields);
+inline void journal_log(LogPriority priority, std::string_view message,
+                        std::initializer_list<LogField> fields = {}) {
+  journal_log(priority, message, std::span<const LogField>(fields.begin(), fields.size()));
+}
+
+/// Fields left out of entries so far for their keys.
+std::uint64_t rejected_log_fields();
+
+/// Whether `key` may name a journal field.
+bool is_journal_field_name(std::string_view key);
+
+/// The stderr line of an entry, newline included: "sdh-teleopd: warning: message (KEY=value
+/// KEY=\"two words\")". Newlines inside the message or a value are written as "\n" so that the
+/// entry stays one line; values with blanks or quotes are quoted.
+std::string format_log_line(LogPriority priority, std::string_view message, std::span<const LogField> fields);
+
+/// Whether `journal_stream` (the value of $JOURNAL_STREAM, "DEVICE:INODE" in decimal; null when
+/// unset) names the file open on `fd`. Only then is that fd connected to the journal: a service
+/// whose stderr was redirected elsewhere inherits the variable all the same.
+bool fd_is_journal_stream(const char* journal_stream, int fd);
+
+}  // namespace sdh::daemon
