@@ -57,6 +57,7 @@ target_compile_options(sdh_core PRIVATE -fno-exceptions)
 
 add_subdirectory(rt)
 add_subdirectory(src/daemon)
+add_subdirectory(systemd)
 add_subdirectory(can)
 add_subdirectory(tests/support)
 add_subdirectory(tools)

@@ -19,13 +19,16 @@ add_executable(daemon_systemd_tests
   ${SDH_SYSTEMD_TEST_DIR}/test_peer_credentials.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_service_notifier.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_socket_activation.cpp
+  ${SDH_SYSTEMD_TEST_DIR}/test_units_match_config.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_watchdog_gate.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_watchdog_under_systemd.cpp
 )
 target_compile_definitions(daemon_systemd_tests PRIVATE
   SDH_NOTIFIER_PROBE="$<TARGET_FILE:notifier_probe>"
   SDH_LISTEN_SOCKET_PROBE="$<TARGET_FILE:listen_socket_probe>"
-  SDH_SYSTEMD_SOCKET_ACTIVATE="${SDH_SYSTEMD_SOCKET_ACTIVATE}")
+  SDH_SYSTEMD_SOCKET_ACTIVATE="${SDH_SYSTEMD_SOCKET_ACTIVATE}"
+  SDH_SYSTEMD_UNIT_DIR="${PROJECT_SOURCE_DIR}/systemd"
+  SDH_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 add_dependencies(daemon_systemd_tests notifier_probe listen_socket_probe)
 target_link_libraries(daemon_systemd_tests PRIVATE sdh_daemon catch_main)
 catch_discover_tests(daemon_systemd_tests TEST_PREFIX "systemd: ")
@@ -33,3 +36,22 @@ catch_discover_tests(daemon_systemd_tests TEST_PREFIX "systemd: ")
 add_test(NAME "systemd: journal_log on a private journald"
          COMMAND ${SDH_SYSTEMD_TEST_DIR}/journal-on-journald $<TARGET_FILE:journal_log_probe>)
 set_tests_properties("systemd: journal_log on a private journald" PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
+
+# The units with systemd-analyze: verify (ExecStart= runs the daemon's binary once it is built;
+# until then a program of this project, since verify only checks that it exists), and the
+# exposure figure the README records (in tenths); then an installation on a temporary root.
+if(TARGET sdh-teleopd)
+  set(sdh_unit_program sdh-teleopd)
+else()
+  set(sdh_unit_program notifier_probe)
+endif()
+add_test(NAME "systemd: units pass systemd-analyze verify"
+         COMMAND ${SDH_SYSTEMD_TEST_DIR}/units-verify ${PROJECT_SOURCE_DIR}/systemd
+                 $<TARGET_FILE:${sdh_unit_program}>)
+add_test(NAME "systemd: service exposure at most 1.7"
+         COMMAND ${SDH_SYSTEMD_TEST_DIR}/units-security ${PROJECT_SOURCE_DIR}/systemd 17)
+add_test(NAME "systemd: cmake --install then sysusers, tmpfiles and enable on a temporary root"
+         COMMAND ${SDH_SYSTEMD_TEST_DIR}/install-on-temp-root ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties("systemd: units pass systemd-analyze verify" "systemd: service exposure at most 1.7"
+                     "systemd: cmake --install then sysusers, tmpfiles and enable on a temporary root"
+                     PROPERTIES TIMEOUT 60)
