@@ -1,8 +1,21 @@
 # The daemon sdh-teleopd: its command protocol, configuration, telemetry, hand links and the
 # control tick, as a library the program and the tests share.
 find_package(tomlplusplus REQUIRED)
-add_library(sdh_daemon STATIC command_line.cpp command_server.cpp config.cpp control_thread.cpp control_tick.cpp faults.cpp hand_transport.cpp joint_link.cpp reply_text.cpp
-  tactile_link.cpp telemetry.cpp turn_queue.cpp)
+add_library(sdh_daemon STATIC command_line.cpp command_server.cpp config.cpp control_thread.cpp control_tick.cpp
+  faults.cpp hand_transport.cpp joint_link.cpp reply_text.cpp tactile_link.cpp telemetry.cpp turn_queue.cpp)
 target_include_directories(sdh_daemon PUBLIC .)
 target_link_libraries(sdh_daemon PUBLIC sdh_core sdh_rt sdh_link sdh_sdh2 sdh_dsacon sdh_transport
   tomlplusplus::tomlplusplus)
+
+# Its systemd side: what it tells systemd and journald, and the command socket systemd passes it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+target_sources(sdh_daemon PRIVATE fd_description.cpp journal_log.cpp listen_socket.cpp peer_credentials.cpp
+                                  service_notifier.cpp watchdog_gate.cpp)
+target_link_libraries(sdh_daemon PRIVATE PkgConfig::LIBSYSTEMD)
+
+# The program.
+include(GNUInstallDirs)
+add_executable(sdh-teleopd sdh_teleopd_main.cpp)
+target_link_libraries(sdh-teleopd PRIVATE sdh_daemon)
+install(TARGETS sdh-teleopd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT service)

@@ -1,6 +1,7 @@
 #include "command_server.hpp"
 
-#include <pwd.h>
+#include "peer_credentials.hpp"
+
 #include <sys/epoll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -17,18 +18,8 @@ namespace {
 constexpr std::size_t kReadChunk = 4096;
 
 std::string peer_description(int fd) {
-  ucred cred{};
-  socklen_t length = sizeof cred;
-  if (getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &length) != 0) return "peer unknown";
-  std::string s = "pid " + std::to_string(cred.pid) + " uid " + std::to_string(cred.uid);
-  std::array<char, 1024> buffer{};
-  passwd pw{};
-  passwd* found = nullptr;
-  if (getpwuid_r(cred.uid, &pw, buffer.data(), buffer.size(), &found) == 0 && found != nullptr) {
-    s += " (" + std::string(found->pw_name) + ")";
-  }
-  s += " gid " + std::to_string(cred.gid);
-  return s;
+  const PeerCredentialsResult peer = read_peer_credentials(fd);
+  return peer.credentials ? describe(*peer.credentials) : peer.error;
 }
 
 bool motion(Verb verb) {

@@ -22,3 +22,15 @@ if(NOT SDH_SANITIZE)
   target_link_libraries(daemon_control_allocation_tests PRIVATE sdh_daemon sdh_sim_plants catch_main)
   catch_discover_tests(daemon_control_allocation_tests TEST_PREFIX "daemon control alloc: ")
 endif()
+
+# The whole stack as three processes: sdh-sim, sdh-teleopd and sdh-teleop, on TCP loopback and on
+# vcan through the runner.
+set(SDH_END_TO_END ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-end-to-end)
+set(SDH_END_TO_END_SCENARIO ${CMAKE_SOURCE_DIR}/vcan-sim/scenarios/wood_cylinder.toml)
+add_test(NAME "daemon: end to end on tcp"
+         COMMAND ${SDH_END_TO_END} tcp $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop>
+                 ${SDH_END_TO_END_SCENARIO})
+set_tests_properties("daemon: end to end on tcp" PROPERTIES TIMEOUT 300)
+sdh_add_vcan_test(NAME "daemon: end to end on vcan"
+                  COMMAND ${SDH_END_TO_END} can $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd>
+                          $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO} TIMEOUT 300)

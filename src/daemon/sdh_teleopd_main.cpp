@@ -1,0 +1,238 @@
+// sdh-teleopd: the service on the hand's control PC. Start-up (configuration, command socket,
+// hand links, real-time thread) and the non-real-time main loop: the command socket, systemd's
+// notifications and watchdog, and the log of what the control thread reports.
+//
+//   sdh-teleopd [--config FILE] [--check-config]
+//
+// Exit status: 0 after SIGTERM or SIGINT, 1 when something at start-up fails (the log says what),
+// 2 for a bad command line or configuration.
+#include "command_server.hpp"
+#include "config.hpp"
+#include "control_thread.hpp"
+#include "control_tick.hpp"
+#include "hand_transport.hpp"
+#include "journal_log.hpp"
+#include "listen_socket.hpp"
+#include "service_notifier.hpp"
+#include "watchdog_gate.hpp"
+
+#include "sdh/rt/periodic_loop.hpp"
+
+#include <signal.h>
+#include <sys/signalfd.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace {
+
+using namespace sdh;
+using namespace sdh::daemon;
+
+constexpr const char* kDefaultConfig = "/etc/sdh-teleop/sdh-teleopd.toml";
+constexpr const char* kUsage =
+    "usage: sdh-teleopd [--config FILE] [--check-config]\n"
+    "  --config FILE    the configuration (default /etc/sdh-teleop/sdh-teleopd.toml)\n"
+    "  --check-config   check the configuration, print what is wrong, and exit\n";
+/// How long the main loop sleeps at most: the socket's latency, and how often queues drain.
+constexpr int kPollMs = 5;
+/// A missing interface or unresolvable host is tried again this often.
+constexpr double kLinkRetry_s = 2.0;
+
+struct Arguments {
+  std::string config_path = kDefaultConfig;
+  bool check_only = false;
+};
+
+std::optional<Arguments> parse_arguments(int argc, char** argv) {
+  Arguments a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == "--config" && i + 1 < argc) {
+      a.config_path = argv[++i];
+    } else if (arg == "--check-config") {
+      a.check_only = true;
+    } else {
+      return std::nullopt;
+    }
+  }
+  return a;
+}
+
+double now_s() { return static_cast<double>(rt::monotonic_ns()) * 1e-9; }
+
+/// SIGTERM and SIGINT arrive on a descriptor the main loop reads, never in a handler.
+int signal_descriptor() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);  // before any thread starts, so all inherit it
+  return signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC);
+}
+
+bool stop_requested(int signal_fd) {
+  signalfd_siginfo info{};
+  return read(signal_fd, &info, sizeof info) == static_cast<ssize_t>(sizeof info);
+}
+
+std::string fault_text(FaultSet faults) {
+  std::array<char, 128> names{};
+  faults.write_names(names);
+  return names.data();
+}
+
+/// What STATUS= says: one line an operator understands from `systemctl status`.
+std::string status_line(const Telemetry& t, bool ready) {
+  if (!t.faults.empty()) return "faulted: " + fault_text(t.faults) + "; holding still until clear";
+  if (!ready) {
+    return std::string("bringing up the hand: joints ") + to_string(t.joint_link) + ", tactile " +
+           to_string(t.tactile_link);
+  }
+  return std::string("running: ") + to_string(t.state) + (t.grasp_established ? ", object held" : "");
+}
+
+/// Opens both links, serving the command socket meanwhile; false when asked to stop first.
+bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifier& notifier, int signal_fd,
+                std::optional<HandTransport>& joints, std::optional<HandTransport>& tactile) {
+  std::string last_error;
+  double next_try_s = 0.0;
+  while (!joints || !tactile) {
+    if (now_s() >= next_try_s) {
+      std::string error;
+      if (!joints) {
+        auto opened = HandTransport::open(config.joints, "joint link");
+        if (opened.transport) joints.emplace(std::move(*opened.transport)); else error = opened.error;
+      }
+      if (!tactile) {
+        auto opened = HandTransport::open(config.tactile, "tactile link");
+        if (opened.transport) tactile.emplace(std::move(*opened.transport)); else error += (error.empty() ? "" : "; ") + opened.error;
+      }
+      if (!error.empty() && error != last_error) {
+        journal_log(LogPriority::err, error + " (trying again every 2 s)");
+        notifier.status("waiting for the hand's links: " + error);
+      }
+      last_error = error;
+      next_try_s = now_s() + kLinkRetry_s;
+    }
+    server.poll(kPollMs);
+    if (stop_requested(signal_fd)) return false;
+  }
+  journal_log(LogPriority::info, "joint link " + joints->description() + ", tactile link " + tactile->description());
+  return true;
+}
+
+/// Logs what changed in the control thread's telemetry: faults latched or cleared, readiness.
+class ChangeLog {
+ public:
+  void update(const Telemetry& t) {
+    for (const Fault fault : kAllFaults) {
+      const bool now = t.faults.has(fault);
+      if (now == faults_.has(fault)) continue;
+      const std::string code = std::to_string(static_cast<int>(fault));
+      journal_log(now ? LogPriority::warning : LogPriority::notice,
+                  std::string(now ? "fault latched: " : "fault cleared: ") + to_string(fault),
+                  {{"FAULT", to_string(fault)}, {"FAULT_CODE", code}});
+    }
+    faults_ = t.faults;
+  }
+
+ private:
+  FaultSet faults_{};
+};
+
+int run(const Arguments& args) {
+  const ConfigResult loaded = load_config(args.config_path);
+  if (!loaded.config) {
+    std::fprintf(stderr, "sdh-teleopd: %s\n", loaded.error.c_str());
+    return 2;
+  }
+  if (args.check_only) {
+    std::printf("%s: ok\n", args.config_path.c_str());
+    return 0;
+  }
+  const DaemonConfig& config = *loaded.config;
+  const int signal_fd = signal_descriptor();
+  ServiceNotifier notifier;
+  journal_log(LogPriority::info, "starting with " + args.config_path + "; " + notifier.describe());
+
+  ListenSocket::Opened listening = ListenSocket::open(config.socket_path, config.socket_group);
+  if (!listening.socket) {
+    journal_log(LogPriority::err, listening.error);
+    return 1;
+  }
+  journal_log(LogPriority::info, listening.socket->describe());
+
+  // The queues and the tick are large and are made once here, never on the real-time thread.
+  auto queues = std::make_unique<ControlQueues>();
+  CommandServer server(listening.socket->fd(), *queues, ServerSettings{},
+                       [](const std::string& line) { journal_log(LogPriority::info, line); });
+
+  std::optional<HandTransport> joints;
+  std::optional<HandTransport> tactile;
+  if (!open_links(config, server, notifier, signal_fd, joints, tactile)) return 0;
+
+  auto tick = std::make_unique<ControlTick>(config, *queues);
+  ControlThread control(config, *tick, *joints, *tactile);
+  const rt::RealtimeReport realtime = control.start();
+  if (!realtime.problems.empty()) {
+    journal_log(realtime.ok ? LogPriority::warning : LogPriority::err, "real-time set-up: " + realtime.problems);
+  }
+  if (!realtime.ok) return 1;
+  server.set_control_running(true);
+
+  std::optional<WatchdogGate> watchdog;
+  if (notifier.watchdog().enabled) watchdog.emplace(notifier.watchdog().ping_interval_s, control.heartbeat());
+  double next_watchdog_check_s = 0.0;
+  bool ready = false;
+  std::string status;
+  ChangeLog changes;
+  bool resumed_logged = false;
+  while (!stop_requested(signal_fd)) {
+    server.poll(kPollMs);
+    if (server.has_telemetry()) {
+      const Telemetry& t = server.latest_telemetry();
+      changes.update(t);
+      if (!ready && t.joint_link == LinkPhase::up && t.tactile_link == LinkPhase::up) {
+        ready = true;
+        const std::string line = status_line(t, ready);
+        notifier.ready(line);
+        status = line;
+        journal_log(LogPriority::notice, "hand up: " + line);
+      }
+      const std::string line = status_line(t, ready);
+      if (line != status) {
+        notifier.status(line);
+        status = line;
+      }
+    }
+    if (server.latest_report().resumed_grasp && !resumed_logged) {
+      resumed_logged = true;
+      journal_log(LogPriority::notice, "resumed the grasp the hand held from before the restart");
+    }
+    if (watchdog && now_s() >= next_watchdog_check_s) {
+      next_watchdog_check_s = now_s() + watchdog->check_interval_s();
+      if (watchdog->should_ping(control.heartbeat(), now_s())) notifier.watchdog_ping();
+    }
+  }
+  notifier.stopping("stopping: the hand keeps its last targets and holds what it grasps");
+  journal_log(LogPriority::info, "stopping on a signal; the hand keeps its last targets");
+  control.stop();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::optional<Arguments> args = parse_arguments(argc, argv);
+  if (!args) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  return run(*args);
+}
