@@ -55,3 +55,12 @@ add_test(NAME "systemd: cmake --install then sysusers, tmpfiles and enable on a 
 set_tests_properties("systemd: units pass systemd-analyze verify" "systemd: service exposure at most 1.7"
                      "systemd: cmake --install then sysusers, tmpfiles and enable on a temporary root"
                      PROPERTIES TIMEOUT 60)
+
+# The daemon itself under a stand-in systemd: socket activation, READY, STATUS, watchdog pings and
+# STOPPING, against the emulator on TCP.
+add_executable(notify-recorder ${SDH_SYSTEMD_TEST_DIR}/notify_recorder.cpp ${SDH_SYSTEMD_TEST_DIR}/notify_listener.cpp)
+add_test(NAME "systemd: sdh-teleopd under a stand-in systemd"
+         COMMAND ${SDH_SYSTEMD_TEST_DIR}/sdh-teleopd-under-systemd $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd>
+                 $<TARGET_FILE:sdh-teleop> $<TARGET_FILE:notify-recorder>
+                 ${PROJECT_SOURCE_DIR}/vcan-sim/scenarios/wood_cylinder.toml)
+set_tests_properties("systemd: sdh-teleopd under a stand-in systemd" PROPERTIES TIMEOUT 180)
