@@ -21,6 +21,16 @@ if(NOT SDH_SANITIZE)
   target_include_directories(daemon_control_allocation_tests PRIVATE ${SDH_DAEMON_TEST_DIR}/../support)
   target_link_libraries(daemon_control_allocation_tests PRIVATE sdh_daemon sdh_sim_plants catch_main)
   catch_discover_tests(daemon_control_allocation_tests TEST_PREFIX "daemon control alloc: ")
+
+  add_executable(daemon_live_allocation_tests ${SDH_DAEMON_TEST_DIR}/test_live_allocations.cpp
+                 ${SDH_DAEMON_TEST_DIR}/child_process.cpp ${SDH_DAEMON_TEST_DIR}/../support/allocation_counter.cpp
+                 ${SDH_DAEMON_TEST_DIR}/../support/allocation_counter_check.cpp)
+  target_compile_definitions(daemon_live_allocation_tests PRIVATE SDH_SIM_PROGRAM="$<TARGET_FILE:sdh-sim>"
+                             SDH_SIM_SCENARIO="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios/wood_cylinder.toml")
+  target_include_directories(daemon_live_allocation_tests PRIVATE ${SDH_DAEMON_TEST_DIR}/../support)
+  target_link_libraries(daemon_live_allocation_tests PRIVATE sdh_daemon catch_main)
+  add_dependencies(daemon_live_allocation_tests sdh-sim)
+  catch_discover_tests(daemon_live_allocation_tests TEST_PREFIX "daemon live alloc: " PROPERTIES TIMEOUT 120)
 endif()
 
 # The whole stack as three processes: sdh-sim, sdh-teleopd and sdh-teleop, on TCP loopback and on
