@@ -89,6 +89,12 @@ FaultConfig fault_config(const SimOptions& options, std::uint64_t stream) {
   return config;
 }
 
+DsaconServerConfig dsacon_config(const SimOptions& options) {
+  DsaconServerConfig config;
+  config.boot_delay_s = options.tactile_boot_s;
+  return config;
+}
+
 int run(const SimOptions& options) {
   const Scenario scenario = load_scenario(options.scenario_path);
   const SimConfig config{};
@@ -118,7 +124,7 @@ int run(const SimOptions& options) {
   FaultChannel sdh2_channel(*sdh2_stream.channel, fault_config(options, 0));
   FaultChannel tactile_channel(*tactile_stream.channel, fault_config(options, 1));
   Sdh2Server sdh2_server(joints);
-  DsaconServer dsacon_server(tactile);
+  DsaconServer dsacon_server(tactile, dsacon_config(options));
 
   // The caller of a server services its channel: before, to take what arrived, and after, to
   // put the replies on the wire within the same tick.

@@ -11,18 +11,25 @@ const char* const kSimUsage =
     "               [--truth FILE] [--truth-rate HZ] [--seconds N]\n"
     "               [--drop-rate P] [--duplicate-rate P] [--corrupt-rate P] [--delay-rate P]\n"
     "               [--delay-ms MS] [--silence START,END] [--fault-seed N]\n"
+    "               [--tactile-boot-s S]\n"
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
     "  or with --tcp on 127.0.0.1 ports 2323 and 13000. --truth writes ground truth as JSON lines.\n"
     "  --seconds 0 (the default) runs until SIGINT or SIGTERM. Rates are per byte, 0-1; a delayed\n"
     "  byte stalls its stream for --delay-ms (default 50); --silence makes both links carry nothing\n"
-    "  from START to END seconds after the start.\n";
+    "  from START to END seconds after the start. The tactile controller ignores commands for\n"
+    "  --tactile-boot-s after power-up (default 8, as a real DSACON32m; 0 for none).\n";
 
 namespace {
 
 bool parse_double(std::string_view text, double& out) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
   return ec == std::errc{} && end == text.data() + text.size() && std::isfinite(out);
+}
+
+/// A number within [min, max], for the options that bound their own range.
+bool parse_double_in(std::string_view text, double min, double max, double& out) {
+  return parse_double(text, out) && out >= min && out <= max;
 }
 
 template <class Unsigned>
@@ -83,6 +90,9 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
           o.silence_end_s <= o.silence_start_s) {
         return bad();
       }
+    } else if (flag == "--tactile-boot-s") {
+      // Up to a minute: longer is surely a unit mistake (milliseconds).
+      if (!parse_double_in(value, 0.0, 60.0, o.tactile_boot_s)) return bad();
     } else if (flag == "--fault-seed") {
       if (!parse_unsigned(value, o.fault_seed)) return bad();
     } else {

@@ -15,6 +15,7 @@ TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
   CHECK(parsed.options->tactile_port == 13000);
   CHECK(parsed.options->seconds == 0.0);
   CHECK(parsed.options->truth_path.empty());
+  CHECK(parsed.options->tactile_boot_s == 8.0);
 }
 
 TEST_CASE("sdh-sim options take every flag") {
@@ -22,7 +23,8 @@ TEST_CASE("sdh-sim options take every flag") {
       parse_sim_options({"--scenario", "b.toml", "--tcp", "--sdh2-port", "4000", "--tactile-port", "4001", "--truth",
                          "t.jsonl", "--seconds", "2.5", "--drop-rate", "0.01", "--corrupt-rate", "0.002",
                          "--fault-seed", "7", "--truth-rate", "10", "--duplicate-rate", "0.003", "--delay-rate",
-                         "0.004", "--delay-ms", "120", "--silence", "5,8.5"});
+                         "0.004", "--delay-ms", "120", "--silence", "5,8.5",
+                         "--tactile-boot-s", "0.25"});
   REQUIRE(parsed.options);
   const SimOptions& o = *parsed.options;
   CHECK(o.transport == Transport::tcp);
@@ -39,6 +41,7 @@ TEST_CASE("sdh-sim options take every flag") {
   CHECK(o.delay_s == 0.12);
   CHECK(o.silence_start_s == 5.0);
   CHECK(o.silence_end_s == 8.5);
+  CHECK(o.tactile_boot_s == 0.25);
 }
 
 TEST_CASE("sdh-sim options refuse what cannot be run") {
@@ -51,6 +54,10 @@ TEST_CASE("sdh-sim options refuse what cannot be run") {
   CHECK(parse_sim_options({"--scenario", "a", "--silence", "8,5"}).error == "bad value for --silence: '8,5'");
   CHECK(parse_sim_options({"--scenario", "a", "--silence", "5"}).error == "bad value for --silence: '5'");
   CHECK(parse_sim_options({"--scenario", "a", "--delay-ms", "0"}).error == "bad value for --delay-ms: '0'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-boot-s", "-1"}).error ==
+        "bad value for --tactile-boot-s: '-1'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-boot-s", "8000"}).error ==
+        "bad value for --tactile-boot-s: '8000'");
   CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--interface", "can0"}).error ==
         "--interface and --tcp exclude each other");
   const ParsedOptions help = parse_sim_options({"--help"});

@@ -31,6 +31,8 @@ struct SimOptions {
   /// stops answering for a while. Equal values: never.
   double silence_start_s = 0.0;
   double silence_end_s = 0.0;
+  /// The DSACON32m ignores commands this long after power-up; a real one takes about 8 s.
+  double tactile_boot_s = 8.0;
 };
 
 struct ParsedOptions {
