@@ -61,13 +61,15 @@ long long monotonic_ns() {
 struct Opened {
   std::unique_ptr<sdh::link::ByteChannel> channel;
   std::string error;
+  std::uint16_t tcp_port = 0;  ///< the port listened on (--*-port 0 lets the kernel choose)
 };
 
 Opened open_stream(const SimOptions& options, sdh::link::CanStreamIds ids, std::uint16_t port) {
   if (options.transport == Transport::tcp) {
     auto opened = TcpListenChannel::open(port);
     if (!opened.channel) return {nullptr, opened.error};
-    return {std::make_unique<TcpListenChannel>(std::move(*opened.channel)), ""};
+    const std::uint16_t bound_port = opened.channel->port();
+    return {std::make_unique<TcpListenChannel>(std::move(*opened.channel)), "", bound_port};
   }
   auto opened = sdh::link::CanByteChannel::open(options.interface, ids, sdh::link::StreamEnd::hand);
   if (!opened.channel) return {nullptr, opened.error};
@@ -92,6 +94,9 @@ FaultConfig fault_config(const SimOptions& options, std::uint64_t stream) {
 DsaconServerConfig dsacon_config(const SimOptions& options) {
   DsaconServerConfig config;
   config.boot_delay_s = options.tactile_boot_s;
+  config.frame_blackout = {options.tactile_dropout_start_s, options.tactile_dropout_end_s};
+  config.frame_drop_probability = options.tactile_drop_rate;
+  config.frame_drop_seed = options.fault_seed + 2;  // independent of both streams' byte faults
   return config;
 }
 
@@ -136,8 +141,12 @@ int run(const SimOptions& options) {
   };
 
   install_stop_handlers();
-  std::printf("sdh-sim: %s on %s\n", scenario.name.c_str(),
-              options.transport == Transport::tcp ? "tcp 127.0.0.1" : options.interface.c_str());
+  if (options.transport == Transport::tcp) {
+    std::printf("sdh-sim: %s on tcp 127.0.0.1, sdh2 port %u, tactile port %u\n", scenario.name.c_str(),
+                unsigned{sdh2_stream.tcp_port}, unsigned{tactile_stream.tcp_port});
+  } else {
+    std::printf("sdh-sim: %s on %s\n", scenario.name.c_str(), options.interface.c_str());
+  }
   std::fflush(stdout);
 
   const auto truth_every_ticks = static_cast<long long>(std::lround(1000.0 / options.truth_rate_hz));
@@ -163,10 +172,12 @@ int run(const SimOptions& options) {
     if (truth.is_open() && ticks % truth_every_ticks == 0) truth << truth_json_line(simulator.truth());
     ++ticks;
   }
-  std::printf("sdh-sim: stopped after %.3f s of physics, %lld ticks (%lld late), %llu sdh2 requests, %llu frames\n",
+  std::printf("sdh-sim: stopped after %.3f s of physics, %lld ticks (%lld late), %llu sdh2 requests, "
+              "%llu frames (%llu left out by the dropout)\n",
               simulator.time_s(), ticks, overruns,
               static_cast<unsigned long long>(sdh2_server.counters().requests),
-              static_cast<unsigned long long>(dsacon_server.counters().frames_sent));
+              static_cast<unsigned long long>(dsacon_server.counters().frames_sent),
+              static_cast<unsigned long long>(dsacon_server.counters().frames_dropped));
   return 0;
 }
 

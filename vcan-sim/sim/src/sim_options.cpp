@@ -11,14 +11,17 @@ const char* const kSimUsage =
     "               [--truth FILE] [--truth-rate HZ] [--seconds N]\n"
     "               [--drop-rate P] [--duplicate-rate P] [--corrupt-rate P] [--delay-rate P]\n"
     "               [--delay-ms MS] [--silence START,END] [--fault-seed N]\n"
-    "               [--tactile-boot-s S]\n"
+    "               [--tactile-boot-s S] [--tactile-dropout START,END] [--tactile-drop-rate P]\n"
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
-    "  or with --tcp on 127.0.0.1 ports 2323 and 13000. --truth writes ground truth as JSON lines.\n"
+    "  or with --tcp on 127.0.0.1 ports 2323 and 13000 (port 0: a free one, printed at start-up).\n"
+    "  --truth writes ground truth as JSON lines.\n"
     "  --seconds 0 (the default) runs until SIGINT or SIGTERM. Rates are per byte, 0-1; a delayed\n"
     "  byte stalls its stream for --delay-ms (default 50); --silence makes both links carry nothing\n"
     "  from START to END seconds after the start. The tactile controller ignores commands for\n"
-    "  --tactile-boot-s after power-up (default 8, as a real DSACON32m; 0 for none).\n";
+    "  --tactile-boot-s after power-up (default 8, as a real DSACON32m; 0 for none). It pushes no\n"
+    "  frames from START to END seconds after the start with --tactile-dropout, and leaves out\n"
+    "  each pushed frame with probability P with --tactile-drop-rate.\n";
 
 namespace {
 
@@ -30,6 +33,13 @@ bool parse_double(std::string_view text, double& out) {
 /// A number within [min, max], for the options that bound their own range.
 bool parse_double_in(std::string_view text, double min, double max, double& out) {
   return parse_double(text, out) && out >= min && out <= max;
+}
+
+/// START,END in seconds after the start, END after START.
+bool parse_window(std::string_view text, double& start_s, double& end_s) {
+  const auto comma = text.find(',');
+  return comma != std::string_view::npos && parse_double(text.substr(0, comma), start_s) &&
+         parse_double(text.substr(comma + 1), end_s) && start_s >= 0.0 && end_s > start_s;
 }
 
 template <class Unsigned>
@@ -83,13 +93,11 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
       if (!parse_double(value, ms) || ms <= 0.0 || ms > 10'000.0) return bad();
       o.delay_s = ms / 1000.0;
     } else if (flag == "--silence") {
-      // START,END in seconds after the start
-      const auto comma = value.find(',');
-      if (comma == std::string::npos || !parse_double(value.substr(0, comma), o.silence_start_s) ||
-          !parse_double(value.substr(comma + 1), o.silence_end_s) || o.silence_start_s < 0.0 ||
-          o.silence_end_s <= o.silence_start_s) {
-        return bad();
-      }
+      if (!parse_window(value, o.silence_start_s, o.silence_end_s)) return bad();
+    } else if (flag == "--tactile-dropout") {
+      if (!parse_window(value, o.tactile_dropout_start_s, o.tactile_dropout_end_s)) return bad();
+    } else if (flag == "--tactile-drop-rate") {
+      if (!parse_double_in(value, 0.0, 1.0, o.tactile_drop_rate)) return bad();
     } else if (flag == "--tactile-boot-s") {
       // Up to a minute: longer is surely a unit mistake (milliseconds).
       if (!parse_double_in(value, 0.0, 60.0, o.tactile_boot_s)) return bad();

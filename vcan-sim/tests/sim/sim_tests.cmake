@@ -23,3 +23,11 @@ set_tests_properties("sdh-sim: a silence window, then answers" PROPERTIES TIMEOU
 add_test(NAME "sdh-sim: exit statuses" COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-exit-statuses $<TARGET_FILE:sdh-sim>
          ${SDH_SIM_SCENARIOS}/wood_block.toml)
 set_tests_properties("sdh-sim: exit statuses" PROPERTIES TIMEOUT 60)
+
+# sdh-sim live on TCP loopback as a child process, driven by the daemon's own link code.
+add_executable(sim_live_tests ${SDH_SIM_TEST_DIR}/live_sim.cpp ${SDH_SIM_TEST_DIR}/test_live_tactile.cpp)
+target_compile_definitions(sim_live_tests PRIVATE SDH_SIM_SCENARIO_DIR="${SDH_SIM_SCENARIOS}"
+                           SDH_SIM_BINARY="$<TARGET_FILE:sdh-sim>")
+target_link_libraries(sim_live_tests PRIVATE sdh_dsacon sdh_transport catch_main)
+add_dependencies(sim_live_tests sdh-sim)
+catch_discover_tests(sim_live_tests TEST_PREFIX "sdh-sim live: " PROPERTIES TIMEOUT 60)

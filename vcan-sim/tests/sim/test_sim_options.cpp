@@ -16,6 +16,8 @@ TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
   CHECK(parsed.options->seconds == 0.0);
   CHECK(parsed.options->truth_path.empty());
   CHECK(parsed.options->tactile_boot_s == 8.0);
+  CHECK(parsed.options->tactile_dropout_end_s == parsed.options->tactile_dropout_start_s);
+  CHECK(parsed.options->tactile_drop_rate == 0.0);
 }
 
 TEST_CASE("sdh-sim options take every flag") {
@@ -24,7 +26,7 @@ TEST_CASE("sdh-sim options take every flag") {
                          "t.jsonl", "--seconds", "2.5", "--drop-rate", "0.01", "--corrupt-rate", "0.002",
                          "--fault-seed", "7", "--truth-rate", "10", "--duplicate-rate", "0.003", "--delay-rate",
                          "0.004", "--delay-ms", "120", "--silence", "5,8.5",
-                         "--tactile-boot-s", "0.25"});
+                         "--tactile-boot-s", "0.25", "--tactile-dropout", "3,4.5", "--tactile-drop-rate", "0.1"});
   REQUIRE(parsed.options);
   const SimOptions& o = *parsed.options;
   CHECK(o.transport == Transport::tcp);
@@ -42,6 +44,9 @@ TEST_CASE("sdh-sim options take every flag") {
   CHECK(o.silence_start_s == 5.0);
   CHECK(o.silence_end_s == 8.5);
   CHECK(o.tactile_boot_s == 0.25);
+  CHECK(o.tactile_dropout_start_s == 3.0);
+  CHECK(o.tactile_dropout_end_s == 4.5);
+  CHECK(o.tactile_drop_rate == 0.1);
 }
 
 TEST_CASE("sdh-sim options refuse what cannot be run") {
@@ -58,6 +63,14 @@ TEST_CASE("sdh-sim options refuse what cannot be run") {
         "bad value for --tactile-boot-s: '-1'");
   CHECK(parse_sim_options({"--scenario", "a", "--tactile-boot-s", "8000"}).error ==
         "bad value for --tactile-boot-s: '8000'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "4,4"}).error ==
+        "bad value for --tactile-dropout: '4,4'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "-1,2"}).error ==
+        "bad value for --tactile-dropout: '-1,2'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "1,2x"}).error ==
+        "bad value for --tactile-dropout: '1,2x'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-drop-rate", "1.5"}).error ==
+        "bad value for --tactile-drop-rate: '1.5'");
   CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--interface", "can0"}).error ==
         "--interface and --tcp exclude each other");
   const ParsedOptions help = parse_sim_options({"--help"});

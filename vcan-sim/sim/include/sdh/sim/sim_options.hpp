@@ -1,6 +1,6 @@
 #pragma once
 // The sdh-sim command line: which scenario, which transport, where the ground truth goes, how
-// long to run and which byte faults to inject. Parsing only; nothing is opened here.
+// long to run and which faults to inject. Parsing only; nothing is opened here.
 
 #include <cstdint>
 #include <optional>
@@ -33,6 +33,11 @@ struct SimOptions {
   double silence_end_s = 0.0;
   /// The DSACON32m ignores commands this long after power-up; a real one takes about 8 s.
   double tactile_boot_s = 8.0;
+  /// Tactile dropout: the DSACON32m pushes no frames from start to end (seconds after the
+  /// start; equal values: never), and leaves out each pushed frame with tactile_drop_rate.
+  double tactile_dropout_start_s = 0.0;
+  double tactile_dropout_end_s = 0.0;
+  double tactile_drop_rate = 0.0;
 };
 
 struct ParsedOptions {
