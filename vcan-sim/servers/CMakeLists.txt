@@ -4,6 +4,7 @@
 # can run in a paced real-time loop.
 add_library(sdh_sim_servers STATIC
   src/can_error_injector.cpp
+  src/can_error_window.cpp
   src/delayed_bytes.cpp
   src/dsacon_server.cpp
   src/fault_channel.cpp

@@ -3,6 +3,7 @@
 set(SDH_SERVERS_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(sim_servers_tests
+  ${SDH_SERVERS_TEST_DIR}/test_can_error_window.cpp
   ${SDH_SERVERS_TEST_DIR}/test_dsacon_server.cpp
   ${SDH_SERVERS_TEST_DIR}/test_fault_channel.cpp
   ${SDH_SERVERS_TEST_DIR}/test_host_session.cpp
