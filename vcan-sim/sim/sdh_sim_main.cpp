@@ -7,6 +7,8 @@
 // overruns are counted and reported at exit. A writer thread would take it off the loop.
 
 #include "sdh/link/can_byte_channel.hpp"
+#include "sdh/sim/can_error_injector.hpp"
+#include "sdh/sim/can_error_window.hpp"
 #include "sdh/sim/dsacon_server.hpp"
 #include "sdh/sim/fault_channel.hpp"
 #include "sdh/sim/scenario.hpp"
@@ -24,6 +26,7 @@
 #include <exception>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -100,6 +103,17 @@ DsaconServerConfig dsacon_config(const SimOptions& options) {
   return config;
 }
 
+CanErrorWindow bus_fault_window(const SimOptions& options) {
+  CanErrorKind state = CanErrorKind::active;  // none: a window without frames
+  switch (options.bus_fault) {
+    case BusFault::none: break;
+    case BusFault::warning: state = CanErrorKind::warning; break;
+    case BusFault::passive: state = CanErrorKind::passive; break;
+    case BusFault::bus_off: state = CanErrorKind::bus_off; break;
+  }
+  return CanErrorWindow(state, {options.bus_fault_start_s, options.bus_fault_end_s});
+}
+
 int run(const SimOptions& options) {
   const Scenario scenario = load_scenario(options.scenario_path);
   const SimConfig config{};
@@ -125,6 +139,16 @@ int run(const SimOptions& options) {
       return 1;
     }
   }
+  std::optional<CanErrorInjector> bus_errors;
+  if (options.bus_fault != BusFault::none) {
+    CanErrorInjector::Opened opened = CanErrorInjector::open(options.interface);
+    if (!opened.injector) {
+      std::fprintf(stderr, "sdh-sim: %s\n", opened.error.c_str());
+      return 1;
+    }
+    bus_errors.emplace(std::move(*opened.injector));
+  }
+  CanErrorWindow bus_fault = bus_fault_window(options);
   // Rates of 0 pass every byte through unchanged, so the decorators are always there.
   FaultChannel sdh2_channel(*sdh2_stream.channel, fault_config(options, 0));
   FaultChannel tactile_channel(*tactile_stream.channel, fault_config(options, 1));
@@ -169,6 +193,12 @@ int run(const SimOptions& options) {
     const double now_s = static_cast<double>(now_ns - start_ns) * 1e-9;
     serve(sdh2_server, sdh2_channel, now_s);
     serve(dsacon_server, tactile_channel, now_s);
+    if (bus_errors) {
+      // A frame the kernel refuses (its queue full) is due again next tick.
+      if (const std::optional<CanErrorKind> kind = bus_fault.due(now_s); kind && bus_errors->inject(*kind)) {
+        bus_fault.sent();
+      }
+    }
     if (truth.is_open() && ticks % truth_every_ticks == 0) truth << truth_json_line(simulator.truth());
     ++ticks;
   }
@@ -178,6 +208,11 @@ int run(const SimOptions& options) {
               static_cast<unsigned long long>(sdh2_server.counters().requests),
               static_cast<unsigned long long>(dsacon_server.counters().frames_sent),
               static_cast<unsigned long long>(dsacon_server.counters().frames_dropped));
+  if (bus_errors) {
+    std::printf("sdh-sim: %llu error frames written, %llu refused by the kernel\n",
+                static_cast<unsigned long long>(bus_errors->counters().sent),
+                static_cast<unsigned long long>(bus_errors->counters().failed));
+  }
   return 0;
 }
 

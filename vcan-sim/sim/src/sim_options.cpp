@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <string_view>
+#include <utility>
 
 namespace sdh::sim {
 
@@ -12,6 +13,7 @@ const char* const kSimUsage =
     "               [--drop-rate P] [--duplicate-rate P] [--corrupt-rate P] [--delay-rate P]\n"
     "               [--delay-ms MS] [--silence START,END] [--fault-seed N]\n"
     "               [--tactile-boot-s S] [--tactile-dropout START,END] [--tactile-drop-rate P]\n"
+    "               [--error-frames warning|passive|bus-off,START,END]\n"
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
     "  or with --tcp on 127.0.0.1 ports 2323 and 13000 (port 0: a free one, printed at start-up).\n"
@@ -21,7 +23,9 @@ const char* const kSimUsage =
     "  from START to END seconds after the start. The tactile controller ignores commands for\n"
     "  --tactile-boot-s after power-up (default 8, as a real DSACON32m; 0 for none). It pushes no\n"
     "  frames from START to END seconds after the start with --tactile-dropout, and leaves out\n"
-    "  each pushed frame with probability P with --tactile-drop-rate.\n";
+    "  each pushed frame with probability P with --tactile-drop-rate. On CAN, --error-frames writes\n"
+    "  the error frames of a bus going error warning, error passive or bus-off at START (through\n"
+    "  the states on the way) and recovering at END; the links themselves keep working.\n";
 
 namespace {
 
@@ -40,6 +44,19 @@ bool parse_window(std::string_view text, double& start_s, double& end_s) {
   const auto comma = text.find(',');
   return comma != std::string_view::npos && parse_double(text.substr(0, comma), start_s) &&
          parse_double(text.substr(comma + 1), end_s) && start_s >= 0.0 && end_s > start_s;
+}
+
+/// warning, passive or bus-off.
+bool parse_bus_fault(std::string_view text, BusFault& out) {
+  constexpr std::pair<std::string_view, BusFault> kNames[] = {
+      {"warning", BusFault::warning}, {"passive", BusFault::passive}, {"bus-off", BusFault::bus_off}};
+  for (const auto& [name, fault] : kNames) {
+    if (text == name) {
+      out = fault;
+      return true;
+    }
+  }
+  return false;
 }
 
 template <class Unsigned>
@@ -101,6 +118,13 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
     } else if (flag == "--tactile-boot-s") {
       // Up to a minute: longer is surely a unit mistake (milliseconds).
       if (!parse_double_in(value, 0.0, 60.0, o.tactile_boot_s)) return bad();
+    } else if (flag == "--error-frames") {
+      // STATE,START,END
+      const auto comma = value.find(',');
+      if (comma == std::string::npos || !parse_bus_fault(std::string_view(value).substr(0, comma), o.bus_fault) ||
+          !parse_window(std::string_view(value).substr(comma + 1), o.bus_fault_start_s, o.bus_fault_end_s)) {
+        return bad();
+      }
     } else if (flag == "--fault-seed") {
       if (!parse_unsigned(value, o.fault_seed)) return bad();
     } else {
@@ -109,6 +133,9 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
   }
   if (o.scenario_path.empty()) return failure("--scenario is required");
   if (interface_given && o.transport == Transport::tcp) return failure("--interface and --tcp exclude each other");
+  if (o.bus_fault != BusFault::none && o.transport == Transport::tcp) {
+    return failure("--error-frames needs CAN: TCP has no error frames");
+  }
   return {o, ""};
 }
 

@@ -13,6 +13,8 @@ catch_discover_tests(sim_plant_tests TEST_PREFIX "sdh-sim: ")
 
 sdh_add_vcan_test(NAME "sdh-sim on vcan" COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-on-vcan $<TARGET_FILE:sdh-sim>
                   ${SDH_SIM_SCENARIOS}/wood_block.toml TIMEOUT 120)
+sdh_add_vcan_test(NAME "sdh-sim error frames on vcan" COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-error-frames
+                  $<TARGET_FILE:sdh-sim> ${SDH_SIM_SCENARIOS}/wood_block.toml TIMEOUT 120)
 
 add_test(NAME "sdh-sim: on tcp loopback"
          COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-on-tcp $<TARGET_FILE:sdh-sim> ${SDH_SIM_SCENARIOS}/wood_block.toml)

@@ -18,6 +18,7 @@ TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
   CHECK(parsed.options->tactile_boot_s == 8.0);
   CHECK(parsed.options->tactile_dropout_end_s == parsed.options->tactile_dropout_start_s);
   CHECK(parsed.options->tactile_drop_rate == 0.0);
+  CHECK(parsed.options->bus_fault == BusFault::none);
 }
 
 TEST_CASE("sdh-sim options take every flag") {
@@ -47,6 +48,26 @@ TEST_CASE("sdh-sim options take every flag") {
   CHECK(o.tactile_dropout_start_s == 3.0);
   CHECK(o.tactile_dropout_end_s == 4.5);
   CHECK(o.tactile_drop_rate == 0.1);
+}
+
+TEST_CASE("sdh-sim options take a CAN bus fault window") {
+  const ParsedOptions parsed = parse_sim_options({"--scenario", "a", "--error-frames", "bus-off,2,3.5"});
+  REQUIRE(parsed.options);
+  CHECK(parsed.options->bus_fault == BusFault::bus_off);
+  CHECK(parsed.options->bus_fault_start_s == 2.0);
+  CHECK(parsed.options->bus_fault_end_s == 3.5);
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "warning,0,1"}).options->bus_fault ==
+        BusFault::warning);
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive,0,1"}).options->bus_fault ==
+        BusFault::passive);
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "busoff,2,3"}).error ==
+        "bad value for --error-frames: 'busoff,2,3'");
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive,3,2"}).error ==
+        "bad value for --error-frames: 'passive,3,2'");
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive"}).error ==
+        "bad value for --error-frames: 'passive'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--error-frames", "passive,1,2"}).error ==
+        "--error-frames needs CAN: TCP has no error frames");
 }
 
 TEST_CASE("sdh-sim options refuse what cannot be run") {

@@ -11,6 +11,9 @@ namespace sdh::sim {
 
 enum class Transport : std::uint8_t { can, tcp };
 
+/// The bus state a CAN fault window announces with error frames.
+enum class BusFault : std::uint8_t { none, warning, passive, bus_off };
+
 struct SimOptions {
   std::string scenario_path;
   Transport transport = Transport::can;
@@ -38,6 +41,11 @@ struct SimOptions {
   double tactile_dropout_start_s = 0.0;
   double tactile_dropout_end_s = 0.0;
   double tactile_drop_rate = 0.0;
+  /// CAN only: error frames put the bus into `bus_fault` from bus_fault_start_s to
+  /// bus_fault_end_s after the start, and bring it back at the end.
+  BusFault bus_fault = BusFault::none;
+  double bus_fault_start_s = 0.0;
+  double bus_fault_end_s = 0.0;
 };
 
 struct ParsedOptions {
