@@ -119,3 +119,67 @@ TEST_CASE("A box pressing on the pad's joint end reads in the first row") {
   CHECK(c.along_mm < 3.4);
   CHECK(c.force_n == Approx(truth.normal_force_n).epsilon(0.10));
 }
+
+TEST_CASE("A synthesised load on a proximal pad reads back with its force and place") {
+  // The proximal pads are 14 full rows (47.6 mm); matrices 0 and 4 are fingers 0 and 2.
+  for (int matrix : {0, 4}) {
+    for (double along_mm : {2.0, 10.0, 23.8, 35.1, 45.5}) {
+      for (double force_n : {2.0, 5.0}) {
+        CAPTURE(matrix, along_mm, force_n);
+        const TactileSynth synth = settled(matrix, along_mm, force_n);
+        const Contact c = read_pad(synth.frame(), matrix);
+        REQUIRE(c.present);
+        CHECK(c.force_n == Approx(force_n).epsilon(0.10));
+        CHECK(c.along_mm == Approx(along_mm).margin(1.0));
+        CHECK(c.across_mm == Approx(0.0).margin(0.3));
+        CHECK_FALSE(read_pad(synth.frame(), matrix + 1).present);  // its own finger's fingertip
+        CHECK_FALSE(read_pad(synth.frame(), 4 - matrix).present);  // the other finger's proximal pad
+      }
+    }
+  }
+}
+
+namespace {
+
+/// A cylinder pressed between the two proximal pads: links upright (their pads' surfaces
+/// vertical, 12 mm inside each link's axis, so 42 mm apart), distal links straight on, the
+/// cylinder `squeeze_mm` wider on each side and centred `centre_z_mm` up, where it touches the
+/// pads on their surface's joint-end side `centre_z_mm` − 24 mm along.
+Scenario cylinder_between_proximal_pads(double centre_z_mm, double squeeze_mm) {
+  const ProximalPadShape pad;
+  Scenario s = shipped("plastic_cylinder");
+  s.object.radius_mm = 0.5 * HandGeometry{}.base_distance_mm - pad.surface_x_mm + squeeze_mm;
+  s.object.x_mm = 0.5 * HandGeometry{}.base_distance_mm;
+  s.object.z_mm = centre_z_mm;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("In a simulated proximal pinch the proximal pads read the true contact force and place") {
+  const ProximalPadShape pad;
+  for (double centre_z_mm : {38.0, 54.0}) {
+    CAPTURE(centre_z_mm);
+    Simulator sim(cylinder_between_proximal_pads(centre_z_mm, 0.25));
+    sim.set_targets({deg_to_rad(90.0), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+    sim.start_move();
+    run(sim, 1.5);
+    REQUIRE(sim.truth().released);
+    REQUIRE_FALSE(sim.truth().dropped);
+    for (int finger = 0; finger < 2; ++finger) {
+      CAPTURE(finger);
+      const PadTruth& truth = sim.truth().pads[finger * 2];
+      const int matrix = finger == 0 ? 0 : 4;
+      const Contact c = read_pad(sim.tactile_frame(), matrix);
+      REQUIRE(truth.contact);
+      REQUIRE(c.present);
+      CHECK(truth.normal_force_n > 2.0);  // where the fingertip tests read back reliably too
+      CHECK(c.force_n == Approx(truth.normal_force_n).epsilon(0.10));
+      CHECK(c.along_mm == Approx(truth.along_mm).margin(1.0));
+      // The truth itself where the geometry puts it: level with the cylinder's centre.
+      CHECK(truth.along_mm == Approx(centre_z_mm - pad.start_z_mm).margin(1.0));
+      CHECK_FALSE(sim.truth().pads[finger * 2 + 1].contact);
+      CHECK_FALSE(read_pad(sim.tactile_frame(), matrix + 1).present);
+    }
+  }
+}
