@@ -7,6 +7,11 @@ add_library(sdh_sim_plants STATIC
 target_include_directories(sdh_sim_plants PUBLIC include)
 target_link_libraries(sdh_sim_plants PUBLIC sdh_sim sdh_sim_servers)
 
+# Ground truth off the paced loop: the writer thread, the file and the Unix socket's readers.
+add_library(sdh_sim_truth_out STATIC src/truth_socket.cpp src/truth_writer.cpp)
+target_include_directories(sdh_sim_truth_out PUBLIC include)
+target_link_libraries(sdh_sim_truth_out PUBLIC sdh_sim sdh_rt)
+
 add_library(sdh_sim_options STATIC src/sim_options.cpp)
 target_include_directories(sdh_sim_options PUBLIC include)
 

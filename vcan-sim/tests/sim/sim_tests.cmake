@@ -5,10 +5,11 @@ set(SDH_SIM_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(SDH_SIM_SCENARIOS ${SDH_SIM_TEST_DIR}/../../scenarios)
 
 add_executable(sim_plant_tests ${SDH_SIM_TEST_DIR}/test_lockstep_session.cpp ${SDH_SIM_TEST_DIR}/test_sim_options.cpp
-               ${SDH_SIM_TEST_DIR}/test_simulator_plants.cpp)
+               ${SDH_SIM_TEST_DIR}/test_simulator_plants.cpp ${SDH_SIM_TEST_DIR}/test_truth_socket.cpp
+               ${SDH_SIM_TEST_DIR}/test_truth_writer.cpp)
 target_compile_definitions(sim_plant_tests PRIVATE SDH_SIM_SCENARIO_DIR="${SDH_SIM_SCENARIOS}")
 target_include_directories(sim_plant_tests PRIVATE ${SDH_SIM_TEST_DIR}/../servers ${SDH_SIM_TEST_DIR}/../physics)
-target_link_libraries(sim_plant_tests PRIVATE sdh_sim_plants sdh_sim_options catch_main)
+target_link_libraries(sim_plant_tests PRIVATE sdh_sim_plants sdh_sim_options sdh_sim_truth_out catch_main)
 catch_discover_tests(sim_plant_tests TEST_PREFIX "sdh-sim: ")
 
 sdh_add_vcan_test(NAME "sdh-sim on vcan" COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-on-vcan $<TARGET_FILE:sdh-sim>
