@@ -2,9 +2,9 @@
 // clock_nanosleep on absolute CLOCK_MONOTONIC deadlines (so sleeping never accumulates drift),
 // and both protocol servers are polled every millisecond on the same clock.
 //
-// Ground truth is written from the main loop at --truth-rate (50 Hz). Buffered file output in the
-// paced loop is acceptable for now: a late tick is caught up by the next deadlines, and the
-// overruns are counted and reported at exit. A writer thread would take it off the loop.
+// Ground truth is sampled in the loop at --truth-rate (50 Hz) into a fixed-capacity queue, and
+// written by a thread of its own to the truth file and the truth socket's readers, so neither a
+// slow disk nor a slow reader can make a tick late.
 
 #include "sdh/link/can_byte_channel.hpp"
 #include "sdh/sim/can_error_injector.hpp"
@@ -18,13 +18,12 @@
 #include "sdh/sim/simulator_joint_plant.hpp"
 #include "sdh/sim/simulator_tactile_plant.hpp"
 #include "sdh/sim/tcp_listen_channel.hpp"
-#include "sdh/sim/truth.hpp"
+#include "sdh/sim/truth_writer.hpp"
 
 #include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <exception>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -114,6 +113,20 @@ CanErrorWindow bus_fault_window(const SimOptions& options) {
   return CanErrorWindow(state, {options.bus_fault_start_s, options.bus_fault_end_s});
 }
 
+void report_truth(const TruthWriter& truth) {
+  const TruthWriterCounters& c = truth.counters();
+  std::printf("sdh-sim: truth: %llu lines, %llu samples lost to a full queue, %llu lines lost by the file\n",
+              static_cast<unsigned long long>(c.lines_written), static_cast<unsigned long long>(c.samples_lost),
+              static_cast<unsigned long long>(c.file_lines_lost));
+  if (const TruthSocket* socket = truth.socket()) {
+    const TruthSocketCounters& s = socket->counters();
+    std::printf("sdh-sim: truth socket: %llu readers (%llu refused), %llu lines sent, %llu dropped for readers "
+                "that fell behind\n",
+                static_cast<unsigned long long>(s.readers_accepted), static_cast<unsigned long long>(s.readers_refused),
+                static_cast<unsigned long long>(s.lines_sent), static_cast<unsigned long long>(s.lines_dropped));
+  }
+}
+
 int run(const SimOptions& options) {
   const Scenario scenario = load_scenario(options.scenario_path);
   const SimConfig config{};
@@ -131,13 +144,14 @@ int run(const SimOptions& options) {
     std::fprintf(stderr, "sdh-sim: %s\n", tactile_stream.error.c_str());
     return 1;
   }
-  std::ofstream truth;
-  if (!options.truth_path.empty()) {
-    truth.open(options.truth_path);
-    if (!truth) {
-      std::fprintf(stderr, "sdh-sim: cannot write the truth file %s\n", options.truth_path.c_str());
+  std::unique_ptr<TruthWriter> truth;
+  if (!options.truth_path.empty() || !options.truth_socket_path.empty()) {
+    TruthWriter::Opened opened = TruthWriter::open(options.truth_path, options.truth_socket_path);
+    if (!opened.writer) {
+      std::fprintf(stderr, "sdh-sim: %s\n", opened.error.c_str());
       return 1;
     }
+    truth = std::move(opened.writer);
   }
   std::optional<CanErrorInjector> bus_errors;
   if (options.bus_fault != BusFault::none) {
@@ -174,6 +188,7 @@ int run(const SimOptions& options) {
   std::fflush(stdout);
 
   const auto truth_every_ticks = static_cast<long long>(std::lround(1000.0 / options.truth_rate_hz));
+  if (truth) truth->start();
   const long long start_ns = monotonic_ns();
   const long long end_ns = options.seconds > 0.0 ? start_ns + std::llround(options.seconds * 1e9) : -1;
   long long deadline_ns = start_ns;
@@ -199,7 +214,7 @@ int run(const SimOptions& options) {
         bus_fault.sent();
       }
     }
-    if (truth.is_open() && ticks % truth_every_ticks == 0) truth << truth_json_line(simulator.truth());
+    if (truth && ticks % truth_every_ticks == 0) truth->push(simulator.truth());
     ++ticks;
   }
   std::printf("sdh-sim: stopped after %.3f s of physics, %lld ticks (%lld late), %llu sdh2 requests, "
@@ -208,6 +223,10 @@ int run(const SimOptions& options) {
               static_cast<unsigned long long>(sdh2_server.counters().requests),
               static_cast<unsigned long long>(dsacon_server.counters().frames_sent),
               static_cast<unsigned long long>(dsacon_server.counters().frames_dropped));
+  if (truth) {
+    truth->stop();
+    report_truth(*truth);
+  }
   if (bus_errors) {
     std::printf("sdh-sim: %llu error frames written, %llu refused by the kernel\n",
                 static_cast<unsigned long long>(bus_errors->counters().sent),

@@ -9,7 +9,7 @@ namespace sdh::sim {
 
 const char* const kSimUsage =
     "usage: sdh-sim --scenario FILE [--interface IFACE | --tcp] [--sdh2-port N] [--tactile-port N]\n"
-    "               [--truth FILE] [--truth-rate HZ] [--seconds N]\n"
+    "               [--truth FILE] [--truth-socket PATH] [--truth-rate HZ] [--seconds N]\n"
     "               [--drop-rate P] [--duplicate-rate P] [--corrupt-rate P] [--delay-rate P]\n"
     "               [--delay-ms MS] [--silence START,END] [--fault-seed N]\n"
     "               [--tactile-boot-s S] [--tactile-dropout START,END] [--tactile-drop-rate P]\n"
@@ -17,7 +17,8 @@ const char* const kSimUsage =
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
     "  or with --tcp on 127.0.0.1 ports 2323 and 13000 (port 0: a free one, printed at start-up).\n"
-    "  --truth writes ground truth as JSON lines.\n"
+    "  --truth writes ground truth as JSON lines to FILE, --truth-socket streams them to every\n"
+    "  reader of a Unix stream socket at PATH (a reader that falls behind loses whole lines).\n"
     "  --seconds 0 (the default) runs until SIGINT or SIGTERM. Rates are per byte, 0-1; a delayed\n"
     "  byte stalls its stream for --delay-ms (default 50); --silence makes both links carry nothing\n"
     "  from START to END seconds after the start. The tactile controller ignores commands for\n"
@@ -93,6 +94,9 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
       if (!parse_unsigned(value, o.tactile_port)) return bad();
     } else if (flag == "--truth") {
       o.truth_path = value;
+    } else if (flag == "--truth-socket") {
+      if (value.empty()) return bad();
+      o.truth_socket_path = value;
     } else if (flag == "--truth-rate") {
       if (!parse_double(value, o.truth_rate_hz) || o.truth_rate_hz <= 0.0 || o.truth_rate_hz > 1000.0) return bad();
     } else if (flag == "--seconds") {

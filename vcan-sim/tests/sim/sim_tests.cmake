@@ -28,9 +28,14 @@ add_test(NAME "sdh-sim: exit statuses" COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-exit-
 set_tests_properties("sdh-sim: exit statuses" PROPERTIES TIMEOUT 60)
 
 # sdh-sim live on TCP loopback as a child process, driven by the daemon's own link code.
-add_executable(sim_live_tests ${SDH_SIM_TEST_DIR}/live_sim.cpp ${SDH_SIM_TEST_DIR}/test_live_tactile.cpp)
+# nlohmann-json reads the truth lines back as JSON.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(sim_live_tests ${SDH_SIM_TEST_DIR}/live_sim.cpp ${SDH_SIM_TEST_DIR}/test_live_tactile.cpp
+               ${SDH_SIM_TEST_DIR}/test_live_truth.cpp)
 target_compile_definitions(sim_live_tests PRIVATE SDH_SIM_SCENARIO_DIR="${SDH_SIM_SCENARIOS}"
                            SDH_SIM_BINARY="$<TARGET_FILE:sdh-sim>")
-target_link_libraries(sim_live_tests PRIVATE sdh_dsacon sdh_transport catch_main)
+target_include_directories(sim_live_tests PRIVATE ${SDH_SIM_TEST_DIR}/../physics)
+target_link_libraries(sim_live_tests PRIVATE sdh_dsacon sdh_sdh2 sdh_transport sdh_sim nlohmann_json::nlohmann_json
+                      catch_main)
 add_dependencies(sim_live_tests sdh-sim)
 catch_discover_tests(sim_live_tests TEST_PREFIX "sdh-sim live: " PROPERTIES TIMEOUT 60)

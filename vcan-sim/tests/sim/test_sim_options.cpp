@@ -15,6 +15,7 @@ TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
   CHECK(parsed.options->tactile_port == 13000);
   CHECK(parsed.options->seconds == 0.0);
   CHECK(parsed.options->truth_path.empty());
+  CHECK(parsed.options->truth_socket_path.empty());
   CHECK(parsed.options->tactile_boot_s == 8.0);
   CHECK(parsed.options->tactile_dropout_end_s == parsed.options->tactile_dropout_start_s);
   CHECK(parsed.options->tactile_drop_rate == 0.0);
@@ -27,7 +28,8 @@ TEST_CASE("sdh-sim options take every flag") {
                          "t.jsonl", "--seconds", "2.5", "--drop-rate", "0.01", "--corrupt-rate", "0.002",
                          "--fault-seed", "7", "--truth-rate", "10", "--duplicate-rate", "0.003", "--delay-rate",
                          "0.004", "--delay-ms", "120", "--silence", "5,8.5",
-                         "--tactile-boot-s", "0.25", "--tactile-dropout", "3,4.5", "--tactile-drop-rate", "0.1"});
+                         "--tactile-boot-s", "0.25", "--tactile-dropout", "3,4.5", "--tactile-drop-rate", "0.1",
+                         "--truth-socket", "/run/t.sock"});
   REQUIRE(parsed.options);
   const SimOptions& o = *parsed.options;
   CHECK(o.transport == Transport::tcp);
@@ -48,6 +50,7 @@ TEST_CASE("sdh-sim options take every flag") {
   CHECK(o.tactile_dropout_start_s == 3.0);
   CHECK(o.tactile_dropout_end_s == 4.5);
   CHECK(o.tactile_drop_rate == 0.1);
+  CHECK(o.truth_socket_path == "/run/t.sock");
 }
 
 TEST_CASE("sdh-sim options take a CAN bus fault window") {
@@ -92,6 +95,7 @@ TEST_CASE("sdh-sim options refuse what cannot be run") {
         "bad value for --tactile-dropout: '1,2x'");
   CHECK(parse_sim_options({"--scenario", "a", "--tactile-drop-rate", "1.5"}).error ==
         "bad value for --tactile-drop-rate: '1.5'");
+  CHECK(parse_sim_options({"--scenario", "a", "--truth-socket", ""}).error == "bad value for --truth-socket: ''");
   CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--interface", "can0"}).error ==
         "--interface and --tcp exclude each other");
   const ParsedOptions help = parse_sim_options({"--help"});

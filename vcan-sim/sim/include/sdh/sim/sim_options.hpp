@@ -21,6 +21,8 @@ struct SimOptions {
   std::uint16_t sdh2_port = 2323;
   std::uint16_t tactile_port = 13000;
   std::string truth_path;  ///< empty: no ground truth written
+  /// A Unix stream socket to listen on, streaming the truth lines to every reader; empty: none.
+  std::string truth_socket_path;
   double seconds = 0.0;    ///< 0: until SIGINT or SIGTERM
   double truth_rate_hz = 50.0;
   /// Per-byte fault rates, applied to both directions of both streams.
