@@ -2,11 +2,13 @@
 // clock_nanosleep on absolute CLOCK_MONOTONIC deadlines (so sleeping never accumulates drift),
 // and both protocol servers are polled every millisecond on the same clock.
 //
-// Ground truth is written from the main loop at --truth-rate (50 Hz). Buffered file output in the
-// paced loop is acceptable for now: a late tick is caught up by the next deadlines, and the
-// overruns are counted and reported at exit. A writer thread would take it off the loop.
+// Ground truth is sampled in the loop at --truth-rate (50 Hz) into a fixed-capacity queue, and
+// written by a thread of its own to the truth file and the truth socket's readers, so neither a
+// slow disk nor a slow reader can make a tick late.
 
 #include "sdh/link/can_byte_channel.hpp"
+#include "sdh/sim/can_error_injector.hpp"
+#include "sdh/sim/can_error_window.hpp"
 #include "sdh/sim/dsacon_server.hpp"
 #include "sdh/sim/fault_channel.hpp"
 #include "sdh/sim/scenario.hpp"
@@ -16,14 +18,14 @@
 #include "sdh/sim/simulator_joint_plant.hpp"
 #include "sdh/sim/simulator_tactile_plant.hpp"
 #include "sdh/sim/tcp_listen_channel.hpp"
-#include "sdh/sim/truth.hpp"
+#include "sdh/sim/truth_writer.hpp"
 
 #include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <exception>
-#include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,13 +63,15 @@ long long monotonic_ns() {
 struct Opened {
   std::unique_ptr<sdh::link::ByteChannel> channel;
   std::string error;
+  std::uint16_t tcp_port = 0;  ///< the port listened on (--*-port 0 lets the kernel choose)
 };
 
 Opened open_stream(const SimOptions& options, sdh::link::CanStreamIds ids, std::uint16_t port) {
   if (options.transport == Transport::tcp) {
     auto opened = TcpListenChannel::open(port);
     if (!opened.channel) return {nullptr, opened.error};
-    return {std::make_unique<TcpListenChannel>(std::move(*opened.channel)), ""};
+    const std::uint16_t bound_port = opened.channel->port();
+    return {std::make_unique<TcpListenChannel>(std::move(*opened.channel)), "", bound_port};
   }
   auto opened = sdh::link::CanByteChannel::open(options.interface, ids, sdh::link::StreamEnd::hand);
   if (!opened.channel) return {nullptr, opened.error};
@@ -89,6 +93,40 @@ FaultConfig fault_config(const SimOptions& options, std::uint64_t stream) {
   return config;
 }
 
+DsaconServerConfig dsacon_config(const SimOptions& options) {
+  DsaconServerConfig config;
+  config.boot_delay_s = options.tactile_boot_s;
+  config.frame_blackout = {options.tactile_dropout_start_s, options.tactile_dropout_end_s};
+  config.frame_drop_probability = options.tactile_drop_rate;
+  config.frame_drop_seed = options.fault_seed + 2;  // independent of both streams' byte faults
+  return config;
+}
+
+CanErrorWindow bus_fault_window(const SimOptions& options) {
+  CanErrorKind state = CanErrorKind::active;  // none: a window without frames
+  switch (options.bus_fault) {
+    case BusFault::none: break;
+    case BusFault::warning: state = CanErrorKind::warning; break;
+    case BusFault::passive: state = CanErrorKind::passive; break;
+    case BusFault::bus_off: state = CanErrorKind::bus_off; break;
+  }
+  return CanErrorWindow(state, {options.bus_fault_start_s, options.bus_fault_end_s});
+}
+
+void report_truth(const TruthWriter& truth) {
+  const TruthWriterCounters& c = truth.counters();
+  std::printf("sdh-sim: truth: %llu lines, %llu samples lost to a full queue, %llu lines lost by the file\n",
+              static_cast<unsigned long long>(c.lines_written), static_cast<unsigned long long>(c.samples_lost),
+              static_cast<unsigned long long>(c.file_lines_lost));
+  if (const TruthSocket* socket = truth.socket()) {
+    const TruthSocketCounters& s = socket->counters();
+    std::printf("sdh-sim: truth socket: %llu readers (%llu refused), %llu lines sent, %llu dropped for readers "
+                "that fell behind\n",
+                static_cast<unsigned long long>(s.readers_accepted), static_cast<unsigned long long>(s.readers_refused),
+                static_cast<unsigned long long>(s.lines_sent), static_cast<unsigned long long>(s.lines_dropped));
+  }
+}
+
 int run(const SimOptions& options) {
   const Scenario scenario = load_scenario(options.scenario_path);
   const SimConfig config{};
@@ -106,19 +144,30 @@ int run(const SimOptions& options) {
     std::fprintf(stderr, "sdh-sim: %s\n", tactile_stream.error.c_str());
     return 1;
   }
-  std::ofstream truth;
-  if (!options.truth_path.empty()) {
-    truth.open(options.truth_path);
-    if (!truth) {
-      std::fprintf(stderr, "sdh-sim: cannot write the truth file %s\n", options.truth_path.c_str());
+  std::unique_ptr<TruthWriter> truth;
+  if (!options.truth_path.empty() || !options.truth_socket_path.empty()) {
+    TruthWriter::Opened opened = TruthWriter::open(options.truth_path, options.truth_socket_path);
+    if (!opened.writer) {
+      std::fprintf(stderr, "sdh-sim: %s\n", opened.error.c_str());
       return 1;
     }
+    truth = std::move(opened.writer);
   }
+  std::optional<CanErrorInjector> bus_errors;
+  if (options.bus_fault != BusFault::none) {
+    CanErrorInjector::Opened opened = CanErrorInjector::open(options.interface);
+    if (!opened.injector) {
+      std::fprintf(stderr, "sdh-sim: %s\n", opened.error.c_str());
+      return 1;
+    }
+    bus_errors.emplace(std::move(*opened.injector));
+  }
+  CanErrorWindow bus_fault = bus_fault_window(options);
   // Rates of 0 pass every byte through unchanged, so the decorators are always there.
   FaultChannel sdh2_channel(*sdh2_stream.channel, fault_config(options, 0));
   FaultChannel tactile_channel(*tactile_stream.channel, fault_config(options, 1));
   Sdh2Server sdh2_server(joints);
-  DsaconServer dsacon_server(tactile);
+  DsaconServer dsacon_server(tactile, dsacon_config(options));
 
   // The caller of a server services its channel: before, to take what arrived, and after, to
   // put the replies on the wire within the same tick.
@@ -130,11 +179,16 @@ int run(const SimOptions& options) {
   };
 
   install_stop_handlers();
-  std::printf("sdh-sim: %s on %s\n", scenario.name.c_str(),
-              options.transport == Transport::tcp ? "tcp 127.0.0.1" : options.interface.c_str());
+  if (options.transport == Transport::tcp) {
+    std::printf("sdh-sim: %s on tcp 127.0.0.1, sdh2 port %u, tactile port %u\n", scenario.name.c_str(),
+                unsigned{sdh2_stream.tcp_port}, unsigned{tactile_stream.tcp_port});
+  } else {
+    std::printf("sdh-sim: %s on %s\n", scenario.name.c_str(), options.interface.c_str());
+  }
   std::fflush(stdout);
 
   const auto truth_every_ticks = static_cast<long long>(std::lround(1000.0 / options.truth_rate_hz));
+  if (truth) truth->start();
   const long long start_ns = monotonic_ns();
   const long long end_ns = options.seconds > 0.0 ? start_ns + std::llround(options.seconds * 1e9) : -1;
   long long deadline_ns = start_ns;
@@ -154,13 +208,30 @@ int run(const SimOptions& options) {
     const double now_s = static_cast<double>(now_ns - start_ns) * 1e-9;
     serve(sdh2_server, sdh2_channel, now_s);
     serve(dsacon_server, tactile_channel, now_s);
-    if (truth.is_open() && ticks % truth_every_ticks == 0) truth << truth_json_line(simulator.truth());
+    if (bus_errors) {
+      // A frame the kernel refuses (its queue full) is due again next tick.
+      if (const std::optional<CanErrorKind> kind = bus_fault.due(now_s); kind && bus_errors->inject(*kind)) {
+        bus_fault.sent();
+      }
+    }
+    if (truth && ticks % truth_every_ticks == 0) truth->push(simulator.truth());
     ++ticks;
   }
-  std::printf("sdh-sim: stopped after %.3f s of physics, %lld ticks (%lld late), %llu sdh2 requests, %llu frames\n",
+  std::printf("sdh-sim: stopped after %.3f s of physics, %lld ticks (%lld late), %llu sdh2 requests, "
+              "%llu frames (%llu left out by the dropout)\n",
               simulator.time_s(), ticks, overruns,
               static_cast<unsigned long long>(sdh2_server.counters().requests),
-              static_cast<unsigned long long>(dsacon_server.counters().frames_sent));
+              static_cast<unsigned long long>(dsacon_server.counters().frames_sent),
+              static_cast<unsigned long long>(dsacon_server.counters().frames_dropped));
+  if (truth) {
+    truth->stop();
+    report_truth(*truth);
+  }
+  if (bus_errors) {
+    std::printf("sdh-sim: %llu error frames written, %llu refused by the kernel\n",
+                static_cast<unsigned long long>(bus_errors->counters().sent),
+                static_cast<unsigned long long>(bus_errors->counters().failed));
+  }
   return 0;
 }
 

@@ -3,26 +3,61 @@
 #include <charconv>
 #include <cmath>
 #include <string_view>
+#include <utility>
 
 namespace sdh::sim {
 
 const char* const kSimUsage =
     "usage: sdh-sim --scenario FILE [--interface IFACE | --tcp] [--sdh2-port N] [--tactile-port N]\n"
-    "               [--truth FILE] [--truth-rate HZ] [--seconds N]\n"
+    "               [--truth FILE] [--truth-socket PATH] [--truth-rate HZ] [--seconds N]\n"
     "               [--drop-rate P] [--duplicate-rate P] [--corrupt-rate P] [--delay-rate P]\n"
     "               [--delay-ms MS] [--silence START,END] [--fault-seed N]\n"
+    "               [--tactile-boot-s S] [--tactile-dropout START,END] [--tactile-drop-rate P]\n"
+    "               [--error-frames warning|passive|bus-off,START,END]\n"
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
-    "  or with --tcp on 127.0.0.1 ports 2323 and 13000. --truth writes ground truth as JSON lines.\n"
+    "  or with --tcp on 127.0.0.1 ports 2323 and 13000 (port 0: a free one, printed at start-up).\n"
+    "  --truth writes ground truth as JSON lines to FILE, --truth-socket streams them to every\n"
+    "  reader of a Unix stream socket at PATH (a reader that falls behind loses whole lines).\n"
     "  --seconds 0 (the default) runs until SIGINT or SIGTERM. Rates are per byte, 0-1; a delayed\n"
     "  byte stalls its stream for --delay-ms (default 50); --silence makes both links carry nothing\n"
-    "  from START to END seconds after the start.\n";
+    "  from START to END seconds after the start. The tactile controller ignores commands for\n"
+    "  --tactile-boot-s after power-up (default 8, as a real DSACON32m; 0 for none). It pushes no\n"
+    "  frames from START to END seconds after the start with --tactile-dropout, and leaves out\n"
+    "  each pushed frame with probability P with --tactile-drop-rate. On CAN, --error-frames writes\n"
+    "  the error frames of a bus going error warning, error passive or bus-off at START (through\n"
+    "  the states on the way) and recovering at END; the links themselves keep working.\n";
 
 namespace {
 
 bool parse_double(std::string_view text, double& out) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
   return ec == std::errc{} && end == text.data() + text.size() && std::isfinite(out);
+}
+
+/// A number within [min, max], for the options that bound their own range.
+bool parse_double_in(std::string_view text, double min, double max, double& out) {
+  return parse_double(text, out) && out >= min && out <= max;
+}
+
+/// START,END in seconds after the start, END after START.
+bool parse_window(std::string_view text, double& start_s, double& end_s) {
+  const auto comma = text.find(',');
+  return comma != std::string_view::npos && parse_double(text.substr(0, comma), start_s) &&
+         parse_double(text.substr(comma + 1), end_s) && start_s >= 0.0 && end_s > start_s;
+}
+
+/// warning, passive or bus-off.
+bool parse_bus_fault(std::string_view text, BusFault& out) {
+  constexpr std::pair<std::string_view, BusFault> kNames[] = {
+      {"warning", BusFault::warning}, {"passive", BusFault::passive}, {"bus-off", BusFault::bus_off}};
+  for (const auto& [name, fault] : kNames) {
+    if (text == name) {
+      out = fault;
+      return true;
+    }
+  }
+  return false;
 }
 
 template <class Unsigned>
@@ -59,6 +94,9 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
       if (!parse_unsigned(value, o.tactile_port)) return bad();
     } else if (flag == "--truth") {
       o.truth_path = value;
+    } else if (flag == "--truth-socket") {
+      if (value.empty()) return bad();
+      o.truth_socket_path = value;
     } else if (flag == "--truth-rate") {
       if (!parse_double(value, o.truth_rate_hz) || o.truth_rate_hz <= 0.0 || o.truth_rate_hz > 1000.0) return bad();
     } else if (flag == "--seconds") {
@@ -76,11 +114,19 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
       if (!parse_double(value, ms) || ms <= 0.0 || ms > 10'000.0) return bad();
       o.delay_s = ms / 1000.0;
     } else if (flag == "--silence") {
-      // START,END in seconds after the start
+      if (!parse_window(value, o.silence_start_s, o.silence_end_s)) return bad();
+    } else if (flag == "--tactile-dropout") {
+      if (!parse_window(value, o.tactile_dropout_start_s, o.tactile_dropout_end_s)) return bad();
+    } else if (flag == "--tactile-drop-rate") {
+      if (!parse_double_in(value, 0.0, 1.0, o.tactile_drop_rate)) return bad();
+    } else if (flag == "--tactile-boot-s") {
+      // Up to a minute: longer is surely a unit mistake (milliseconds).
+      if (!parse_double_in(value, 0.0, 60.0, o.tactile_boot_s)) return bad();
+    } else if (flag == "--error-frames") {
+      // STATE,START,END
       const auto comma = value.find(',');
-      if (comma == std::string::npos || !parse_double(value.substr(0, comma), o.silence_start_s) ||
-          !parse_double(value.substr(comma + 1), o.silence_end_s) || o.silence_start_s < 0.0 ||
-          o.silence_end_s <= o.silence_start_s) {
+      if (comma == std::string::npos || !parse_bus_fault(std::string_view(value).substr(0, comma), o.bus_fault) ||
+          !parse_window(std::string_view(value).substr(comma + 1), o.bus_fault_start_s, o.bus_fault_end_s)) {
         return bad();
       }
     } else if (flag == "--fault-seed") {
@@ -91,6 +137,9 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
   }
   if (o.scenario_path.empty()) return failure("--scenario is required");
   if (interface_given && o.transport == Transport::tcp) return failure("--interface and --tcp exclude each other");
+  if (o.bus_fault != BusFault::none && o.transport == Transport::tcp) {
+    return failure("--error-frames needs CAN: TCP has no error frames");
+  }
   return {o, ""};
 }
 

@@ -15,6 +15,11 @@ TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
   CHECK(parsed.options->tactile_port == 13000);
   CHECK(parsed.options->seconds == 0.0);
   CHECK(parsed.options->truth_path.empty());
+  CHECK(parsed.options->truth_socket_path.empty());
+  CHECK(parsed.options->tactile_boot_s == 8.0);
+  CHECK(parsed.options->tactile_dropout_end_s == parsed.options->tactile_dropout_start_s);
+  CHECK(parsed.options->tactile_drop_rate == 0.0);
+  CHECK(parsed.options->bus_fault == BusFault::none);
 }
 
 TEST_CASE("sdh-sim options take every flag") {
@@ -22,7 +27,9 @@ TEST_CASE("sdh-sim options take every flag") {
       parse_sim_options({"--scenario", "b.toml", "--tcp", "--sdh2-port", "4000", "--tactile-port", "4001", "--truth",
                          "t.jsonl", "--seconds", "2.5", "--drop-rate", "0.01", "--corrupt-rate", "0.002",
                          "--fault-seed", "7", "--truth-rate", "10", "--duplicate-rate", "0.003", "--delay-rate",
-                         "0.004", "--delay-ms", "120", "--silence", "5,8.5"});
+                         "0.004", "--delay-ms", "120", "--silence", "5,8.5",
+                         "--tactile-boot-s", "0.25", "--tactile-dropout", "3,4.5", "--tactile-drop-rate", "0.1",
+                         "--truth-socket", "/run/t.sock"});
   REQUIRE(parsed.options);
   const SimOptions& o = *parsed.options;
   CHECK(o.transport == Transport::tcp);
@@ -39,6 +46,31 @@ TEST_CASE("sdh-sim options take every flag") {
   CHECK(o.delay_s == 0.12);
   CHECK(o.silence_start_s == 5.0);
   CHECK(o.silence_end_s == 8.5);
+  CHECK(o.tactile_boot_s == 0.25);
+  CHECK(o.tactile_dropout_start_s == 3.0);
+  CHECK(o.tactile_dropout_end_s == 4.5);
+  CHECK(o.tactile_drop_rate == 0.1);
+  CHECK(o.truth_socket_path == "/run/t.sock");
+}
+
+TEST_CASE("sdh-sim options take a CAN bus fault window") {
+  const ParsedOptions parsed = parse_sim_options({"--scenario", "a", "--error-frames", "bus-off,2,3.5"});
+  REQUIRE(parsed.options);
+  CHECK(parsed.options->bus_fault == BusFault::bus_off);
+  CHECK(parsed.options->bus_fault_start_s == 2.0);
+  CHECK(parsed.options->bus_fault_end_s == 3.5);
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "warning,0,1"}).options->bus_fault ==
+        BusFault::warning);
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive,0,1"}).options->bus_fault ==
+        BusFault::passive);
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "busoff,2,3"}).error ==
+        "bad value for --error-frames: 'busoff,2,3'");
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive,3,2"}).error ==
+        "bad value for --error-frames: 'passive,3,2'");
+  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive"}).error ==
+        "bad value for --error-frames: 'passive'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--error-frames", "passive,1,2"}).error ==
+        "--error-frames needs CAN: TCP has no error frames");
 }
 
 TEST_CASE("sdh-sim options refuse what cannot be run") {
@@ -51,6 +83,19 @@ TEST_CASE("sdh-sim options refuse what cannot be run") {
   CHECK(parse_sim_options({"--scenario", "a", "--silence", "8,5"}).error == "bad value for --silence: '8,5'");
   CHECK(parse_sim_options({"--scenario", "a", "--silence", "5"}).error == "bad value for --silence: '5'");
   CHECK(parse_sim_options({"--scenario", "a", "--delay-ms", "0"}).error == "bad value for --delay-ms: '0'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-boot-s", "-1"}).error ==
+        "bad value for --tactile-boot-s: '-1'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-boot-s", "8000"}).error ==
+        "bad value for --tactile-boot-s: '8000'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "4,4"}).error ==
+        "bad value for --tactile-dropout: '4,4'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "-1,2"}).error ==
+        "bad value for --tactile-dropout: '-1,2'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "1,2x"}).error ==
+        "bad value for --tactile-dropout: '1,2x'");
+  CHECK(parse_sim_options({"--scenario", "a", "--tactile-drop-rate", "1.5"}).error ==
+        "bad value for --tactile-drop-rate: '1.5'");
+  CHECK(parse_sim_options({"--scenario", "a", "--truth-socket", ""}).error == "bad value for --truth-socket: ''");
   CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--interface", "can0"}).error ==
         "--interface and --tcp exclude each other");
   const ParsedOptions help = parse_sim_options({"--help"});

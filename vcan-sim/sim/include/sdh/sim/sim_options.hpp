@@ -1,6 +1,6 @@
 #pragma once
 // The sdh-sim command line: which scenario, which transport, where the ground truth goes, how
-// long to run and which byte faults to inject. Parsing only; nothing is opened here.
+// long to run and which faults to inject. Parsing only; nothing is opened here.
 
 #include <cstdint>
 #include <optional>
@@ -11,6 +11,9 @@ namespace sdh::sim {
 
 enum class Transport : std::uint8_t { can, tcp };
 
+/// The bus state a CAN fault window announces with error frames.
+enum class BusFault : std::uint8_t { none, warning, passive, bus_off };
+
 struct SimOptions {
   std::string scenario_path;
   Transport transport = Transport::can;
@@ -18,6 +21,8 @@ struct SimOptions {
   std::uint16_t sdh2_port = 2323;
   std::uint16_t tactile_port = 13000;
   std::string truth_path;  ///< empty: no ground truth written
+  /// A Unix stream socket to listen on, streaming the truth lines to every reader; empty: none.
+  std::string truth_socket_path;
   double seconds = 0.0;    ///< 0: until SIGINT or SIGTERM
   double truth_rate_hz = 50.0;
   /// Per-byte fault rates, applied to both directions of both streams.
@@ -31,6 +36,18 @@ struct SimOptions {
   /// stops answering for a while. Equal values: never.
   double silence_start_s = 0.0;
   double silence_end_s = 0.0;
+  /// The DSACON32m ignores commands this long after power-up; a real one takes about 8 s.
+  double tactile_boot_s = 8.0;
+  /// Tactile dropout: the DSACON32m pushes no frames from start to end (seconds after the
+  /// start; equal values: never), and leaves out each pushed frame with tactile_drop_rate.
+  double tactile_dropout_start_s = 0.0;
+  double tactile_dropout_end_s = 0.0;
+  double tactile_drop_rate = 0.0;
+  /// CAN only: error frames put the bus into `bus_fault` from bus_fault_start_s to
+  /// bus_fault_end_s after the start, and bring it back at the end.
+  BusFault bus_fault = BusFault::none;
+  double bus_fault_start_s = 0.0;
+  double bus_fault_end_s = 0.0;
 };
 
 struct ParsedOptions {
