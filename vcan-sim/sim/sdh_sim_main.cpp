@@ -120,10 +120,11 @@ void report_truth(const TruthWriter& truth) {
               static_cast<unsigned long long>(c.file_lines_lost));
   if (const TruthSocket* socket = truth.socket()) {
     const TruthSocketCounters& s = socket->counters();
-    std::printf("sdh-sim: truth socket: %llu readers (%llu refused), %llu lines sent, %llu dropped for readers "
-                "that fell behind\n",
-                static_cast<unsigned long long>(s.readers_accepted), static_cast<unsigned long long>(s.readers_refused),
-                static_cast<unsigned long long>(s.lines_sent), static_cast<unsigned long long>(s.lines_dropped));
+    std::printf("sdh-sim: truth socket: %llu readers (%llu refused), %llu lines sent, %llu dropped for "
+                "readers that fell behind\n",
+                static_cast<unsigned long long>(s.readers_accepted),
+                static_cast<unsigned long long>(s.readers_refused), static_cast<unsigned long long>(s.lines_sent),
+                static_cast<unsigned long long>(s.lines_dropped));
   }
 }
 

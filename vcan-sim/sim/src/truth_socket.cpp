@@ -44,14 +44,21 @@ TruthSocket::Opened TruthSocket::open(const std::string& path) {
 
   struct stat existing {};
   if (::lstat(path.c_str(), &existing) == 0) {
-    if (!S_ISSOCK(existing.st_mode)) return {std::nullopt, "truth socket " + path + " exists and is not a socket"};
-    if (someone_listens(address)) return {std::nullopt, "truth socket " + path + " is in use by another process"};
-    if (::unlink(path.c_str()) != 0) return {std::nullopt, system_error("cannot remove the stale truth socket", path)};
+    if (!S_ISSOCK(existing.st_mode)) {
+      return {std::nullopt, "truth socket " + path + " exists and is not a socket"};
+    }
+    if (someone_listens(address)) {
+      return {std::nullopt, "truth socket " + path + " is in use by another process"};
+    }
+    if (::unlink(path.c_str()) != 0) {
+      return {std::nullopt, system_error("cannot remove the stale truth socket", path)};
+    }
   }
 
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return {std::nullopt, system_error("cannot make the truth socket", path)};
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 || ::listen(fd, kBacklog) != 0) {
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 ||
+      ::listen(fd, kBacklog) != 0) {
     std::string error = system_error("cannot listen on the truth socket", path);
     ::close(fd);
     return {std::nullopt, error};

@@ -58,7 +58,8 @@ TEST_CASE("sdh-sim tactile dropout: the client's frames stop for the window, the
     if (!arrivals_s.empty() && arrivals_s.back() > kDropoutEnd_s + 1.0) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  INFO("client state " << sdh::dsacon::client_state_name(client.state()) << ", " << arrivals_s.size() << " frames");
+  INFO("client state " << sdh::dsacon::client_state_name(client.state()) << ", " << arrivals_s.size()
+                        << " frames");
   REQUIRE(client.state() == ClientState::streaming);
   REQUIRE(arrivals_s.size() >= 2);
 
@@ -74,7 +75,8 @@ TEST_CASE("sdh-sim tactile dropout: the client's frames stop for the window, the
   // Where the window is, give or take the test's view of the program's start and the loopback.
   CHECK(last_before_s < kDropoutStart_s + 0.5);
   CHECK(first_after_s > kDropoutEnd_s - 0.5);
-  const auto after = std::count_if(arrivals_s.begin(), arrivals_s.end(), [&](double t) { return t >= first_after_s; });
+  const auto after =
+      std::count_if(arrivals_s.begin(), arrivals_s.end(), [&](double t) { return t >= first_after_s; });
   CHECK(after >= 10);
   // The only long gap is the window's.
   CHECK(std::adjacent_find(gap_end + 1, arrivals_s.end(), [](double a, double b) { return b - a > 1.0; }) ==

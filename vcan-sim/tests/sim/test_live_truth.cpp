@@ -161,7 +161,9 @@ TEST_CASE("sdh-sim truth socket: JSON lines with a growing time, the release and
   // `p` with the targets, then `m`, each answered.
   const auto move_to = [&](const std::array<double, 7>& targets_deg) {
     using namespace sdh::sdh2;
-    for (const Request& request : {binary_write_request(Command::p, targets_deg, 1), binary_read_request(Command::m, 2)}) {
+    const std::array<Request, 2> requests{binary_write_request(Command::p, targets_deg, 1),
+                                          binary_read_request(Command::m, 2)};
+    for (const Request& request : requests) {
       result.reset();
       REQUIRE(exchange.submit(request));
       REQUIRE(run_until(10.0, [&] { return result.has_value(); }));
