@@ -76,7 +76,7 @@ void CommandServer::poll(int timeout_ms) {
     const auto it = clients_.find(number);
     if (it == clients_.end() || it->second->closed) continue;
     if (events[i].events & EPOLLIN) read_client(*it->second);
-    if (!it->second->closed && (events[i].events & (EPOLLHUP | EPOLLERR))) drop(*it->second, "hung up");
+    if (!it->second->closed && (events[i].events & (EPOLLHUP | EPOLLERR))) drop(*it->second, "disconnected");
   }
   drain_control_queues();
   for (auto& [number, client] : clients_) {

@@ -36,12 +36,13 @@ inline sim::Scenario scenario(const std::string& name) {
 struct ControlRig {
   static constexpr double kPhysicsStep_s = 0.001;
 
-  explicit ControlRig(const std::string& scenario_name, DaemonConfig daemon_config = {})
+  explicit ControlRig(const std::string& scenario_name, DaemonConfig daemon_config = {},
+                      const sim::Sdh2ServerConfig& firmware = {})
       : config(daemon_config),
         simulator(scenario(scenario_name)),
         joints(simulator),
         tactile(simulator, sim::SimConfig{}.tactile.frame_rate_hz),
-        sdh2_server(joints),
+        sdh2_server(joints, firmware),
         dsacon_server(tactile, quick_boot()),
         control(std::make_unique<ControlTick>(config, queues)) {}
 
@@ -58,7 +59,7 @@ struct ControlRig {
     if (!tactile_silent) dsacon_server.poll(now_s, tactile_pipe.hand());
     if (now_s + 1e-9 >= next_tick_s) {
       if (before_tick) before_tick();
-      control->run(now_s, LinkIo{sdh2_pipe.host(), false}, LinkIo{tactile_pipe.host(), false});
+      control->run(now_s, LinkIo{sdh2_pipe.host(), joints_bus_off}, LinkIo{tactile_pipe.host(), false});
       if (after_tick) after_tick();
       next_tick_s += 1.0 / config.loop_rate_hz;
       drain();
@@ -135,6 +136,7 @@ struct ControlRig {
   ControlQueues queues;
   std::unique_ptr<ControlTick> control;
   bool joints_silent = false;
+  bool joints_bus_off = false;  ///< what the joint link's CAN controller reports
   bool tactile_silent = false;
   double now_s = 0.0;
   double next_tick_s = 0.0;

@@ -166,3 +166,48 @@ TEST_CASE("a fresh daemon on an empty hand stays in init") {
   CHECK_FALSE(rig.control->resumed_grasp());
   CHECK(rig.state() == State::init);
 }
+
+TEST_CASE("bus-off latches a fault that clears only once the controller is back on the bus") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  rig.joints_bus_off = true;
+  rig.run_for(0.05);
+  CHECK(rig.control->faults().has(Fault::bus_off));
+  CHECK(rig.request(Verb::clear).error == CommandError::fault_persists);
+  rig.run_for(1.0);
+  CHECK_FALSE(rig.dropped());
+  rig.joints_bus_off = false;
+  CHECK(rig.request(Verb::clear).ok);
+  CHECK(rig.control->faults().empty());
+}
+
+TEST_CASE("a target the firmware refuses latches hand_error, named in the reply, and clear resumes") {
+  sim::Sdh2ServerConfig firmware;
+  // The fingers' proximal axes may not bend inwards past 2°: closing asks for more.
+  firmware.identity.max_angles_deg = {90, 2, 90, 90, 90, 2, 90};
+  ControlRig rig("wood_cylinder", {}, firmware);
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
+  REQUIRE(rig.request(Verb::close).ok);
+  REQUIRE(rig.run_until(10.0, [&] { return rig.control->faults().has(Fault::hand_error); }));
+  const OperatorReply refused = rig.request(Verb::open);
+  CHECK(refused.error == CommandError::faulted);
+  CHECK(refused.hand_error.command == sdh2::Command::p);
+  CHECK(refused.hand_error.code != sdh2::ReturnCode::ok);
+  CHECK(rig.control->joint_link().counters().hand_errors >= 1);
+  const OperatorReply clear = rig.request(Verb::clear);
+  CHECK(clear.ok);  // the refusal was momentary
+  REQUIRE(rig.request(Verb::open).ok);
+}
+
+TEST_CASE("a measured angle outside the hand's limits latches joint_limit while it lasts") {
+  sim::Sdh2ServerConfig firmware;
+  // The fingers rest open at about -15°; a lower limit of -10° puts them outside it.
+  firmware.identity.min_angles_deg = {0, -10, -90, -90, -90, -10, -90};
+  ControlRig rig("wood_cylinder", {}, firmware);
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
+  rig.run_for(0.1);
+  CHECK(rig.control->faults().has(Fault::joint_limit));
+  CHECK(rig.request(Verb::clear).error == CommandError::fault_persists);
+  CHECK(rig.request(Verb::close).error == CommandError::faulted);
+  CHECK(rig.state() == State::init);
+}
