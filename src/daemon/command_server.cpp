@@ -22,10 +22,6 @@ std::string peer_description(int fd) {
   return peer.credentials ? describe(*peer.credentials) : peer.error;
 }
 
-bool motion(Verb verb) {
-  return verb == Verb::close || verb == Verb::open || verb == Verb::cw || verb == Verb::ccw;
-}
-
 }  // namespace
 
 struct CommandServer::Client {
@@ -98,7 +94,7 @@ void CommandServer::accept_clients() {
       const std::string refusal = "err 9 too many clients (" + std::to_string(settings_.max_clients) + ")\n";
       (void)send(fd, refusal.data(), refusal.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
       close(fd);
-      ++counters_.slow_clients_dropped;
+      ++counters_.refused_connections;
       continue;
     }
     auto client = std::make_unique<Client>();
@@ -137,6 +133,7 @@ void CommandServer::read_client(Client& client) {
 
 void CommandServer::handle_line(Client& client, std::string_view line, bool too_long) {
   ++counters_.lines;
+  if (too_many_slots(client)) return;
   ParseResult parsed;
   if (too_long) {
     parsed.error = CommandError::line_too_long;
@@ -158,7 +155,7 @@ void CommandServer::handle_line(Client& client, std::string_view line, bool too_
       return queue_text(client, watch_reply());
     default: break;
   }
-  if (!control_running_ && motion(command.verb)) {
+  if (!control_running_) {
     OperatorReply r;
     r.verb = command.verb;
     r.ok = false;
@@ -166,7 +163,10 @@ void CommandServer::handle_line(Client& client, std::string_view line, bool too_
     return queue_text(client, operator_reply(r));
   }
   const std::uint64_t id = next_request_++;
-  if (!queues_.requests.try_push(OperatorRequest{id, command.verb, command.steps})) {
+  // No more in flight than the reply queue holds, so the control thread never has to drop a
+  // reply (which would leave its client waiting for ever).
+  if (request_client_.size() >= ReplyQueue::capacity() ||
+      !queues_.requests.try_push(OperatorRequest{id, command.verb, command.steps})) {
     ++counters_.busy;
     return queue_text(client, busy_reply(command.verb));
   }
@@ -177,6 +177,12 @@ void CommandServer::handle_line(Client& client, std::string_view line, bool too_
 void CommandServer::queue_text(Client& client, std::string text) {
   client.slots.push_back(Client::Slot{0, true, std::move(text)});
   flush(client);
+}
+
+bool CommandServer::too_many_slots(Client& client) {
+  if (client.slots.size() < settings_.max_waiting_replies) return false;
+  drop(client, "sent more commands than it read replies");
+  return true;
 }
 
 void CommandServer::drain_control_queues() {
@@ -240,7 +246,10 @@ void CommandServer::flush(Client& client) {
 void CommandServer::drop(Client& client, const char* reason) {
   if (client.closed) return;
   client.closed = true;
-  if (std::strcmp(reason, "stopped reading its replies") == 0) ++counters_.slow_clients_dropped;
+  if (std::strcmp(reason, "stopped reading its replies") == 0 ||
+      std::strcmp(reason, "sent more commands than it read replies") == 0) {
+    ++counters_.slow_clients_dropped;
+  }
   epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, client.fd, nullptr);
   close(client.fd);
   if (log_) log_("client " + std::to_string(client.number) + " " + reason + ": " + client.peer);

@@ -27,6 +27,9 @@ struct ServerSettings {
   std::size_t max_output_bytes = 64 * 1024;
   /// Clients beyond this are told so and disconnected.
   std::size_t max_clients = 32;
+  /// Replies one client may have waiting (its commands answered or not yet, not yet sent);
+  /// a client past it sends without reading and is disconnected.
+  std::size_t max_waiting_replies = 256;
 };
 
 class CommandServer {
@@ -59,6 +62,8 @@ class CommandServer {
   void read_client(Client& client);
   void handle_line(Client& client, std::string_view line, bool too_long);
   void queue_text(Client& client, std::string text);
+  /// Drops `client` when it has too many replies waiting; returns whether it did.
+  bool too_many_slots(Client& client);
   void drain_control_queues();
   void flush(Client& client);
   void drop(Client& client, const char* reason);

@@ -59,12 +59,22 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
     if (const std::optional<Command> turn = turns_.pop()) in.command = *turn;
   }
 
-  if (ready_ && faults_.empty()) {
-    if (counters_.core_steps == 0 && core_.resume_grasp(in, joint_link_.held_targets())) resumed_grasp_ = true;
+  if (ready_ && may_step(in.command)) {
+    if (fresh_core_) {
+      // A new core (start-up, or a clear): it takes over a grasp the firmware holds.
+      fresh_core_ = false;
+      if (core_.resume_grasp(in, joint_link_.firmware_targets())) resumed_grasp_ = true;
+    }
     last_out_ = core_.step(in);
     ++counters_.core_steps;
     if (last_out_.targets_changed) joint_link_.set_targets(last_out_.targets);
     if (last_out_.event == Event::turn_refused || !holding(last_out_.state)) cancel_turns();
+  } else {
+    joint_link_.hold();  // nothing computed before the fault goes out during it
+    // What the last step reported happened then, not now.
+    last_out_.command = Command::none;
+    last_out_.event = Event::none;
+    last_out_.refusal = Refusal::none;
   }
 
   if (core_request) {
@@ -144,11 +154,16 @@ void ControlTick::latch(FaultSet causes) {
 std::optional<OperatorRequest> ControlTick::take_requests() {
   std::optional<OperatorRequest> for_core;
   for (int i = 0; i < kMaxRequestsPerTick; ++i) {
-    std::optional<OperatorRequest> request = deferred_;
-    deferred_.reset();
-    if (!request) request = queues_.requests.try_pop();
+    std::optional<OperatorRequest> request;
+    if (deferred_ && for_core) break;  // a second close or open waits: what is behind it waits too
+    if (deferred_) {
+      request = deferred_;
+      deferred_.reset();
+    } else {
+      request = queues_.requests.try_pop();
+      if (request) ++counters_.requests;
+    }
     if (!request) break;
-    ++counters_.requests;
     switch (request->verb) {
       case Verb::stop: {
         OperatorReply r = reply_to(*request);
@@ -163,16 +178,19 @@ std::optional<OperatorRequest> ControlTick::take_requests() {
       case Verb::close:
       case Verb::open: {
         OperatorReply r = reply_to(*request);
-        if (!faults_.empty() || !ready_) {
+        const Command command = request->verb == Verb::close ? Command::close : Command::open;
+        if (!ready_ || !may_step(command)) {
           r.ok = false;
-          r.error = faults_.empty() ? CommandError::not_ready : CommandError::faulted;
+          r.error = ready_ ? CommandError::faulted : CommandError::not_ready;
           r.faults = faults_;
           reply(r);
           break;
         }
         if (for_core) {
-          deferred_ = request;  // the core takes one command per tick; this one waits for the next
-          return for_core;
+          // The core takes one command per tick: this one waits for the next. Other requests
+          // behind it are still answered now.
+          deferred_ = request;
+          break;
         }
         for_core = request;
         break;
@@ -214,6 +232,7 @@ void ControlTick::answer_turn(const OperatorRequest& request) {
 
 void ControlTick::answer_clear(const OperatorRequest& request) {
   OperatorReply r = reply_to(request);
+  const bool had_faults = !faults_.empty();
   FaultSet persisting;
   for (const Fault fault : kAllFaults) {
     if (!faults_.has(fault)) continue;
@@ -227,8 +246,21 @@ void ControlTick::answer_clear(const OperatorRequest& request) {
     r.ok = false;
     r.error = CommandError::fault_persists;
     r.faults = persisting;
+  } else if (had_faults) {
+    // The core's timers and targets ran on while it was frozen, and the hand may have been
+    // restarted meanwhile: a new core starts from what the hand holds now.
+    core_ = Core(config_.core);
+    fresh_core_ = true;
   }
   reply(r);
+}
+
+bool ControlTick::may_step(Command command) const {
+  if (faults_.empty()) return true;
+  // A finger past its limit can only be brought back by opening, which stays within the limits.
+  FaultSet only_limit;
+  only_limit.add(Fault::joint_limit);
+  return faults_ == only_limit && (command == Command::open || core_.state() == State::open);
 }
 
 OperatorReply ControlTick::reply_to(const OperatorRequest& request) const {

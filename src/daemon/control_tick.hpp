@@ -7,14 +7,18 @@
 // Policies (README "The command socket"):
 // - Before both links have delivered their first readings the core is not stepped and motion
 //   commands are answered `not_ready`.
-// - A fault latches when its cause appears. While any is latched the core is not stepped (the
-//   firmware holds the last targets: the object stays where it is), waiting turn steps are
-//   dropped and motion commands are answered `faulted`. `clear` removes faults whose cause is gone.
+// - A fault latches when its cause appears. While any is latched the core is not stepped and
+//   targets not yet sent are dropped (the firmware holds the last ones: the object stays where
+//   it is), waiting turn steps are dropped and motion commands are answered `faulted`; only
+//   joint_limit alone lets `open` through, the one way back within the limits. `clear` removes
+//   faults whose cause is gone and then starts a new core, which takes over a grasp the
+//   firmware holds (its timers and targets froze with the fault, and the hand may have been
+//   restarted meanwhile).
 // - The core takes one command per tick: a close or open, or else the next waiting turn step once
 //   the previous one has finished (state S_grasp). A turn the core refuses drops the steps still
 //   waiting, since the next ones would meet the same limit; so does losing the object or opening.
-// - On the first tick with fresh readings, a grasp the firmware still holds from before a restart
-//   is resumed (Core::resume_grasp).
+// - On the first tick with fresh readings (and after each clear), a grasp the firmware still
+//   holds is resumed (Core::resume_grasp).
 
 #include "config.hpp"
 #include "control_messages.hpp"
@@ -80,6 +84,9 @@ class ControlTick {
   void reply(const OperatorReply& reply);
   OperatorReply reply_to(const OperatorRequest& request) const;
   void cancel_turns();
+  /// Whether the core may step with `command`: no fault latched, or only joint_limit while
+  /// opening.
+  bool may_step(Command command) const;
   void publish(const Inputs& in, double now_s);
   void report();
 
@@ -92,6 +99,7 @@ class ControlTick {
   const rt::LoopStats* loop_stats_ = nullptr;
 
   bool ready_ = false;
+  bool fresh_core_ = true;  ///< the core has not stepped since it was made
   bool resumed_grasp_ = false;
   FaultSet faults_{};
   FaultSet causes_{};

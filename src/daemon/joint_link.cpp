@@ -79,6 +79,8 @@ void JointLink::begin_bringup() {
   exchange_.request_resync();
   phase_ = LinkPhase::bringup;
   retry_at_s_ = -1.0;
+  silent_requests_ = 0;
+  have_wanted_ = false;  // targets meant for the old connection are not the new one's business
   have_sent_ = false;
   move_end_s_ = 0.0;
   step_ = Step::ver;
@@ -171,6 +173,8 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
   } else if (result.outcome == Outcome::no_reply) {
     ++counters_.failed_requests;
   }
+  silent_requests_ = result.outcome == Outcome::no_reply ? silent_requests_ + 1 : 0;
+  if (phase_ == LinkPhase::up && silent_requests_ >= kSilentCyclesForBringup) return begin_bringup();
 
   if (result.tag >= kTagBringup) {
     if (phase_ != LinkPhase::bringup || result.tag != kTagBringup + static_cast<std::uint32_t>(step_)) return;
@@ -192,6 +196,10 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
 
   if (result.outcome != Outcome::completed) return;
   switch (result.tag) {
+    case kTagTargets:
+      // The firmware took the targets; only now may `m` start the move to them.
+      exchange_.submit(sdh2::ascii_read_request(Command::m, kTagMove));
+      break;
     case kTagMove:
       sent_ = sending_;
       have_sent_ = true;
@@ -215,7 +223,6 @@ void JointLink::submit_cycle(double now_s) {
     sending_ = wanted_;
     axes_deg_from_planar(sending_, command_deg_);
     exchange_.submit(sdh2::binary_write_request(Command::p, command_deg_, kTagTargets));
-    exchange_.submit(sdh2::ascii_read_request(Command::m, kTagMove));
   }
   exchange_.submit(sdh2::binary_read_request(Command::pos, kTagPosition));
 }

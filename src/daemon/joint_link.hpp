@@ -5,14 +5,17 @@
 //
 // Bring-up (again after every reconnect): resync, `ver`, the limits (`p_min`, `p_max`, `vlim`,
 // `alim`), the firmware's present targets (`p`, so that a grasp it holds from before a restart
-// is kept exactly), the pose controller (`con=0`), the sin² profile (`vp=0`), move velocities
+// is kept exactly), the pose controller (`con=0`), the ramp profile (`vp=1`), move velocities
 // and accelerations within the limits, power on every axis, and the base rotation to 90° when it
-// is not there. Commands the firmware implements in binary go in binary, the rest in ASCII, as
+// is not there. Bring-up starts again after a reconnect and after kSilentCyclesForBringup
+// requests in a row got no reply (a hand that reset may have lost its settings). Commands the firmware implements in binary go in binary, the rest in ASCII, as
 // Schunk's library sends them, so a real hand answers everything.
 //
-// Once up, at most one cycle is on the line: `pos`, or `p` + `m` + `pos` when the targets have
-// changed since they were last sent. Targets are a mailbox: only the latest is ever sent, so a
-// slow link delays motion but never replays stale targets.
+// Once up, at most one cycle is on the line: `pos`, or `p` + `pos` when the targets have changed
+// since they were last sent, with `m` only once the firmware has taken that `p`. Targets are a
+// mailbox: only the latest is ever sent, so a slow link delays motion but never replays stale
+// targets; hold() and every bring-up empty it, so nothing waiting goes out after a fault or a
+// reconnect.
 
 #include "link_phase.hpp"
 
@@ -55,6 +58,9 @@ struct JointLinkCounters {
   std::uint64_t failed_requests = 0;  ///< requests that got no reply after every attempt
 };
 
+/// Requests in a row without a reply (each after all its attempts) that start a new bring-up.
+constexpr int kSilentCyclesForBringup = 3;
+
 class JointLink {
  public:
   explicit JointLink(const JointLinkConfig& config = {});
@@ -65,6 +71,11 @@ class JointLink {
   /// The latest targets for the four modelled axes; sent when the link is up and they differ from
   /// what was sent last. The other axes keep what the firmware held at bring-up (the base at 90°).
   void set_targets(const OpposedJoints& targets);
+  /// Forgets targets not yet sent: the hand keeps what it was last sent.
+  void hold() { have_wanted_ = false; }
+  /// What the firmware holds now, axes 1, 2, 5, 6: the last targets it took with `m`, or those
+  /// read at bring-up.
+  const OpposedJoints& firmware_targets() const { return have_sent_ ? sent_ : held_targets_; }
 
   LinkPhase phase() const { return phase_; }
   /// The firmware's version text, once `ver` has been answered.
@@ -122,6 +133,7 @@ class JointLink {
   OpposedJoints sent_{};     ///< the targets of the last `m` the firmware took
   bool have_sent_ = false;
   double move_end_s_ = 0.0;  ///< when the move the last `m` started ends
+  int silent_requests_ = 0;  ///< requests in a row that got no reply
 
   std::optional<SdhAxesDeg> angles_deg_;
   double reading_s_ = 0.0;

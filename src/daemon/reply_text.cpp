@@ -131,7 +131,8 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        field("clients", server.clients) + "," + field("lines", server.lines) + "," +
        field("bad_lines", server.bad_lines) + "," + field("busy", server.busy) + "," +
        field("watch_lines_dropped", server.watch_lines_dropped) + "," +
-       field("slow_clients_dropped", server.slow_clients_dropped) + "}";
+       field("slow_clients_dropped", server.slow_clients_dropped) + "," +
+       field("refused_connections", server.refused_connections) + "}";
   s += loop.resumed_grasp ? ",\"resumed_grasp\":true}\n" : ",\"resumed_grasp\":false}\n";
   return s;
 }

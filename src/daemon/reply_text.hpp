@@ -21,6 +21,7 @@ struct ServerCounters {
   std::uint64_t busy = 0;          ///< answered with err 9
   std::uint64_t watch_lines_dropped = 0;  ///< not sent to slow watchers
   std::uint64_t slow_clients_dropped = 0; ///< disconnected because their replies did not fit
+  std::uint64_t refused_connections = 0;  ///< beyond max_clients
 };
 
 /// `err CODE message` for a line the parser refused.

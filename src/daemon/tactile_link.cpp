@@ -20,11 +20,7 @@ LinkPhase TactileLink::phase() const {
 
 void TactileLink::poll(double now_s, link::ByteChannel& channel) {
   const bool connected = channel.connected();
-  if (connected && !was_connected_ && ever_connected_) {
-    client_.restart();  // a new connection: the controller may have been power-cycled
-    ++counters_.restarts;
-    layout_checked_ = false;
-  }
+  if (connected && !was_connected_ && ever_connected_) restart();  // it may have been power-cycled
   was_connected_ = connected;
   ever_connected_ = ever_connected_ || connected;
   if (!connected) return;
@@ -32,16 +28,18 @@ void TactileLink::poll(double now_s, link::ByteChannel& channel) {
   if (client_.state() == dsacon::ClientState::failed) {
     if (failed_at_s_ < 0.0) failed_at_s_ = now_s;
     if (now_s - failed_at_s_ < config_.restart_after_s) return;
-    client_.restart();
-    ++counters_.restarts;
-    failed_at_s_ = -1.0;
-    layout_checked_ = false;
+    restart();
+  }
+  if (client_.state() == dsacon::ClientState::streaming && client_.frame_age_s(now_s) > config_.restart_silent_after_s &&
+      now_s - streaming_since_s_ > config_.restart_silent_after_s) {
+    restart();
   }
 
   client_.poll(now_s, channel);
   if (client_.state() != dsacon::ClientState::streaming) return;
   if (!layout_checked_) {
     layout_checked_ = true;
+    streaming_since_s_ = now_s;
     layout_ok_ = layout_matches();
     if (!layout_ok_) ++counters_.layout_mismatches;
   }
@@ -51,6 +49,13 @@ void TactileLink::poll(double now_s, link::ByteChannel& channel) {
   reduce_frame(*frame);
   contacts_s_ = last_frame_s_;
   has_contacts_ = true;
+}
+
+void TactileLink::restart() {
+  client_.restart();
+  ++counters_.restarts;
+  failed_at_s_ = -1.0;
+  layout_checked_ = false;
 }
 
 bool TactileLink::layout_matches() const {

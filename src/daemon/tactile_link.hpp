@@ -2,8 +2,9 @@
 // The daemon's side of the DSACON32m tactile controller: the client's bring-up and push-mode
 // stream, reduced to what the core feels: the contact on each modelled fingertip pad (SDH2
 // fingers 0 and 2, their distal matrices) and when the frame it came from arrived. A failed
-// bring-up is started again after a pause, forever: a tactile controller that boots late or is
-// power-cycled comes back without a restart of the daemon. Never blocks, never allocates.
+// bring-up, a reconnect or a stream gone silent starts the bring-up again, forever: a tactile
+// controller that boots late or is power-cycled comes back without a restart of the daemon.
+// Never blocks, never allocates.
 
 #include "joint_link.hpp"
 
@@ -22,6 +23,9 @@ struct TactileLinkConfig {
   TactileCalibration calibration{};
   /// After the client fails, its bring-up starts again after this.
   double restart_after_s = 1.0;
+  /// A stream with no frame for this long starts the bring-up again: over CAN a controller that
+  /// was power-cycled leaves no other trace (the bus stays up), and it needs push mode set again.
+  double restart_silent_after_s = 2.0;
 };
 
 struct TactileLinkCounters {
@@ -49,6 +53,7 @@ class TactileLink {
 
  private:
   bool layout_matches() const;
+  void restart();
   void reduce_frame(const dsacon::TactileFrame& frame);
 
   TactileLinkConfig config_;
@@ -57,6 +62,7 @@ class TactileLink {
   bool ever_connected_ = false;
   double failed_at_s_ = -1.0;  ///< negative: not failed
   bool layout_checked_ = false;
+  double streaming_since_s_ = 0.0;  ///< when the stream last (re)started
   bool layout_ok_ = false;
   double last_frame_s_ = -1.0;
   bool has_contacts_ = false;

@@ -172,14 +172,34 @@ TEST_CASE("the control thread's refusals become err lines with their codes") {
   CHECK(lines[2] == "err 7 still present: tactile_stale");
 }
 
-TEST_CASE("motion commands before the control thread runs are answered not_ready") {
+TEST_CASE("commands for the control thread before it runs are answered not_ready") {
   Rig rig;
   rig.server.set_control_running(false);
   TestClient client(rig.listener.path);
-  client.send_text("close\n");
-  const auto lines = rig.serve(client, 1);
-  REQUIRE(lines.size() == 1);
+  client.send_text("close\nstop\nclear\nhelp\n");
+  const auto lines = rig.serve(client, 4);
+  REQUIRE(lines.size() == 4);
   CHECK(lines[0] == "err 8 close refused: the hand is not up yet");
+  CHECK(lines[1] == "err 8 stop refused: the hand is not up yet");
+  CHECK(lines[2] == "err 8 clear refused: the hand is not up yet");
+  CHECK(lines[3].rfind("ok close open", 0) == 0);
+  CHECK(rig.queues->requests.empty());
+}
+
+TEST_CASE("no more requests are in flight than the reply queue holds: the rest are busy") {
+  Rig rig;
+  TestClient client(rig.listener.path);
+  std::string burst;
+  for (std::size_t i = 0; i < ReplyQueue::capacity() + 6; ++i) burst += "stop\n";
+  client.send_text(burst);
+  // The control thread takes nothing yet: the first 64 wait for it, the others are refused.
+  for (int i = 0; i < 20; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().busy == 6);
+  const auto lines = rig.serve(client, ReplyQueue::capacity() + 6, ok_reply);
+  REQUIRE(lines.size() == ReplyQueue::capacity() + 6);
+  // In the client's order: the 64 taken, then the 6 refused.
+  CHECK(lines[ReplyQueue::capacity() - 1] == "ok stop cancelled=0");
+  CHECK(lines.back().rfind("err 9 stop not taken", 0) == 0);
 }
 
 TEST_CASE("an overlong line is refused once and the next line is served") {

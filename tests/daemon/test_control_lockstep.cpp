@@ -189,6 +189,10 @@ TEST_CASE("a target the firmware refuses latches hand_error, named in the reply,
   REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
   REQUIRE(rig.request(Verb::close).ok);
   REQUIRE(rig.run_until(10.0, [&] { return rig.control->faults().has(Fault::hand_error); }));
+  // The refused `p` is not followed by an `m`, and nothing more moves while the fault is latched.
+  const std::uint64_t moves = rig.sdh2_server.counters().moves;
+  rig.run_for(1.0);
+  CHECK(rig.sdh2_server.counters().moves == moves);
   const OperatorReply refused = rig.request(Verb::open);
   CHECK(refused.error == CommandError::faulted);
   CHECK(refused.hand_error.command == sdh2::Command::p);
@@ -210,4 +214,64 @@ TEST_CASE("a measured angle outside the hand's limits latches joint_limit while 
   CHECK(rig.request(Verb::clear).error == CommandError::fault_persists);
   CHECK(rig.request(Verb::close).error == CommandError::faulted);
   CHECK(rig.state() == State::init);
+}
+
+TEST_CASE("while a fault is latched no move starts, not even one computed just before it") {
+  ControlRig rig("wood_cylinder");
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
+  REQUIRE(rig.request(Verb::close).ok);
+  rig.run_for(0.3);  // closing: a target step every tick, a move every time the last one ends
+  rig.joints_bus_off = true;
+  rig.run_for(0.02);
+  REQUIRE(rig.control->faults().has(Fault::bus_off));
+  const std::uint64_t moves = rig.sdh2_server.counters().moves;
+  rig.run_for(2.0);
+  CHECK(rig.sdh2_server.counters().moves == moves);
+}
+
+TEST_CASE("a joint link silent for several requests is brought up again, and sends nothing old") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  const std::uint64_t bringups = rig.control->joint_link().counters().bringups;
+  rig.joints_silent = true;
+  REQUIRE(rig.run_until(10.0, [&] { return rig.control->joint_link().counters().bringups > bringups; }));
+  const std::uint64_t moves = rig.sdh2_server.counters().moves;
+  rig.joints_silent = false;
+  REQUIRE(rig.run_until(10.0, [&] { return rig.control->joint_link().phase() == LinkPhase::up; }));
+  rig.run_for(1.0);
+  CHECK(rig.sdh2_server.counters().moves == moves);  // still faulted: nothing moves
+  CHECK_FALSE(rig.dropped());
+  REQUIRE(rig.request(Verb::clear).ok);
+  rig.run_for(0.5);
+  CHECK(rig.state() == State::grasp);  // the new core took over the grasp the hand holds
+  CHECK_FALSE(rig.dropped());
+}
+
+TEST_CASE("a fault that outlasts the close timeout does not open the hand when cleared") {
+  ControlRig rig("wood_cylinder");
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
+  REQUIRE(rig.request(Verb::close).ok);
+  rig.run_for(0.2);
+  rig.tactile_silent = true;
+  REQUIRE(rig.run_until(2.0, [&] { return rig.control->faults().has(Fault::tactile_stale); }));
+  rig.run_for(rig.config.core.params.close_timeout_s + 1.0);
+  rig.tactile_silent = false;
+  REQUIRE(rig.run_until(15.0, [&] { return rig.telemetry().tactile_age_s < 0.1; }));
+  REQUIRE(rig.request(Verb::clear).ok);
+  rig.run_for(0.5);
+  CHECK(rig.state() != State::open);
+  CHECK(rig.count(Event::close_timeout) == 0);
+}
+
+TEST_CASE("with only joint_limit latched, open brings the fingers back and clear then works") {
+  sim::Sdh2ServerConfig firmware;
+  firmware.identity.min_angles_deg = {0, -10, -90, -90, -90, -10, -90};
+  DaemonConfig config;
+  config.core.params.open_pose = FingerJoints{deg_to_rad(-5.0), deg_to_rad(25.0)};
+  ControlRig rig("wood_cylinder", config, firmware);
+  REQUIRE(rig.run_until(20.0, [&] { return rig.control->faults().has(Fault::joint_limit); }));
+  REQUIRE(rig.request(Verb::open).ok);
+  REQUIRE(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
+  CHECK(rig.request(Verb::clear).ok);
+  CHECK(rig.control->faults().empty());
 }
