@@ -254,7 +254,9 @@ TEST_CASE("send pressure is counted and retried, never waited on, and nothing is
     ~RemoveQdisc() { std::system(("tc qdisc del dev " + bus + " root").c_str()); }
   } remove{bus};
 
-  CanByteChannel host = open_channel(StreamEnd::host, 64);
+  // All 200 frames may go in the first service: more than the bucket (1600 bytes) and the queue
+  // (320) hold at 16 bytes a frame, so the queue refuses some however slowly the guest runs.
+  CanByteChannel host = open_channel(StreamEnd::host, 256);
   CanByteChannel hand = open_channel(StreamEnd::hand);
   std::vector<std::uint8_t> sent(1600);
   for (std::size_t i = 0; i < sent.size(); ++i) sent[i] = static_cast<std::uint8_t>(i * 13 + 1);
