@@ -44,11 +44,12 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
   ++counters_.ticks;
   joint_link_.poll(now_s, joints.channel);
   tactile_link_.poll(now_s, tactile.channel);
-  if (const std::optional<HandError> error = joint_link_.take_hand_error()) last_hand_error_ = *error;
+  const std::optional<HandError> hand_refusal = joint_link_.take_hand_error();
+  if (hand_refusal) last_hand_error_ = *hand_refusal;
 
   const Inputs fresh = make_inputs(now_s);
   if (!ready_ && joint_link_.phase() == LinkPhase::up && tactile_link_.has_contacts()) ready_ = true;
-  latch(present_causes(now_s, joints, tactile));
+  latch(present_causes(now_s, joints, tactile, hand_refusal.has_value()));
 
   const std::optional<OperatorRequest> core_request = take_requests();
   Inputs in = fresh;
@@ -114,7 +115,8 @@ Inputs ControlTick::make_inputs(double now_s) const {
   return in;
 }
 
-FaultSet ControlTick::present_causes(double now_s, const LinkIo& joints, const LinkIo& tactile) {
+FaultSet ControlTick::present_causes(double now_s, const LinkIo& joints, const LinkIo& tactile,
+                                     bool hand_refused) const {
   FaultSet causes;
   if (joints.bus_off || tactile.bus_off) causes.add(Fault::bus_off);
   // Timeouts count only once a link has delivered: before that the hand is still coming up.
@@ -124,10 +126,7 @@ FaultSet ControlTick::present_causes(double now_s, const LinkIo& joints, const L
   if (tactile_link_.has_contacts() && now_s - tactile_link_.contacts_s() > config_.tactile_stale_s) {
     causes.add(Fault::tactile_stale);
   }
-  if (joint_link_.counters().hand_errors != hand_errors_seen_) {
-    hand_errors_seen_ = joint_link_.counters().hand_errors;
-    causes.add(Fault::hand_error);  // momentary: latched now, and clear finds it gone
-  }
+  if (hand_refused) causes.add(Fault::hand_error);  // momentary: latched now, and clear finds it gone
   if (ready_ && joint_link_.angles_deg()) {
     const SdhAxesDeg& angles = *joint_link_.angles_deg();
     for (const auto& finger : kFingerAxes) {

@@ -75,7 +75,8 @@ class ControlTick {
 
  private:
   Inputs make_inputs(double now_s) const;
-  FaultSet present_causes(double now_s, const LinkIo& joints, const LinkIo& tactile);
+  /// The faults whose cause is present this tick; `hand_refused`: the firmware refused a request.
+  FaultSet present_causes(double now_s, const LinkIo& joints, const LinkIo& tactile, bool hand_refused) const;
   void latch(FaultSet causes);
   /// Answers what can be answered now; returns the close or open the core takes this tick.
   std::optional<OperatorRequest> take_requests();
@@ -104,7 +105,6 @@ class ControlTick {
   FaultSet faults_{};
   FaultSet causes_{};
   HandError last_hand_error_{};
-  std::uint64_t hand_errors_seen_ = 0;
   /// A close or open taken from the queue when the core already had a command this tick.
   std::optional<OperatorRequest> deferred_;
 
