@@ -59,6 +59,11 @@ TEST_CASE("the control thread makes no heap allocation in a live session with sd
 
   DaemonConfig config;
   config.realtime.mode = rt::RealtimeMode::ignore;
+  // A shared test machine is not real-time: staleness limits wider than a hand's defaults, so
+  // that a late tactile frame does not latch a fault and stop the session this test counts.
+  config.joint_link_timeout_s = 2.0;
+  config.tactile_stale_s = 1.5;
+  config.core.params.max_input_age_s = 1.5;
   config.joints = LinkConfig{Transport::tcp, "", {}, "127.0.0.1", static_cast<std::uint16_t>(std::stoi(ports[1]))};
   config.tactile = LinkConfig{Transport::tcp, "", {}, "127.0.0.1", static_cast<std::uint16_t>(std::stoi(ports[2]))};
   auto joints = HandTransport::open(config.joints, "joint link");
