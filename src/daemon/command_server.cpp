@@ -181,7 +181,7 @@ void CommandServer::queue_text(Client& client, std::string text) {
 
 bool CommandServer::too_many_slots(Client& client) {
   if (client.slots.size() < settings_.max_waiting_replies) return false;
-  drop(client, "sent more commands than it read replies");
+  drop(client, "sent more commands than it read replies", DropCause::slow_reader);
   return true;
 }
 
@@ -222,7 +222,7 @@ void CommandServer::flush(Client& client) {
   // Replies leave in command order: a ready one behind one still waiting waits too.
   while (!client.slots.empty() && client.slots.front().ready) {
     std::string& text = client.slots.front().text;
-    if (client.unsent() + text.size() > settings_.max_output_bytes) return drop(client, "stopped reading its replies");
+    if (client.unsent() + text.size() > settings_.max_output_bytes) return drop(client, "stopped reading its replies", DropCause::slow_reader);
     client.out += text;
     client.slots.pop_front();
   }
@@ -243,13 +243,10 @@ void CommandServer::flush(Client& client) {
   }
 }
 
-void CommandServer::drop(Client& client, const char* reason) {
+void CommandServer::drop(Client& client, const char* reason, DropCause cause) {
   if (client.closed) return;
   client.closed = true;
-  if (std::strcmp(reason, "stopped reading its replies") == 0 ||
-      std::strcmp(reason, "sent more commands than it read replies") == 0) {
-    ++counters_.slow_clients_dropped;
-  }
+  if (cause == DropCause::slow_reader) ++counters_.slow_clients_dropped;
   epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, client.fd, nullptr);
   close(client.fd);
   if (log_) log_("client " + std::to_string(client.number) + " " + reason + ": " + client.peer);

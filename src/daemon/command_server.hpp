@@ -66,7 +66,8 @@ class CommandServer {
   bool too_many_slots(Client& client);
   void drain_control_queues();
   void flush(Client& client);
-  void drop(Client& client, const char* reason);
+  enum class DropCause : std::uint8_t { peer, slow_reader };
+  void drop(Client& client, const char* reason, DropCause cause = DropCause::peer);
   void remove_closed();
 
   int listen_fd_;

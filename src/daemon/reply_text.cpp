@@ -19,12 +19,6 @@ std::string err(CommandError code, std::string_view message) {
   return s;
 }
 
-std::string fault_names(FaultSet faults) {
-  std::array<char, 128> names{};
-  faults.write_names(names);
-  return names.data();
-}
-
 std::string format(const char* pattern, double value) {
   std::array<char, 48> buffer{};
   std::snprintf(buffer.data(), buffer.size(), pattern, value);
@@ -32,6 +26,12 @@ std::string format(const char* pattern, double value) {
 }
 
 }  // namespace
+
+std::string fault_names(FaultSet faults) {
+  std::array<char, 128> names{};
+  faults.write_names(names);
+  return names.data();
+}
 
 std::string parse_error_reply(const ParseResult& parsed) {
   switch (parsed.error) {

@@ -24,6 +24,8 @@ struct ServerCounters {
   std::uint64_t refused_connections = 0;  ///< beyond max_clients
 };
 
+/// "tactile_stale,bus_off", or "none".
+std::string fault_names(FaultSet faults);
 /// `err CODE message` for a line the parser refused.
 std::string parse_error_reply(const ParseResult& parsed);
 /// The reply to a request the control thread decided.

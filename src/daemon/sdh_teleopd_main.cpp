@@ -22,7 +22,6 @@
 #include <sys/signalfd.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -83,15 +82,9 @@ bool stop_requested(int signal_fd) {
   return read(signal_fd, &info, sizeof info) == static_cast<ssize_t>(sizeof info);
 }
 
-std::string fault_text(FaultSet faults) {
-  std::array<char, 128> names{};
-  faults.write_names(names);
-  return names.data();
-}
-
 /// What STATUS= says: one line an operator understands from `systemctl status`.
 std::string status_line(const Telemetry& t, bool ready) {
-  if (!t.faults.empty()) return "faulted: " + fault_text(t.faults) + "; holding still until clear";
+  if (!t.faults.empty()) return "faulted: " + fault_names(t.faults) + "; holding still until clear";
   if (!ready) {
     return std::string("bringing up the hand: joints ") + to_string(t.joint_link) + ", tactile " +
            to_string(t.tactile_link);
