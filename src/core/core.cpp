@@ -44,6 +44,12 @@ FingerJoints approach(const FingerJoints& from, const FingerJoints& to, double s
           from.distal_rad + f * (to.distal_rad - from.distal_rad)};
 }
 
+/// `target` with each joint at most `lead_rad` from the measured angle.
+FingerJoints within_lead(const FingerJoints& target, const FingerJoints& measured, double lead_rad) {
+  return {std::clamp(target.proximal_rad, measured.proximal_rad - lead_rad, measured.proximal_rad + lead_rad),
+          std::clamp(target.distal_rad, measured.distal_rad - lead_rad, measured.distal_rad + lead_rad)};
+}
+
 Refusal refusal_for(IkStatus status) {
   return status == IkStatus::joint_limit ? Refusal::joint_limit : Refusal::unreachable;
 }
@@ -254,7 +260,12 @@ void Core::run_close(const Inputs& in, const Measurement& m, Outputs& out) {
   for (int i = 0; i < kFingers; ++i) {
     // Each finger stops advancing once its own pad feels F_d (a guarded move), so the object is
     // not shoved across by the finger that touched first.
-    if (m.pad_force_n[i] <= p.desired_force_n) next[i] = approach(targets_[i], p.closed_pose, step_rad);
+    // The targets never lead the fingers by more than close_lead_rad: when the tactile frame that
+    // shows the touch comes late, the finger has stopped at the object and its target with it,
+    // so the servo presses with a bounded force instead of one that grows with the delay.
+    if (m.pad_force_n[i] <= p.desired_force_n) {
+      next[i] = within_lead(approach(targets_[i], p.closed_pose, step_rad), in.joints[i], p.close_lead_rad);
+    }
     at_closed_pose = at_closed_pose && max_joint_difference(next[i], p.closed_pose) == 0.0 &&
                      max_joint_difference(in.joints[i], p.closed_pose) <= p.pose_tolerance_rad;
   }

@@ -11,7 +11,7 @@ target_link_libraries(sdh_daemon PUBLIC sdh_core sdh_rt sdh_link sdh_sdh2 sdh_ds
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 target_sources(sdh_daemon PRIVATE fd_description.cpp journal_log.cpp listen_socket.cpp peer_credentials.cpp
-                                  service_notifier.cpp watchdog_gate.cpp)
+                                  service_notifier.cpp telemetry_log.cpp watchdog_gate.cpp)
 target_link_libraries(sdh_daemon PRIVATE PkgConfig::LIBSYSTEMD)
 
 # The program.

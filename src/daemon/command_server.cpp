@@ -205,6 +205,7 @@ void CommandServer::drain_control_queues() {
   while (const auto telemetry = queues_.telemetry.try_pop()) {
     telemetry_ = *telemetry;
     has_telemetry_ = true;
+    if (observer_) observer_(telemetry_);
     std::string line;
     for (auto& [number, client] : clients_) {
       if (!client->watching || client->closed) continue;

@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 
 namespace sdh::daemon {
 
@@ -50,6 +51,9 @@ class CommandServer {
   /// answered not_ready here.
   void set_control_running(bool running) { control_running_ = running; }
 
+  /// Called with every telemetry record drained, in order (the journal's log of events).
+  void set_telemetry_observer(std::function<void(const Telemetry&)> observer) { observer_ = std::move(observer); }
+
   const Telemetry& latest_telemetry() const { return telemetry_; }
   bool has_telemetry() const { return has_telemetry_; }
   const LoopReport& latest_report() const { return report_; }
@@ -75,6 +79,7 @@ class CommandServer {
   ControlQueues& queues_;
   ServerSettings settings_;
   std::function<void(const std::string&)> log_;
+  std::function<void(const Telemetry&)> observer_;
   bool control_running_ = false;
 
   std::unordered_map<std::uint64_t, std::unique_ptr<Client>> clients_;  ///< by client number

@@ -42,6 +42,9 @@ ControlTick::ControlTick(const DaemonConfig& config, ControlQueues& queues)
 
 void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
   ++counters_.ticks;
+  // A controller in bus-off is known before anything goes out: nothing waiting may follow it,
+  // not even the `m` of a `p` whose reply this poll takes.
+  if (joints.bus_off || tactile.bus_off) joint_link_.hold();
   joint_link_.poll(now_s, joints.channel);
   tactile_link_.poll(now_s, tactile.channel);
   const std::optional<HandError> hand_refusal = joint_link_.take_hand_error();

@@ -197,8 +197,10 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
   if (result.outcome != Outcome::completed) return;
   switch (result.tag) {
     case kTagTargets:
-      // The firmware took the targets; only now may `m` start the move to them.
-      exchange_.submit(sdh2::ascii_read_request(Command::m, kTagMove));
+      // The firmware took the targets; only now may `m` start the move to them, and only when
+      // hold() did not come meanwhile. Targets taken without `m` do not move the hand, and the
+      // next cycle's `p` replaces them before any `m` goes.
+      if (have_wanted_) exchange_.submit(sdh2::ascii_read_request(Command::m, kTagMove));
       break;
     case kTagMove:
       sent_ = sending_;

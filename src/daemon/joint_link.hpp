@@ -15,7 +15,7 @@
 // since they were last sent, with `m` only once the firmware has taken that `p`. Targets are a
 // mailbox: only the latest is ever sent, so a slow link delays motion but never replays stale
 // targets; hold() and every bring-up empty it, so nothing waiting goes out after a fault or a
-// reconnect.
+// reconnect, not even the `m` of a `p` that was on the line when hold() came.
 
 #include "link_phase.hpp"
 
@@ -71,7 +71,7 @@ class JointLink {
   /// The latest targets for the four modelled axes; sent when the link is up and they differ from
   /// what was sent last. The other axes keep what the firmware held at bring-up (the base at 90°).
   void set_targets(const OpposedJoints& targets);
-  /// Forgets targets not yet sent: the hand keeps what it was last sent.
+  /// Forgets targets not yet moved to: the hand keeps what it last moved to.
   void hold() { have_wanted_ = false; }
   /// What the firmware holds now, axes 1, 2, 5, 6: the last targets it took with `m`, or those
   /// read at bring-up.

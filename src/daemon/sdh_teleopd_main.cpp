@@ -14,6 +14,7 @@
 #include "journal_log.hpp"
 #include "listen_socket.hpp"
 #include "service_notifier.hpp"
+#include "telemetry_log.hpp"
 #include "watchdog_gate.hpp"
 
 #include "sdh/rt/periodic_loop.hpp"
@@ -122,54 +123,6 @@ bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifi
   return true;
 }
 
-/// Logs what changed in the control thread's telemetry: faults latched or cleared, and links
-/// that do not come up.
-class ChangeLog {
- public:
-  ChangeLog(std::string joints, std::string tactile) : joints_(std::move(joints)), tactile_(std::move(tactile)) {}
-
-  void update(const Telemetry& t, double now_s) {
-    watch_link(joint_silence_, t.joint_link, now_s, "the joint controller on " + joints_);
-    watch_link(tactile_silence_, t.tactile_link, now_s, "the tactile controller on " + tactile_);
-    for (const Fault fault : kAllFaults) {
-      const bool latched = t.faults.has(fault);
-      if (latched == faults_.has(fault)) continue;
-      const std::string code = std::to_string(static_cast<int>(fault));
-      journal_log(latched ? LogPriority::warning : LogPriority::notice,
-                  std::string(latched ? "fault latched: " : "fault cleared: ") + to_string(fault),
-                  {{"FAULT", to_string(fault)}, {"FAULT_CODE", code}});
-    }
-    faults_ = t.faults;
-  }
-
- private:
-  /// How long a link has not been up, and whether that was said.
-  struct Silence {
-    double since_s = -1.0;
-    bool said = false;
-  };
-  /// A link that stays down or in bring-up is worth one clear line: the hand may be off.
-  static void watch_link(Silence& silence, LinkPhase phase, double now, const std::string& what) {
-    if (phase == LinkPhase::up) {
-      if (silence.said) journal_log(LogPriority::notice, what + " answers again");
-      silence = Silence{};
-      return;
-    }
-    if (silence.since_s < 0.0) silence.since_s = now;
-    if (!silence.said && now - silence.since_s > kSilentLinkReport_s) {
-      silence.said = true;
-      journal_log(LogPriority::warning, what + (phase == LinkPhase::down ? " is not connected" : " does not answer") +
-                                            "; still trying. Is the hand powered, and the link's address right?");
-    }
-  }
-
-  std::string joints_;
-  std::string tactile_;
-  Silence joint_silence_;
-  Silence tactile_silence_;
-  FaultSet faults_{};
-};
-
 int run(const Arguments& args) {
   const ConfigResult loaded = load_config(args.config_path);
   if (!loaded.config) {
@@ -215,13 +168,13 @@ int run(const Arguments& args) {
   double next_watchdog_check_s = 0.0;
   bool ready = false;
   std::string status;
-  ChangeLog changes(joints->description(), tactile->description());
+  TelemetryLog telemetry_log(joints->description(), tactile->description(), kSilentLinkReport_s);
+  server.set_telemetry_observer([&telemetry_log](const Telemetry& t) { telemetry_log.update(t); });
   bool resumed_logged = false;
   while (!stop_requested(signal_fd)) {
     server.poll(kPollMs);
     if (server.has_telemetry()) {
       const Telemetry& t = server.latest_telemetry();
-      changes.update(t, now_s());
       if (!ready && t.joint_link == LinkPhase::up && t.tactile_link == LinkPhase::up) {
         ready = true;
         const std::string line = status_line(t, ready);

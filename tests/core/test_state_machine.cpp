@@ -136,15 +136,34 @@ TEST_CASE("closing moves the targets towards the closed pose at the configured s
   Rig rig;
   rig.step(Command::close);
   const double start = rig.last.targets[0].proximal_rad;
-  rig.step(Command::none, 0.1);
+  rig.step(Command::none, 0.04);
   const double step = rig.last.targets[0].proximal_rad - start;
   CHECK(rig.last.targets_changed);
-  CHECK(step == Approx(rig.config.params.close_speed_rad_s * 0.1).margin(1e-12));
+  CHECK(step == Approx(rig.config.params.close_speed_rad_s * 0.04).margin(1e-12));
   // Both joints of a finger arrive at the closed pose together.
   const FingerJoints c = rig.config.params.closed_pose;
   const FingerJoints t = rig.last.targets[0];
   CHECK((t.distal_rad - deg_to_rad(5.0)) / (c.distal_rad - deg_to_rad(5.0)) ==
         Approx((t.proximal_rad - deg_to_rad(5.0)) / (c.proximal_rad - deg_to_rad(5.0))));
+}
+
+TEST_CASE("closing targets lead the measured joints by at most close_lead", "[state_machine]") {
+  // The fingers stand still (blocked by an object whose touch no tactile frame reports yet):
+  // however long that lasts, the targets stay within the lead of where they are.
+  Rig rig;
+  rig.step(Command::close);
+  rig.run_for(2.0);
+  REQUIRE(rig.core.state() == State::close);
+  const double lead = rig.config.params.close_lead_rad;
+  for (int f = 0; f < kFingers; ++f) {
+    CHECK(std::abs(rig.last.targets[f].proximal_rad - rig.in.joints[f].proximal_rad) == Approx(lead).margin(1e-12));
+    CHECK(std::abs(rig.last.targets[f].distal_rad - rig.in.joints[f].distal_rad) == Approx(lead).margin(1e-12));
+  }
+  // Once the fingers move on, so do the targets.
+  rig.in.joints = symmetric(8.0, 2.0);
+  const double before = rig.last.targets[0].proximal_rad;
+  rig.step();
+  CHECK(rig.last.targets[0].proximal_rad > before);
 }
 
 TEST_CASE("S_F: the grasp needs both pads and a mean force above F_d", "[state_machine]") {

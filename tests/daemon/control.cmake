@@ -44,3 +44,6 @@ set_tests_properties("daemon: end to end on tcp" PROPERTIES TIMEOUT 300)
 sdh_add_vcan_test(NAME "daemon: end to end on vcan"
                   COMMAND ${SDH_END_TO_END} can $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd>
                           $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO} TIMEOUT 300)
+# The emulator's 1 kHz loop in the user-mode guest needs a core of its own: beside other tests on a
+# two-core machine it ran so late that the links' staleness limits tripped.
+set_tests_properties("vcan: daemon: end to end on vcan" PROPERTIES RUN_SERIAL TRUE)

@@ -183,8 +183,9 @@ TEST_CASE("bus-off latches a fault that clears only once the controller is back 
 
 TEST_CASE("a target the firmware refuses latches hand_error, named in the reply, and clear resumes") {
   sim::Sdh2ServerConfig firmware;
-  // The fingers' proximal axes may not bend inwards past 2°: closing asks for more.
-  firmware.identity.max_angles_deg = {90, 2, 90, 90, 90, 2, 90};
+  // The fingers' proximal axes may not bend inwards past -10° (they rest open at about -15°):
+  // closing asks for more before the pads reach the object.
+  firmware.identity.max_angles_deg = {90, -10, 90, 90, 90, -10, 90};
   ControlRig rig("wood_cylinder", {}, firmware);
   REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
   REQUIRE(rig.request(Verb::close).ok);

@@ -1,0 +1,70 @@
+#include "telemetry_log.hpp"
+
+#include "journal_log.hpp"
+
+#include <cstdio>
+#include <utility>
+
+namespace sdh::daemon {
+
+TelemetryLog::TelemetryLog(std::string joints, std::string tactile, double silent_link_report_s)
+    : joints_(std::move(joints)), tactile_(std::move(tactile)), silent_link_report_s_(silent_link_report_s) {}
+
+void TelemetryLog::update(const Telemetry& t) {
+  watch_link(joint_silence_, t.joint_link, t.time_s, "the joint controller on " + joints_);
+  watch_link(tactile_silence_, t.tactile_link, t.time_s, "the tactile controller on " + tactile_);
+  for (const Fault fault : kAllFaults) {
+    const bool latched = t.faults.has(fault);
+    if (latched == faults_.has(fault)) continue;
+    const std::string code = std::to_string(static_cast<int>(fault));
+    journal_log(latched ? LogPriority::warning : LogPriority::notice,
+                std::string(latched ? "fault latched: " : "fault cleared: ") + to_string(fault),
+                {{"FAULT", to_string(fault)}, {"FAULT_CODE", code}});
+  }
+  faults_ = t.faults;
+  log_event(t);
+}
+
+void TelemetryLog::watch_link(Silence& silence, LinkPhase phase, double now_s, const std::string& what) const {
+  // A link that stays down or in bring-up is worth one clear line: the hand may be off.
+  if (phase == LinkPhase::up) {
+    if (silence.said) journal_log(LogPriority::notice, what + " answers again");
+    silence = Silence{};
+    return;
+  }
+  if (silence.since_s < 0.0) silence.since_s = now_s;
+  if (!silence.said && now_s - silence.since_s > silent_link_report_s_) {
+    silence.said = true;
+    journal_log(LogPriority::warning, what + (phase == LinkPhase::down ? " is not connected" : " does not answer") +
+                                          "; still trying. Is the hand powered, and the link's address right?");
+  }
+}
+
+void TelemetryLog::log_event(const Telemetry& t) {
+  char forces[96];
+  std::snprintf(forces, sizeof forces, "pad forces %.2f N and %.2f N, orientation %.2f deg", t.pad_force_n[0],
+                t.pad_force_n[1], t.orientation_deg);
+  const std::string where = std::string(" (") + forces + ")";
+  const LogField event{"EVENT", to_string(t.event)};
+  switch (t.event) {
+    case Event::grasped: return journal_log(LogPriority::notice, "grasped the object" + where, {event});
+    case Event::nothing_grasped:
+      return journal_log(LogPriority::notice, "closed without touching an object; opening", {event});
+    case Event::close_timeout:
+      return journal_log(LogPriority::warning, "close found no grasp in time; opening" + where, {event});
+    case Event::object_lost:
+      return journal_log(LogPriority::warning, "object lost: the pads no longer feel it; holding still" + where, {event});
+    case Event::opened: return journal_log(LogPriority::info, "opened", {event});
+    case Event::move_timeout:
+      return journal_log(LogPriority::warning, "a motion did not settle in time" + where, {event});
+    case Event::turn_refused:
+      return journal_log(LogPriority::info, std::string("turn refused: ") + to_string(t.refusal) + where,
+                         {event, {"REFUSAL", to_string(t.refusal)}});
+    case Event::none:
+    case Event::move_done:
+    case Event::force_adjusted:
+    case Event::turn_started: return;
+  }
+}
+
+}  // namespace sdh::daemon

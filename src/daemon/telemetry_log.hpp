@@ -1,0 +1,41 @@
+#pragma once
+// The journal's view of the control thread: what an operator reading `journalctl -u sdh-teleopd`
+// needs to know happened, taken from every telemetry record the socket thread drains. Faults
+// latched and cleared, links that stay down, and the core's events that change what the hand
+// does (grasped, object lost, a close or move that timed out, refused turns with their reason).
+// The frequent, expected events (a turn step started or done, a force adjustment) are left to
+// `watch`.
+
+#include "faults.hpp"
+#include "telemetry.hpp"
+
+#include <string>
+
+namespace sdh::daemon {
+
+class TelemetryLog {
+ public:
+  /// `joints` and `tactile` describe the links for the messages ("vcan0 0x42/0x43").
+  TelemetryLog(std::string joints, std::string tactile, double silent_link_report_s);
+
+  /// Logs what record `t` shows that the previous one did not.
+  void update(const Telemetry& t);
+
+ private:
+  /// How long a link has not been up, and whether that was said.
+  struct Silence {
+    double since_s = -1.0;
+    bool said = false;
+  };
+  void watch_link(Silence& silence, LinkPhase phase, double now_s, const std::string& what) const;
+  static void log_event(const Telemetry& t);
+
+  std::string joints_;
+  std::string tactile_;
+  double silent_link_report_s_;
+  Silence joint_silence_;
+  Silence tactile_silence_;
+  FaultSet faults_{};
+};
+
+}  // namespace sdh::daemon
