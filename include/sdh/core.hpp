@@ -42,6 +42,7 @@ struct Outputs {
 
   bool grasp_established = false;  ///< an orientation reference exists
   double orientation_rad = 0.0;    ///< φ: last estimate since the grasp, cw negative
+  double contact_segment_rad = 0.0; ///< the paper's φ: the contact segment's turn since the grasp
   double squeeze_mm = 0.0;         ///< how far the targets sit inside the object
 };
 
@@ -90,10 +91,15 @@ class Core {
   bool have_time_ = false;
   double state_entered_s_ = 0.0;
 
-  OrientationEstimator orientation_{};
+  OrientationEstimator orientation_;
   bool grasp_established_ = false;
   double orientation_rad_ = 0.0;
+  double contact_segment_rad_ = 0.0;
   double squeeze_mm_ = 0.0;
+  /// How far each contact rolled along its pad in the last turn step, per counter-clockwise step.
+  std::array<double, kFingers> rolling_mm_per_step_{};
+  std::array<double, kFingers> along_at_turn_mm_{};  ///< where the contacts were when it began
+  double turn_sense_ = 1.0;                           ///< +1 counter-clockwise, −1 clockwise
   double last_regulation_s_ = 0.0;
   double lost_since_s_ = 0.0;
   bool lost_suspected_ = false;

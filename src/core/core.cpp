@@ -84,7 +84,7 @@ struct Core::Measurement {
   double distance_mm = 0.0;
 };
 
-Core::Core(const CoreConfig& config) : config_(config) {}
+Core::Core(const CoreConfig& config) : config_(config), orientation_(config.hand) {}
 
 Core::Measurement Core::measure(const Inputs& in) const {
   Measurement m;
@@ -131,7 +131,16 @@ Outputs Core::step(const Inputs& in) {
     out.force_signal = m.force_n > config_.params.desired_force_n;
     out.current_friction =
         check_friction(m.contact.point, m.contact.normal, config_.params.friction_coefficient);
-    if (grasp_established_) orientation_rad_ = orientation_.estimate(m.contact.point[0], m.contact.point[1]);
+  }
+  if (grasp_established_ && m.fresh) {
+    const std::array<Vec2, kFingers> pads{m.pad[0].position_mm, m.pad[1].position_mm};
+    if (m.both) {
+      orientation_.update(in.joints, pads);
+      orientation_rad_ = orientation_.orientation_rad();
+      contact_segment_rad_ = orientation_.contact_segment_rad(in.joints, pads);
+    } else {
+      orientation_.skip(in.joints);
+    }
   }
 
   if (!handle_command(in, out)) {
@@ -151,6 +160,7 @@ Outputs Core::step(const Inputs& in) {
   out.targets = targets_;
   out.grasp_established = grasp_established_;
   out.orientation_rad = orientation_rad_;
+  out.contact_segment_rad = contact_segment_rad_;
   out.squeeze_mm = squeeze_mm_;
   return out;
 }
@@ -223,9 +233,11 @@ void Core::enter_open(const Inputs& in, Outputs& out) {
 }
 
 void Core::enter_grasp(const Inputs& in, const Measurement& m) {
-  orientation_.reset(m.contact.point[0], m.contact.point[1]);
+  orientation_.reset(in.joints, {m.pad[0].position_mm, m.pad[1].position_mm});
   grasp_established_ = true;
   orientation_rad_ = 0.0;
+  contact_segment_rad_ = 0.0;
+  rolling_mm_per_step_ = {};
   // The closing targets already press into the object; carry that squeeze over so the
   // first force regulation continues from it instead of releasing the grasp.
   const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
@@ -321,7 +333,8 @@ void Core::run_grasp(const Inputs& in, const Measurement& m, Outputs& out) {
   const double squeeze =
       std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);
   if (squeeze == squeeze_mm_) return;
-  const auto points = next_contact_points(m.contact.point[0], m.contact.point[1],
+  const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
+  const auto points = next_contact_points(commanded.point[0], commanded.point[1],
                                           m.distance_mm - squeeze, 0.0);
   OpposedJoints next{};
   for (int i = 0; i < kFingers; ++i) {
@@ -349,7 +362,8 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
       std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);
   const double next_distance = m.distance_mm - squeeze;
   if (next_distance <= 0.0) return refuse(Refusal::unreachable);
-  const auto points = next_contact_points(m.contact.point[0], m.contact.point[1], next_distance, turn_rad);
+  const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
+  const auto points = next_contact_points(commanded.point[0], commanded.point[1], next_distance, turn_rad);
 
   OpposedJoints next{};
   for (int i = 0; i < kFingers; ++i) {
@@ -357,13 +371,31 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     if (ik.status != IkStatus::ok) return refuse(refusal_for(ik.status));
     next[i] = ik.joints;
   }
-  const ContactFrame planned = contact_frame(config_.hand, next, m.pad);
+  // S_G is judged where the fingers and the contacts will be, not where the targets are: pressed
+  // on the object, the fingers stay off their targets by the same deflection, so they move by the
+  // targets' change; and each contact rolls along its pad as much as it did in the last step
+  // (a two-joint finger cannot keep its tip's orientation, so the pads roll on the object, by an
+  // amount that depends on the object's unknown curvature; the last step measured it).
+  const double sense = turn_rad > 0.0 ? 1.0 : -1.0;
+  ContactFrame planned;
+  for (int i = 0; i < kFingers; ++i) {
+    const FingerJoints reached{in.joints[i].proximal_rad + next[i].proximal_rad - targets_[i].proximal_rad,
+                               in.joints[i].distal_rad + next[i].distal_rad - targets_[i].distal_rad};
+    const FingerPose then = forward_pose(config_.hand, i, reached);
+    const double along = std::clamp(in.contacts[i].along_mm + sense * rolling_mm_per_step_[i], 0.0,
+                                    config_.hand.tip_pad.surface_length_mm());
+    const PadPoint rolled = pad_point(config_.hand.tip_pad, along);
+    planned.point[i] = tip_point_to_world(then, rolled.position_mm);
+    planned.normal[i] = tip_direction_to_world(then, rolled.normal);
+  }
   out.planned_friction = check_friction(planned.point, planned.normal, p.friction_coefficient);
   if (!out.planned_friction.holds) return refuse(Refusal::friction);
 
   squeeze_mm_ = squeeze;
   set_targets(next, out);
   out.event = Event::turn_started;
+  turn_sense_ = sense;
+  for (int i = 0; i < kFingers; ++i) along_at_turn_mm_[i] = in.contacts[i].along_mm;
   enter(State::move, in);
 }
 
@@ -381,6 +413,11 @@ void Core::run_move(const Inputs& in, const Measurement& m, Outputs& out) {
   if (object_lost(in, m)) return lose_object(in, out);
   if (settled(in)) {
     out.event = Event::move_done;
+    if (m.both) {
+      for (int i = 0; i < kFingers; ++i) {
+        rolling_mm_per_step_[i] = turn_sense_ * (in.contacts[i].along_mm - along_at_turn_mm_[i]);
+      }
+    }
     last_regulation_s_ = in.time_s;
     enter(State::grasp, in);
   } else if (in.time_s - state_entered_s_ >= config_.params.move_timeout_s) {

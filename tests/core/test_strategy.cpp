@@ -65,26 +65,67 @@ TEST_CASE("next contact points: distance, centre and angle, for any grasp", "[st
   }
 }
 
-TEST_CASE("orientation: the segment's turn since the grasp, counter-clockwise positive", "[orientation]") {
-  OrientationEstimator est;
-  const Vec2 p1(10.0, 90.0), p2(50.0, 96.0);
-  est.reset(p1, p2);
-  CHECK(est.estimate(p1, p2) == 0.0);
-  std::mt19937 rng(2);
-  std::uniform_real_distribution<double> angle(-3.0, 3.0), shift(-20.0, 20.0);
-  for (int n = 0; n < 1000; ++n) {
-    const double a = angle(rng);
-    const Vec2 c = (p1 + p2) / 2, t(shift(rng), shift(rng));
-    const Eigen::Rotation2Dd rot(a);
-    // Rotating about any point and shifting changes the estimate by exactly the rotation.
-    REQUIRE(est.estimate(rot * (p1 - c) + c + t, rot * (p2 - c) + c + t) == Approx(a).margin(1e-12));
-  }
-  // Clockwise as seen with finger 1 on the left: P2 goes down, the estimate goes negative.
-  CHECK(est.estimate(p1, p2 - Vec2(0.0, 1.0)) < 0.0);
+namespace {
+const HandGeometry kHand{};
+OpposedJoints joints(double p1, double d1, double p2, double d2) {
+  return {FingerJoints{deg_to_rad(p1), deg_to_rad(d1)}, FingerJoints{deg_to_rad(p2), deg_to_rad(d2)}};
+}
+/// Contact points on the pads' curved parts, in Σt.
+const std::array<Vec2, kFingers> kPads{Vec2(36.0, 14.9), Vec2(34.0, 14.98)};
+Vec2 world(const OpposedJoints& q, int finger, const Vec2& pad) {
+  return tip_point_to_world(forward_pose(kHand, finger, q[finger]), pad);
+}
+}  // namespace
+
+TEST_CASE("orientation: contacts rolling along the pads turn the contact segment, not φ", "[orientation]") {
+  OrientationEstimator est(kHand);
+  const OpposedJoints q = joints(2.0, 8.0, 1.0, 9.0);
+  est.reset(q, kPads);
+  // The fingers stand still while the contacts move along the pads: the object has not turned,
+  // but the paper's segment has.
+  const std::array<Vec2, kFingers> rolled{Vec2(40.0, 14.7), Vec2(30.0, 15.0)};
+  est.update(q, rolled);
+  CHECK(est.orientation_rad() == 0.0);
+  CHECK(std::abs(est.contact_segment_rad(q, rolled)) > deg_to_rad(1.0));
 }
 
-TEST_CASE("orientation wraps around at half a turn", "[orientation]") {
-  OrientationEstimator est;
-  est.reset(Vec2(0, 0), Vec2(-1, 0.01));  // nearly +pi
-  CHECK(std::abs(est.estimate(Vec2(0, 0), Vec2(-1, -0.01))) < 0.03);
+TEST_CASE("orientation: φ is the turn of the segment between the pads' material points", "[orientation]") {
+  OrientationEstimator est(kHand);
+  const OpposedJoints q0 = joints(2.0, 8.0, 1.0, 9.0);
+  est.reset(q0, kPads);
+  // Finger 2's distal joint opens a little: its pad point rises, finger 1's stays: counter-clockwise.
+  const OpposedJoints q1 = joints(2.0, 8.0, 1.0, 7.0);
+  est.update(q1, kPads);
+  const Vec2 before = world(q0, 1, kPads[1]) - world(q0, 0, kPads[0]);
+  const Vec2 after = world(q1, 1, kPads[1]) - world(q1, 0, kPads[0]);
+  const double expected = std::atan2(after.y(), after.x()) - std::atan2(before.y(), before.x());
+  CHECK(expected > 0.0);
+  CHECK(est.orientation_rad() == Approx(expected).margin(1e-12));
+  CHECK(est.contact_segment_rad(q1, kPads) == Approx(expected).margin(1e-12));
+}
+
+TEST_CASE("orientation: reading noise telescopes away, and moves without both contacts do not count", "[orientation]") {
+  OrientationEstimator est(kHand);
+  const OpposedJoints q0 = joints(2.0, 8.0, 1.0, 9.0);
+  const OpposedJoints q1 = joints(3.0, 5.0, 2.5, 4.0);
+  est.reset(q0, kPads);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, deg_to_rad(0.05));
+  // From q0 to q1 in 200 noisy readings, with the same pad points: the sum is the one big step.
+  for (int n = 1; n <= 200; ++n) {
+    OpposedJoints q{};
+    for (int f = 0; f < kFingers; ++f) {
+      q[f].proximal_rad = q0[f].proximal_rad + (q1[f].proximal_rad - q0[f].proximal_rad) * n / 200.0 + (n < 200 ? noise(rng) : 0.0);
+      q[f].distal_rad = q0[f].distal_rad + (q1[f].distal_rad - q0[f].distal_rad) * n / 200.0 + (n < 200 ? noise(rng) : 0.0);
+    }
+    est.update(q, kPads);
+  }
+  OrientationEstimator once(kHand);
+  once.reset(q0, kPads);
+  once.update(q1, kPads);
+  CHECK(est.orientation_rad() == Approx(once.orientation_rad()).margin(1e-9));
+  // The fingers go back to q0 with a pad off the object, then stay: nothing more is added.
+  est.skip(q0);
+  est.update(q0, kPads);
+  CHECK(est.orientation_rad() == Approx(once.orientation_rad()).margin(1e-9));
 }
