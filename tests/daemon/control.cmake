@@ -4,7 +4,7 @@ set(SDH_DAEMON_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(daemon_control_tests ${SDH_DAEMON_TEST_DIR}/test_control_lockstep.cpp
                ${SDH_DAEMON_TEST_DIR}/test_turn_queue.cpp ${SDH_DAEMON_TEST_DIR}/test_faults.cpp
-               ${SDH_DAEMON_TEST_DIR}/test_command_server.cpp)
+               ${SDH_DAEMON_TEST_DIR}/test_command_server.cpp ${SDH_DAEMON_TEST_DIR}/test_turning_lockstep.cpp)
 target_compile_definitions(daemon_control_tests PRIVATE
                            SDH_SIM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios")
 target_link_libraries(daemon_control_tests PRIVATE sdh_daemon sdh_sim_plants catch_main)

@@ -1,0 +1,116 @@
+// The paper's Examples 1–7 against the emulated hand in lockstep: each shipped object is grasped
+// where the pads happen to meet it, turned counter-clockwise until the controller refuses, pushed
+// on at that limit, turned clockwise to the other limit, turned back and forth, and released. The
+// emulator's ground truth (never seen by the daemon) judges it: no fall, the object stays put
+// while refused turns keep coming, and the orientation estimate within 2° of the true rotation.
+#include "control_rig.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+using namespace daemon_test;
+
+namespace {
+
+/// What one session saw, step by step.
+class Session {
+ public:
+  explicit Session(const std::string& object) : rig(object) {
+    rig.after_tick = [this] { watch(rig.control->last_outputs()); };
+  }
+
+  void grasp() {
+    REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
+    REQUIRE(rig.request(Verb::close).ok);
+    REQUIRE(rig.run_until(15.0, [&] { return rig.state() == State::grasp; }));
+  }
+
+  /// One operator key press; true when the core executed it.
+  bool turn(Verb verb) {
+    const int moves_before = moves;
+    REQUIRE(rig.request(verb, 1).ok);
+    REQUIRE(rig.run_until(10.0, [&] { return rig.control->queued_steps() == 0 && rig.state() == State::grasp; }));
+    check_step();
+    return moves > moves_before;
+  }
+
+  /// Turns until `refusals_in_a_row` presses in a row were refused; returns the true angle there.
+  double turn_to_limit(Verb verb, int refusals_in_a_row, int max_presses) {
+    int refused = 0;
+    for (int n = 0; n < max_presses && refused < refusals_in_a_row; ++n) refused = turn(verb) ? 0 : refused + 1;
+    REQUIRE(refused == refusals_in_a_row);
+    return true_angle_deg();
+  }
+
+  double true_angle_deg() const { return rad_to_deg(rig.simulator.truth().object_angle_rad) - grasped_truth_deg; }
+
+  ControlRig rig;
+  int moves = 0;
+  int presses = 0;
+  int force_in_band = 0;
+  int unexplained_refusals = 0;
+  bool every_move_passed_friction = true;
+  double max_error_deg = 0.0;
+  double grasped_truth_deg = 0.0;
+
+ private:
+  void watch(const Outputs& out) {
+    if (out.event == Event::grasped) grasped_truth_deg = rad_to_deg(rig.simulator.truth().object_angle_rad);
+    if (out.event == Event::turn_started) {
+      ++moves;
+      every_move_passed_friction = every_move_passed_friction && out.planned_friction.holds;
+    }
+    if (out.event == Event::turn_refused && out.refusal != Refusal::friction && out.refusal != Refusal::joint_limit &&
+        out.refusal != Refusal::unreachable) {
+      ++unexplained_refusals;
+    }
+  }
+  void check_step() {
+    ++presses;
+    REQUIRE_FALSE(rig.dropped());
+    const Telemetry& t = rig.telemetry();
+    const double error = std::abs(t.orientation_deg - true_angle_deg());
+    max_error_deg = std::max(max_error_deg, error);
+    const ForceBand& band = rig.config.core.params.force_band;
+    if (t.grasp_force_n > band.min_n && t.grasp_force_n < band.max_n) ++force_in_band;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("each shipped object turned to both limits and back, held throughout, estimate within 2°") {
+  // plastic_cylinder is left out: at its scenario height the 25 mm tube sits between the
+  // proximal links, below where the fingertip pads close.
+  const std::string object =
+      GENERATE(as<std::string>{}, "wood_cylinder", "wood_block", "wood_prism", "cardboard_box", "plastic_ellipse");
+  INFO(object);
+  Session s(object);
+  s.grasp();
+
+  // Examples 1–6: counter-clockwise to the limit, pushed on there (the paper's steps 175–186).
+  const double ccw_limit_deg = s.turn_to_limit(Verb::ccw, 10, 240);
+  CHECK(ccw_limit_deg > 3.0);
+  const int moves_at_limit = s.moves;
+  for (int n = 0; n < 10; ++n) s.turn(Verb::ccw);
+  CHECK(s.moves == moves_at_limit);
+  CHECK(std::abs(s.true_angle_deg() - ccw_limit_deg) < 0.1);
+
+  // Back, clockwise, to the other limit.
+  const double cw_limit_deg = s.turn_to_limit(Verb::cw, 10, 480);
+  CHECK(cw_limit_deg < -3.0);
+  for (int n = 0; n < 10; ++n) s.turn(Verb::cw);
+  CHECK(std::abs(s.true_angle_deg() - cw_limit_deg) < 0.1);
+
+  // Example 7: away from the limit, alternating presses are each followed.
+  for (int n = 0; n < 8; ++n) CHECK(s.turn(Verb::ccw));
+  for (int n = 0; n < 12; ++n) CHECK(s.turn(n % 2 == 0 ? Verb::cw : Verb::ccw));
+
+  CHECK(s.every_move_passed_friction);
+  CHECK(s.unexplained_refusals == 0);
+  CHECK(s.max_error_deg < 2.0);
+  CHECK(s.force_in_band >= 0.9 * s.presses);
+  REQUIRE(s.rig.request(Verb::open).ok);
+  CHECK(s.rig.run_until(10.0, [&] { return s.rig.state() == State::init; }));
+}
