@@ -49,7 +49,7 @@ class Row {
 std::string csv_header() {
   Row h;
   for (const char* name :
-       {"tick", "time_s", "state", "command", "event", "refusal", "grasped", "orientation_deg",
+       {"tick", "time_s", "state", "command", "event", "refusal", "grasped", "orientation_deg", "contact_segment_deg",
         "pad_force_n_1", "pad_force_n_2", "grasp_force_n", "s_f", "s_g"}) {
     h.cell(name);
   }
@@ -73,6 +73,7 @@ std::string csv_row(const TelemetryRecord& r) {
   row.text(r.refusal);
   row.flag(r.grasped);
   row.number(r.orientation_deg);
+  row.number(r.contact_segment_deg);
   row.numbers(r.pad_force_n);
   row.number(r.grasp_force_n);
   row.flag(r.s_f);

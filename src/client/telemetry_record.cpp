@@ -107,6 +107,7 @@ TelemetryParse parse_telemetry_line(std::string_view line) {
   f.text("refusal", r.refusal);
   f.flag("grasped", r.grasped);
   f.number("orientation_deg", r.orientation_deg);
+  f.number("contact_segment_deg", r.contact_segment_deg);
   f.numbers("pad_force_n", r.pad_force_n);
   f.number("grasp_force_n", r.grasp_force_n);
   f.flag("s_f", r.s_f);

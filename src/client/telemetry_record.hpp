@@ -22,6 +22,7 @@ struct TelemetryRecord {
   std::optional<std::string> refusal;
   std::optional<bool> grasped;
   std::optional<double> orientation_deg;             ///< φ, clockwise negative
+  std::optional<double> contact_segment_deg;         ///< the paper's φ, for comparison
   std::optional<std::array<double, 2>> pad_force_n;  ///< finger 0, finger 2
   std::optional<double> grasp_force_n;
   std::optional<bool> s_f;

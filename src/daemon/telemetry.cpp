@@ -79,6 +79,7 @@ Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& ou
   t.event = out.event;
   t.grasp_established = out.grasp_established;
   t.orientation_deg = rad_to_deg(out.orientation_rad);
+  t.contact_segment_deg = rad_to_deg(out.contact_segment_rad);
   for (int i = 0; i < kFingers; ++i) t.pad_force_n[i] = in.contacts[i].present ? in.contacts[i].force_n : 0.0;
   t.grasp_force_n = out.grasp_force_n;
   t.force_signal = out.force_signal;
@@ -104,6 +105,7 @@ std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
   w.key("refusal"), w.string(to_string(t.refusal));
   w.key("grasped"), w.boolean(t.grasp_established);
   w.key("orientation_deg"), w.number(t.orientation_deg);
+  w.key("contact_segment_deg"), w.number(t.contact_segment_deg);
   w.key("pad_force_n"), w.numbers(t.pad_force_n);
   w.key("grasp_force_n"), w.number(t.grasp_force_n);
   w.key("s_f"), w.boolean(t.force_signal);

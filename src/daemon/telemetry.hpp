@@ -25,6 +25,7 @@ struct Telemetry {
   Event event = Event::none;
   bool grasp_established = false;
   double orientation_deg = 0.0;
+  double contact_segment_deg = 0.0;  ///< the paper's φ: the contact segment's turn, for comparison
   std::array<double, kFingers> pad_force_n{};
   double grasp_force_n = 0.0;
   bool force_signal = false;     ///< S_F

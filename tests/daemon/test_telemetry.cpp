@@ -25,6 +25,7 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
   out.event = Event::turn_refused;
   out.grasp_established = true;
   out.orientation_rad = deg_to_rad(-14.88);
+  out.contact_segment_rad = deg_to_rad(-9.0);
   out.grasp_force_n = 1.125;
   out.targets = in.joints;
   out.squeeze_mm = 1.0;
@@ -34,7 +35,7 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
   REQUIRE(n > 0);
   CHECK(std::string(buffer.data(), n) ==
         "{\"tick\":42,\"time_s\":12.500,\"state\":\"grasp\",\"command\":\"cw\",\"event\":\"turn_refused\","
-        "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"pad_force_n\":[2.250,0.000],"
+        "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"contact_segment_deg\":-9.000,\"pad_force_n\":[2.250,0.000],"
         "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
         "\"targets_deg\":[-10.000,20.000,5.000,-2.500],\"squeeze_mm\":1.000,\"queued_steps\":3,"
         "\"faults\":[],\"joint_link\":\"down\",\"tactile_link\":\"down\",\"joints_age_s\":0.000,"
