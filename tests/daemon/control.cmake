@@ -47,3 +47,8 @@ sdh_add_vcan_test(NAME "daemon: end to end on vcan"
 # The emulator's 1 kHz loop in the user-mode guest needs a core of its own: beside other tests on a
 # two-core machine it ran so late that the links' staleness limits tripped.
 set_tests_properties("vcan: daemon: end to end on vcan" PROPERTIES RUN_SERIAL TRUE)
+# The links' faults while an object is held: silence, tactile dropout, byte loss of 1–5% of frames.
+sdh_add_vcan_test(NAME "daemon: fault episodes on vcan"
+                  COMMAND ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-fault-episodes can $<TARGET_FILE:sdh-sim>
+                          $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO} TIMEOUT 300)
+set_tests_properties("vcan: daemon: fault episodes on vcan" PROPERTIES RUN_SERIAL TRUE)

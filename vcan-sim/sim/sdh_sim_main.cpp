@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <ctime>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,6 +42,13 @@ constexpr long kMaxLag_ns = 100'000'000;
 
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void request_stop(int) { g_stop = 1; }
+// Counted, not flagged: the loop toggles a fault once per signal, however late it looks.
+volatile std::sig_atomic_t g_silence_signals = 0;
+volatile std::sig_atomic_t g_dropout_signals = 0;
+volatile std::sig_atomic_t g_rates_signals = 0;
+extern "C" void count_silence_signal(int) { g_silence_signals = g_silence_signals + 1; }
+extern "C" void count_dropout_signal(int) { g_dropout_signals = g_dropout_signals + 1; }
+extern "C" void count_rates_signal(int) { g_rates_signals = g_rates_signals + 1; }
 
 void install_stop_handlers() {
   struct sigaction action {};
@@ -48,6 +56,18 @@ void install_stop_handlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  action.sa_handler = count_silence_signal;
+  sigaction(SIGUSR1, &action, nullptr);
+  action.sa_handler = count_dropout_signal;
+  sigaction(SIGUSR2, &action, nullptr);
+  action.sa_handler = count_rates_signal;
+  sigaction(SIGRTMIN, &action, nullptr);
+}
+
+/// `window` opened now until further notice when it is not open at `now_s`, else closed now.
+TimeWindow toggled(const TimeWindow& window, double now_s) {
+  if (window.contains(now_s)) return {window.start_s, now_s};
+  return {now_s, std::numeric_limits<double>::infinity()};
 }
 
 long long to_ns(const timespec& t) { return static_cast<long long>(t.tv_sec) * 1'000'000'000LL + t.tv_nsec; }
@@ -167,6 +187,8 @@ int run(const SimOptions& options) {
   // Rates of 0 pass every byte through unchanged, so the decorators are always there.
   FaultChannel sdh2_channel(*sdh2_stream.channel, fault_config(options, 0));
   FaultChannel tactile_channel(*tactile_stream.channel, fault_config(options, 1));
+  sdh2_channel.set_rates_active(!options.rates_paused);
+  tactile_channel.set_rates_active(!options.rates_paused);
   Sdh2Server sdh2_server(joints);
   DsaconServer dsacon_server(tactile, dsacon_config(options));
 
@@ -195,6 +217,9 @@ int run(const SimOptions& options) {
   long long deadline_ns = start_ns;
   long long ticks = 0;
   long long overruns = 0;
+  std::sig_atomic_t silence_signals_seen = 0;
+  std::sig_atomic_t dropout_signals_seen = 0;
+  std::sig_atomic_t rates_signals_seen = 0;
   while (g_stop == 0) {
     deadline_ns += kTick_ns;
     const timespec deadline = from_ns(deadline_ns);
@@ -207,6 +232,29 @@ int run(const SimOptions& options) {
     simulator.step(kTick_s);
     // Servers and faults count from the start: --silence is given in seconds after it.
     const double now_s = static_cast<double>(now_ns - start_ns) * 1e-9;
+    if (g_silence_signals != silence_signals_seen) {
+      ++silence_signals_seen;
+      const TimeWindow silence = toggled(sdh2_channel.silence(), now_s);
+      sdh2_channel.set_silence(silence);
+      tactile_channel.set_silence(silence);
+      std::printf("sdh-sim: SIGUSR1: links %s at %.3f s\n", silence.contains(now_s) ? "silent" : "answering again", now_s);
+      std::fflush(stdout);
+    }
+    if (g_dropout_signals != dropout_signals_seen) {
+      ++dropout_signals_seen;
+      const TimeWindow dropout = toggled(dsacon_server.frame_blackout(), now_s);
+      dsacon_server.set_frame_blackout(dropout);
+      std::printf("sdh-sim: SIGUSR2: tactile frames %s at %.3f s\n", dropout.contains(now_s) ? "stopped" : "pushed again", now_s);
+      std::fflush(stdout);
+    }
+    if (g_rates_signals != rates_signals_seen) {
+      ++rates_signals_seen;
+      const bool active = !sdh2_channel.rates_active();
+      sdh2_channel.set_rates_active(active);
+      tactile_channel.set_rates_active(active);
+      std::printf("sdh-sim: SIGRTMIN: byte faults %s at %.3f s\n", active ? "on" : "off", now_s);
+      std::fflush(stdout);
+    }
     serve(sdh2_server, sdh2_channel, now_s);
     serve(dsacon_server, tactile_channel, now_s);
     if (bus_errors) {

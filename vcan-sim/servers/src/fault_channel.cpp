@@ -43,6 +43,10 @@ void FaultChannel::pass(std::uint8_t byte, Stage& stage, const FaultRates& rates
     ++counters_.silenced;
     return;
   }
+  if (!rates_active_) {
+    stage.bytes.push(std::span(&byte, 1));
+    return;
+  }
   if (random_.chance(rates.drop)) {
     ++counters_.dropped;
     return;

@@ -11,7 +11,7 @@ const char* const kSimUsage =
     "usage: sdh-sim --scenario FILE [--interface IFACE | --tcp] [--sdh2-port N] [--tactile-port N]\n"
     "               [--truth FILE] [--truth-socket PATH] [--truth-rate HZ] [--seconds N]\n"
     "               [--drop-rate P] [--duplicate-rate P] [--corrupt-rate P] [--delay-rate P]\n"
-    "               [--delay-ms MS] [--silence START,END] [--fault-seed N]\n"
+    "               [--delay-ms MS] [--rates-paused] [--silence START,END] [--fault-seed N]\n"
     "               [--tactile-boot-s S] [--tactile-dropout START,END] [--tactile-drop-rate P]\n"
     "               [--error-frames warning|passive|bus-off,START,END]\n"
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
@@ -26,7 +26,11 @@ const char* const kSimUsage =
     "  frames from START to END seconds after the start with --tactile-dropout, and leaves out\n"
     "  each pushed frame with probability P with --tactile-drop-rate. On CAN, --error-frames writes\n"
     "  the error frames of a bus going error warning, error passive or bus-off at START (through\n"
-    "  the states on the way) and recovering at END; the links themselves keep working.\n";
+    "  the states on the way) and recovering at END; the links themselves keep working.\n"
+    "  While it runs, SIGUSR1 silences both links until the next SIGUSR1 (the hand stops\n"
+    "  answering), SIGUSR2 stops the tactile frames until the next SIGUSR2 (a dropout), and\n"
+    "  SIGRTMIN switches the per-byte faults of the rates off or on (on at first, off with\n"
+    "  --rates-paused).\n";
 
 namespace {
 
@@ -78,6 +82,10 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
     if (flag == "--help" || flag == "-h") return {std::nullopt, ""};
     if (flag == "--tcp") {
       o.transport = Transport::tcp;
+      continue;
+    }
+    if (flag == "--rates-paused") {
+      o.rates_paused = true;
       continue;
     }
     if (i + 1 >= args.size()) return failure(flag + " needs a value");

@@ -123,6 +123,26 @@ TEST_CASE("fault channel silence window carries nothing either way and then reco
   CHECK(rig.hand_sends(hex("07 08")) == hex("07 08"));
 }
 
+TEST_CASE("fault channel rates switched off pass every byte, switched on damage again") {
+  FaultConfig config;
+  config.outgoing.drop = 1.0;
+  Rig rig(config);
+  CHECK(rig.hand_sends(hex("01 02 03")).empty());
+  rig.faulty.set_rates_active(false);
+  CHECK(rig.hand_sends(hex("04 05")) == hex("04 05"));
+  rig.faulty.set_rates_active(true);
+  CHECK(rig.hand_sends(hex("06")).empty());
+}
+
+TEST_CASE("fault channel silence set while running acts from then on") {
+  Rig rig(FaultConfig{});
+  rig.run(0.05);
+  rig.faulty.set_silence({rig.now_s, 1e9});
+  CHECK(rig.hand_sends(hex("01 02")).empty());
+  rig.faulty.set_silence({rig.faulty.silence().start_s, rig.now_s});
+  CHECK(rig.hand_sends(hex("03")) == hex("03"));
+}
+
 TEST_CASE("host exchange recovers from dropped and corrupted bytes both ways") {
   for (const bool corrupt : {false, true}) {
     FaultConfig config;

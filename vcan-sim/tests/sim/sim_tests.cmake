@@ -20,9 +20,9 @@ sdh_add_vcan_test(NAME "sdh-sim error frames on vcan" COMMAND ${SDH_SIM_TEST_DIR
 add_test(NAME "sdh-sim: on tcp loopback"
          COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-on-tcp $<TARGET_FILE:sdh-sim> ${SDH_SIM_SCENARIOS}/wood_block.toml)
 set_tests_properties("sdh-sim: on tcp loopback" PROPERTIES TIMEOUT 60)
-add_test(NAME "sdh-sim: a silence window, then answers"
+add_test(NAME "sdh-sim: silent in a window and between two SIGUSR1, then answers"
          COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-silence $<TARGET_FILE:sdh-sim> ${SDH_SIM_SCENARIOS}/wood_block.toml)
-set_tests_properties("sdh-sim: a silence window, then answers" PROPERTIES TIMEOUT 60)
+set_tests_properties("sdh-sim: silent in a window and between two SIGUSR1, then answers" PROPERTIES TIMEOUT 60)
 add_test(NAME "sdh-sim: exit statuses" COMMAND ${SDH_SIM_TEST_DIR}/sdh-sim-exit-statuses $<TARGET_FILE:sdh-sim>
          ${SDH_SIM_SCENARIOS}/wood_block.toml)
 set_tests_properties("sdh-sim: exit statuses" PROPERTIES TIMEOUT 60)

@@ -27,7 +27,7 @@ TEST_CASE("sdh-sim options take every flag") {
       parse_sim_options({"--scenario", "b.toml", "--tcp", "--sdh2-port", "4000", "--tactile-port", "4001", "--truth",
                          "t.jsonl", "--seconds", "2.5", "--drop-rate", "0.01", "--corrupt-rate", "0.002",
                          "--fault-seed", "7", "--truth-rate", "10", "--duplicate-rate", "0.003", "--delay-rate",
-                         "0.004", "--delay-ms", "120", "--silence", "5,8.5",
+                         "0.004", "--delay-ms", "120", "--rates-paused", "--silence", "5,8.5",
                          "--tactile-boot-s", "0.25", "--tactile-dropout", "3,4.5", "--tactile-drop-rate", "0.1",
                          "--truth-socket", "/run/t.sock"});
   REQUIRE(parsed.options);
@@ -44,6 +44,7 @@ TEST_CASE("sdh-sim options take every flag") {
   CHECK(o.duplicate_rate == 0.003);
   CHECK(o.delay_rate == 0.004);
   CHECK(o.delay_s == 0.12);
+  CHECK(o.rates_paused);
   CHECK(o.silence_start_s == 5.0);
   CHECK(o.silence_end_s == 8.5);
   CHECK(o.tactile_boot_s == 0.25);

@@ -72,6 +72,9 @@ class DsaconServer {
   float sensitivity(std::size_t matrix) const { return sensitivity_[matrix]; }
   std::uint16_t threshold(std::size_t matrix) const { return threshold_[matrix]; }
   const DsaconServerCounters& counters() const { return counters_; }
+  /// Replaces the window without pushed frames, e.g. to open one now until further notice.
+  void set_frame_blackout(TimeWindow window) { config_.frame_blackout = window; }
+  const TimeWindow& frame_blackout() const { return config_.frame_blackout; }
   const dsacon::ParserCounters& parser_counters() const { return parser_.counters(); }
 
  private:

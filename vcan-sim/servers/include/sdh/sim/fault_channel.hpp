@@ -46,6 +46,12 @@ class FaultChannel final : public link::ByteChannel {
 
   /// The clock delays and the silence window are measured on; call before each service().
   void set_time(double now_s) { now_s_ = now_s; }
+  /// Replaces the silence window, e.g. to open one now that lasts until further notice.
+  void set_silence(TimeWindow window) { config_.silence = window; }
+  const TimeWindow& silence() const { return config_.silence; }
+  /// Whether the rates damage bytes (they do from the start); the silence window acts either way.
+  void set_rates_active(bool active) { rates_active_ = active; }
+  bool rates_active() const { return rates_active_; }
 
   std::size_t receive(std::span<std::uint8_t> out) override;
   std::size_t send(std::span<const std::uint8_t> bytes) override;
@@ -68,6 +74,7 @@ class FaultChannel final : public link::ByteChannel {
   FaultConfig config_;
   FaultRandom random_;
   double now_s_ = 0.0;
+  bool rates_active_ = true;
   Stage outgoing_;
   Stage incoming_;
   FaultCounters counters_{};

@@ -32,6 +32,8 @@ struct SimOptions {
   double delay_rate = 0.0;    ///< a byte that stalls its stream for delay_s
   double delay_s = 0.05;
   std::uint64_t fault_seed = 1;
+  /// The rates above start switched off; each SIGRTMIN switches them on or off.
+  bool rates_paused = false;
   /// Both links carry nothing from silence_start_s to silence_end_s after the start: the hand
   /// stops answering for a while. Equal values: never.
   double silence_start_s = 0.0;

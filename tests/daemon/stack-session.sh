@@ -1,0 +1,121 @@
+# Shared by the scripts that run the whole stack as a lab does: sdh-sim (the emulated hand),
+# sdh-teleopd and the client sdh-teleop as separate processes, on TCP or on vcan. Sourced, not
+# run. The sourcing script sets `me` and calls stack_init TRANSPORT SIM DAEMON CLIENT first.
+# Nothing here sleeps a fixed time to let something happen: every wait is for a state, with a
+# deadline.
+
+stack_init() {
+  transport=$1 sim=$2 daemon=$3 client=$4
+  iface=${SDH_VCAN_INTERFACE:-vcan0}
+  work=$(mktemp -d "${TMPDIR:-/tmp}/$me.XXXXXXXX") || { echo "$me: FAIL: no temp dir" >&2; exit 1; }
+  pids=()
+  trap stack_cleanup EXIT
+  socket=$work/command.sock
+  export SDH_TELEOP_SOCKET=$socket
+  daemon_pid=
+}
+stack_cleanup() { local p; for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; rm -rf -- "$work"; }
+
+fail() {
+  echo "$me: FAIL: $*" >&2
+  # The daemon's log without the clients coming and going (every status poll is one).
+  for f in "$work"/*.out "$work"/*.err; do
+    [ -s "$f" ] && { echo "--- $f" >&2; grep -v "client [0-9]* \(dis\)\?connected" "$f" | tail -n 25 >&2; }
+  done
+  [ -f "$work/truth.jsonl" ] && { echo "--- first dropped line of the ground truth:" >&2; grep -m 1 '"dropped":true' "$work/truth.jsonl" >&2; }
+  exit 1
+}
+
+# Waits up to $1 seconds for the command in "${@:2}" to succeed.
+wait_for() {
+  local deadline=$((SECONDS + $1)); shift
+  until "$@"; do
+    ((SECONDS < deadline)) || return 1
+    sleep 0.1
+  done
+}
+status_has() {
+  [ -z "$daemon_pid" ] || kill -0 "$daemon_pid" 2>/dev/null || fail "sdh-teleopd died"
+  "$client" status 2>/dev/null | grep -q -- "$1"
+}
+log_has() { grep -q -- "$1" "$work/daemon.err" "$work/daemon.out" 2>/dev/null; }
+
+# The truth file's clock is the emulator's physics, which may run behind the wall clock (in the
+# vcan guest it does): a drop is judged by the first line saying "dropped".
+last_truth_s() { tail -n 2 "$work/truth.jsonl" | sed -n 's/^{"t_s":\([0-9.]*\),.*/\1/p' | tail -n 1; }
+first_drop_s() { sed -n 's/^{"t_s":\([0-9.]*\),.*"dropped":true.*/\1/p' "$work/truth.jsonl" | head -n 1; }
+not_dropped() { [ -z "$(first_drop_s)" ] || fail "the object dropped at $(first_drop_s) s of physics: $1"; }
+
+# Starts sdh-sim on the scenario $1 with the extra options "${@:2}", writing the truth file.
+start_sim() {
+  local scenario=$1; shift
+  local args=(--scenario "$scenario" --tactile-boot-s 0.5 --truth "$work/truth.jsonl" "$@")
+  if [ "$transport" = tcp ]; then
+    args+=(--tcp --sdh2-port 0 --tactile-port 0)
+  else
+    args+=(--interface "$iface")
+  fi
+  "$sim" "${args[@]}" >"$work/sim.out" 2>"$work/sim.err" &
+  sim_pid=$!
+  pids+=("$sim_pid")
+  wait_for 20 grep -q "^sdh-sim: .* on " "$work/sim.out" || fail "sdh-sim did not come up"
+}
+
+# Writes the daemon's configuration for the running sdh-sim.
+write_daemon_config() {
+  local links
+  if [ "$transport" = tcp ]; then
+    local sdh2_port tactile_port
+    sdh2_port=$(sed -n 's/.*sdh2 port \([0-9]*\).*/\1/p' "$work/sim.out")
+    tactile_port=$(sed -n 's/.*tactile port \([0-9]*\).*/\1/p' "$work/sim.out")
+    links="[links.joints]
+transport = \"tcp\"
+host = \"127.0.0.1\"
+port = $sdh2_port
+[links.tactile]
+transport = \"tcp\"
+host = \"127.0.0.1\"
+port = $tactile_port"
+  else
+    links="[links.joints]
+interface = \"$iface\"
+[links.tactile]
+interface = \"$iface\""
+  fi
+  # Test machines are shared and not real-time (the vcan guest runs the emulator's 1 kHz loop
+  # late, its tactile frames a few hundred ms apart at times, and the whole guest stalls for a
+  # second or two when the host is busy), so the staleness limits are far wider than a hand's
+  # defaults; the faults with the defaults have their own tests in lockstep.
+  cat >"$work/sdh-teleopd.toml" <<CONF
+$links
+[faults]
+joint_link_timeout_s = 4.0
+tactile_stale_s = 3.0
+[params]
+max_input_age_s = 3.0
+[realtime]
+mode = "ignore"
+[socket]
+path = "$socket"
+group = ""
+CONF
+  "$daemon" --config "$work/sdh-teleopd.toml" --check-config >/dev/null || fail "the test's configuration is refused"
+}
+
+start_daemon() {
+  "$daemon" --config "$work/sdh-teleopd.toml" >>"$work/daemon.out" 2>>"$work/daemon.err" &
+  daemon_pid=$!
+  pids+=("$daemon_pid")
+  wait_for 60 status_has "links=up,up" || fail "the daemon did not bring the hand up"
+}
+
+# Closes on the object and waits for the grasp.
+grasp() {
+  "$client" close || fail "close was refused"
+  wait_for 30 status_has "state=grasp" || fail "no grasp: $("$client" status)"
+}
+# Turns by $2 steps of $1 (cw or ccw) and waits until they are done.
+turn() {
+  "$client" "$1" "$2" >/dev/null || fail "$1 $2 was refused: $("$client" status)"
+  wait_for 30 status_has "state=grasp .* queued=0" || fail "the $1 steps did not finish: $("$client" status)"
+}
