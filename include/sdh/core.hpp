@@ -72,6 +72,9 @@ class Core {
   void run_close(const Inputs& in, const Measurement& m, Outputs& out);
   void run_open(const Inputs& in, Outputs& out);
   void run_grasp(const Inputs& in, const Measurement& m, Outputs& out);
+  /// Moves the contacts by λ when the force is out of band and the last adjustment is old enough;
+  /// returns whether it did.
+  bool regulate_force(const Inputs& in, const Measurement& m, Outputs& out);
   void run_turn(const Inputs& in, const Measurement& m, double turn_rad, Outputs& out);
   void run_move(const Inputs& in, const Measurement& m, Outputs& out);
 

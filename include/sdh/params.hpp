@@ -35,10 +35,11 @@ struct ManipulationParams {
   FingerJoints open_pose{deg_to_rad(-15.0), deg_to_rad(25.0)};
   FingerJoints closed_pose{deg_to_rad(12.0), deg_to_rad(-2.0)};
   double close_speed_rad_s = deg_to_rad(20.0);
-  /// While closing, a target is never farther than this from its joint's measured angle (the
-  /// emulated servo presses 2–3 N per mm of lead at the pads; 1° of proximal lead is ~2 mm, and
-  /// the lead must leave room above F_d, or the fingers only creep towards a grasp).
-  double close_lead_rad = deg_to_rad(2.0);
+  /// While closing, the targets put the middle of each fingertip pad at most this far ahead of
+  /// where it is. The emulated servo presses 2–3 N per mm at the pads: the lead must leave room
+  /// above F_d (or the fingers only creep towards a grasp) and stay near F_max (or a finger
+  /// squeezes the object out while a late tactile frame has not yet told it to stop).
+  double close_lead_mm = 1.5;
   double close_timeout_s = 20.0;
 
   /// A finger is at a pose when both measured joints are within this of it.

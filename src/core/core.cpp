@@ -44,10 +44,12 @@ FingerJoints approach(const FingerJoints& from, const FingerJoints& to, double s
           from.distal_rad + f * (to.distal_rad - from.distal_rad)};
 }
 
-/// `target` with each joint at most `lead_rad` from the measured angle.
-FingerJoints within_lead(const FingerJoints& target, const FingerJoints& measured, double lead_rad) {
-  return {std::clamp(target.proximal_rad, measured.proximal_rad - lead_rad, measured.proximal_rad + lead_rad),
-          std::clamp(target.distal_rad, measured.distal_rad - lead_rad, measured.distal_rad + lead_rad)};
+/// How far the middle of finger `finger`'s pad is ahead of where it is, at joints `target`.
+double pad_lead_mm(const HandGeometry& hand, int finger, const FingerJoints& target, const FingerJoints& measured) {
+  const Vec2 pad_middle = pad_point(hand.tip_pad, 0.5 * hand.tip_pad.surface_length_mm()).position_mm;
+  return (tip_point_to_world(forward_pose(hand, finger, target), pad_middle) -
+          tip_point_to_world(forward_pose(hand, finger, measured), pad_middle))
+      .norm();
 }
 
 Refusal refusal_for(IkStatus status) {
@@ -272,12 +274,12 @@ void Core::run_close(const Inputs& in, const Measurement& m, Outputs& out) {
   for (int i = 0; i < kFingers; ++i) {
     // Each finger stops advancing once its own pad feels F_d (a guarded move), so the object is
     // not shoved across by the finger that touched first.
-    // The targets never lead the fingers by more than close_lead_rad: when the tactile frame that
-    // shows the touch comes late, the finger has stopped at the object and its target with it,
-    // so the servo presses with a bounded force instead of one that grows with the delay.
-    if (m.pad_force_n[i] <= p.desired_force_n) {
-      next[i] = within_lead(approach(targets_[i], p.closed_pose, step_rad), in.joints[i], p.close_lead_rad);
-    }
+    // A finger's targets advance only while its pad is less than close_lead_mm ahead of where it
+    // is measured: when the tactile frame that shows the touch comes late, the finger has stopped
+    // at the object and its targets with it, so the servo presses with a bounded force instead of
+    // one that grows with the delay. They never go back: the measured angles lag a moving finger.
+    const bool may_advance = pad_lead_mm(config_.hand, i, targets_[i], in.joints[i]) < p.close_lead_mm;
+    if (m.pad_force_n[i] <= p.desired_force_n && may_advance) next[i] = approach(targets_[i], p.closed_pose, step_rad);
     at_closed_pose = at_closed_pose && max_joint_difference(next[i], p.closed_pose) == 0.0 &&
                      max_joint_difference(in.joints[i], p.closed_pose) <= p.pose_tolerance_rad;
   }
@@ -326,26 +328,30 @@ void Core::lose_object(const Inputs& in, Outputs& out) {
 }
 
 void Core::run_grasp(const Inputs& in, const Measurement& m, Outputs& out) {
-  const ManipulationParams& p = config_.params;
   if (object_lost(in, m)) return lose_object(in, out);
-  if (!m.both || in.time_s - last_regulation_s_ < p.regulation_interval_s) return;
+  if (regulate_force(in, m, out)) out.event = Event::force_adjusted;
+}
+
+bool Core::regulate_force(const Inputs& in, const Measurement& m, Outputs& out) {
+  const ManipulationParams& p = config_.params;
+  if (!m.both || in.time_s - last_regulation_s_ < p.regulation_interval_s) return false;
 
   const double squeeze =
       std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);
-  if (squeeze == squeeze_mm_) return;
+  if (squeeze == squeeze_mm_) return false;
   const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
   const auto points = next_contact_points(commanded.point[0], commanded.point[1],
                                           m.distance_mm - squeeze, 0.0);
   OpposedJoints next{};
   for (int i = 0; i < kFingers; ++i) {
     const IkSolution ik = inverse_contact(config_.hand, i, points[i], m.link[i]);
-    if (ik.status != IkStatus::ok) return;  // cannot press harder here; the lost check guards
+    if (ik.status != IkStatus::ok) return false;  // cannot press harder here; the lost check guards
     next[i] = ik.joints;
   }
   squeeze_mm_ = squeeze;
   last_regulation_s_ = in.time_s;
   set_targets(next, out);
-  out.event = Event::force_adjusted;
+  return true;
 }
 
 void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Outputs& out) {
@@ -354,6 +360,8 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     out.refusal = why;
     out.event = Event::turn_refused;
     enter(State::grasp, in);
+    // An operator pushing on at a limit keeps the core refusing; the force is still kept in band.
+    regulate_force(in, m, out);
   };
   if (!m.fresh) return refuse(Refusal::stale_input);
   if (!m.both) return refuse(Refusal::no_contact);

@@ -57,7 +57,7 @@ const char* first_config_error(const CoreConfig& config) {
   if (!pose_within_limits(h, p.open_pose)) return "params.open_pose_deg is outside the joint limits";
   if (!pose_within_limits(h, p.closed_pose)) return "params.closed_pose_deg is outside the joint limits";
   if (!positive(p.close_speed_rad_s)) return "params.close_speed_deg_s must be > 0";
-  if (!positive(p.close_lead_rad)) return "params.close_lead_deg must be > 0";
+  if (!positive(p.close_lead_mm)) return "params.close_lead_mm must be > 0";
   if (!positive(p.close_timeout_s)) return "params.close_timeout_s must be > 0";
   if (!positive(p.pose_tolerance_rad)) return "params.pose_tolerance_deg must be > 0";
   if (!positive(p.settle_tolerance_rad)) return "params.settle_tolerance_deg must be > 0";

@@ -177,8 +177,7 @@ void read_params(Section s, CoreConfig& core) {
   s.pose("closed_pose_deg", p.closed_pose, 90.0);
   s.scaled("close_speed_deg_s", p.close_speed_rad_s, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 100; },
            "in (0, 100]");
-  s.scaled("close_lead_deg", p.close_lead_rad, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 10; },
-           "in (0, 10]");
+  s.number("close_lead_mm", p.close_lead_mm, [](double v) { return v > 0 && v <= 10; }, "in (0, 10]");
   s.number("close_timeout_s", p.close_timeout_s, positive, "> 0");
   s.scaled("pose_tolerance_deg", p.pose_tolerance_rad, deg_to_rad(1.0), positive, "> 0");
   s.scaled("settle_tolerance_deg", p.settle_tolerance_rad, deg_to_rad(1.0), positive, "> 0");

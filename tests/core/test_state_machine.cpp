@@ -147,23 +147,33 @@ TEST_CASE("closing moves the targets towards the closed pose at the configured s
         Approx((t.proximal_rad - deg_to_rad(5.0)) / (c.proximal_rad - deg_to_rad(5.0))));
 }
 
-TEST_CASE("closing targets lead the measured joints by at most close_lead", "[state_machine]") {
+TEST_CASE("closing targets advance only while the pads lead the measured ones by less than close_lead_mm", "[state_machine]") {
   // The fingers stand still (blocked by an object whose touch no tactile frame reports yet):
-  // however long that lasts, the targets stay within the lead of where they are.
+  // however long that lasts, the targets stop within one step past the lead.
   Rig rig;
   rig.step(Command::close);
+  const HandGeometry& hand = rig.config.hand;
+  const Vec2 middle = pad_point(hand.tip_pad, 0.5 * hand.tip_pad.surface_length_mm()).position_mm;
+  const auto lead_mm = [&](int f) {
+    return (tip_point_to_world(forward_pose(hand, f, rig.last.targets[f]), middle) -
+            tip_point_to_world(forward_pose(hand, f, rig.in.joints[f]), middle))
+        .norm();
+  };
   rig.run_for(2.0);
   REQUIRE(rig.core.state() == State::close);
-  const double lead = rig.config.params.close_lead_rad;
   for (int f = 0; f < kFingers; ++f) {
-    CHECK(std::abs(rig.last.targets[f].proximal_rad - rig.in.joints[f].proximal_rad) == Approx(lead).margin(1e-12));
-    CHECK(std::abs(rig.last.targets[f].distal_rad - rig.in.joints[f].distal_rad) == Approx(lead).margin(1e-12));
+    CHECK(lead_mm(f) >= rig.config.params.close_lead_mm);
+    CHECK(lead_mm(f) < rig.config.params.close_lead_mm + 1.0);  // 20°/s for 10 ms is well under 1 mm
   }
-  // Once the fingers move on, so do the targets.
-  rig.in.joints = symmetric(8.0, 2.0);
-  const double before = rig.last.targets[0].proximal_rad;
+  // Readings that lag behind the fingers never pull the targets back.
+  const OpposedJoints held = rig.last.targets;
+  rig.in.joints = symmetric(0.0, 10.0);
   rig.step();
-  CHECK(rig.last.targets[0].proximal_rad > before);
+  CHECK(rig.last.targets[0].proximal_rad == held[0].proximal_rad);
+  // Once the fingers have caught up, the targets move on.
+  rig.in.joints = held;
+  rig.step();
+  CHECK(rig.last.targets[0].proximal_rad > held[0].proximal_rad);
 }
 
 TEST_CASE("S_F: the grasp needs both pads and a mean force above F_d", "[state_machine]") {

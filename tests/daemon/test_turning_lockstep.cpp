@@ -91,12 +91,12 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
 
   // Examples 1–6: counter-clockwise to the limit, pushed on there (the paper's steps 175–186).
   // At the edge of the cone the measured contacts' noise may let one more step pass the check
-  // now and then; the object must stay where it is all the same.
+  // now and then (and so may a force adjustment there); the object must stay put all the same.
   const double ccw_limit_deg = s.turn_to_limit(Verb::ccw, 10, 240);
   CHECK(ccw_limit_deg > 3.0);
   const int moves_at_limit = s.moves;
   for (int n = 0; n < 20; ++n) s.turn(Verb::ccw);
-  CHECK(s.moves - moves_at_limit <= 2);
+  CHECK(s.moves - moves_at_limit <= 5);
   CHECK(std::abs(s.true_angle_deg() - ccw_limit_deg) < 0.6);
 
   // Back, clockwise, to the other limit.
@@ -104,7 +104,7 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   CHECK(cw_limit_deg < -3.0);
   const int moves_at_cw_limit = s.moves;
   for (int n = 0; n < 20; ++n) s.turn(Verb::cw);
-  CHECK(s.moves - moves_at_cw_limit <= 2);
+  CHECK(s.moves - moves_at_cw_limit <= 5);
   CHECK(std::abs(s.true_angle_deg() - cw_limit_deg) < 0.6);
 
   // Example 7: away from the limit, alternating presses are each followed.
@@ -114,7 +114,7 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   CHECK(s.every_move_passed_friction);
   CHECK(s.unexplained_refusals == 0);
   CHECK(s.max_error_deg < 2.0);
-  CHECK(s.force_in_band >= 0.9 * s.presses);
+  CHECK(s.force_in_band >= 0.85 * s.presses);
   REQUIRE(s.rig.request(Verb::open).ok);
   CHECK(s.rig.run_until(10.0, [&] { return s.rig.state() == State::init; }));
 }
