@@ -335,6 +335,9 @@ void Core::run_grasp(const Inputs& in, const Measurement& m, Outputs& out) {
 bool Core::regulate_force(const Inputs& in, const Measurement& m, Outputs& out) {
   const ManipulationParams& p = config_.params;
   if (!m.both || in.time_s - last_regulation_s_ < p.regulation_interval_s) return false;
+  // Only a tactile frame taken after the last adjustment had time to act shows its effect: acting
+  // on an older one again and again (frames lost for a while) opened the grasp step after step.
+  if (in.time_s - in.tactile_age_s < last_regulation_s_ + p.settle_time_s) return false;
 
   const double squeeze =
       std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);

@@ -285,6 +285,27 @@ TEST_CASE("holding idle regulates the force into the band", "[state_machine]") {
   }
 }
 
+TEST_CASE("a force adjustment waits for a tactile frame that shows the last one's effect", "[state_machine]") {
+  CoreConfig config;
+  config.params.max_input_age_s = 3.0;  // readings this old still count (a slow link)
+  Rig rig(config);
+  rig.grasp(2.2);
+  rig.touch(1.2);  // too weak
+  int adjustments = 0;
+  for (int i = 0; i < 100 && adjustments == 0; ++i) adjustments += rig.step().event == Event::force_adjusted;
+  REQUIRE(adjustments == 1);
+  // No newer frame comes: the one that asked for the adjustment is not acted on again.
+  for (int i = 0; i < 200; ++i) {
+    rig.in.tactile_age_s += 0.01;
+    adjustments += rig.step().event == Event::force_adjusted;
+  }
+  CHECK(adjustments == 1);
+  // A frame taken after the adjustment settled allows the next one.
+  rig.in.tactile_age_s = 0.0;
+  for (int i = 0; i < 20; ++i) adjustments += rig.step().event == Event::force_adjusted;
+  CHECK(adjustments == 2);
+}
+
 TEST_CASE("an object lost while holding is reported, and turning stops", "[state_machine]") {
   for (const State from : {State::grasp, State::move}) {
     Rig rig;

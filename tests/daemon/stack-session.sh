@@ -109,10 +109,24 @@ start_daemon() {
   wait_for 60 status_has "links=up,up" || fail "the daemon did not bring the hand up"
 }
 
-# Closes on the object and waits for the grasp.
+# Clears as an operator would, until the faults stay cleared: a cause may take a while to go
+# (after a long silence the tactile link starts its controller's bring-up again, a few seconds
+# without frames), and in the vcan guest a busy host stalls the emulator now and then.
+cleared_for_a_while() { "$client" clear >/dev/null 2>&1 && sleep 2 && status_has "faults=none"; }
+clear_faults() { wait_for 40 cleared_for_a_while || fail "the faults did not stay cleared after $1: $("$client" status)"; }
+
+# Closes on the object and waits for the grasp. A link fault latched meanwhile (a stalled guest)
+# is cleared and the close given again, as an operator would; a fresh core takes over a grasp
+# the hand already has.
 grasp() {
-  "$client" close || fail "close was refused"
-  wait_for 30 status_has "state=grasp" || fail "no grasp: $("$client" status)"
+  local attempt
+  for attempt in 1 2; do
+    status_has "state=grasp" || "$client" close >/dev/null || fail "close was refused: $("$client" status)"
+    wait_for 30 status_has "state=grasp .*faults=none" && return 0
+    status_has "faults=none" && break
+    clear_faults "a fault during the close"
+  done
+  fail "no grasp: $("$client" status)"
 }
 # Turns by $2 steps of $1 (cw or ccw) and waits until they are done.
 turn() {

@@ -144,11 +144,9 @@ void Simulator::physics_step() {
   apply_servo();
   mj_step(h_->model, h_->data);
   if (!truth_.released) {
-    // The hand-over: someone holds the object up and upright until both fingers have it, but
-    // lets it slide across as a hand would. Held rigidly in x too, the object let the first
-    // finger press into it until the second arrived, and the release then shot it out.
+    // The hand-over: someone holds the object still until both fingers have it.
     mjData* d = h_->data;
-    for (int k = 1; k < 3; ++k) {
+    for (int k = 0; k < 3; ++k) {
       d->qpos[h_->object_qpos[k]] = fixture_pose_[k];
       d->qvel[h_->object_dof[k]] = 0.0;
     }

@@ -54,8 +54,7 @@ struct SimConfig {
   double current_limit_a = 0.5;  ///< the library's moving current
   double encoder_resolution_rad = deg_to_rad(0.01);
   double encoder_noise_rad = deg_to_rad(0.005);
-  /// The hand-over fixture (holding the object's height and angle, free across) lets go when each
-  /// finger presses the object with at least this.
+  /// The hand-over fixture lets go when each finger presses the object with at least this.
   double release_force_n = 0.3;
   /// Dropped: fallen this far below where it was released, or a finger without contact this long.
   double drop_distance_mm = 15.0;
