@@ -18,6 +18,10 @@ struct ManipulationParams {
   double turn_step_rad = deg_to_rad(0.25);
   /// μ used by the friction check: the paper's worst case for rubber on wood, cardboard, plastic.
   double friction_coefficient = 0.4;
+  /// Whether a turn step that fails S_G is refused. Always on in use (the daemon's configuration
+  /// does not offer it); it exists for the robustness figures' control experiment, which turns
+  /// it off to show that the same sessions then drop objects.
+  bool enforce_friction_check = true;
   /// Limit on how far the joint targets may sit inside the object along the contact segment.
   /// Position-controlled fingers press by being commanded into the object; this bounds it.
   double max_squeeze_mm = 6.0;

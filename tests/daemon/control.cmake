@@ -7,7 +7,7 @@ add_executable(daemon_control_tests ${SDH_DAEMON_TEST_DIR}/test_control_lockstep
                ${SDH_DAEMON_TEST_DIR}/test_command_server.cpp ${SDH_DAEMON_TEST_DIR}/test_turning_lockstep.cpp)
 target_compile_definitions(daemon_control_tests PRIVATE
                            SDH_SIM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios")
-target_link_libraries(daemon_control_tests PRIVATE sdh_daemon sdh_sim_plants catch_main)
+target_link_libraries(daemon_control_tests PRIVATE sdh_lockstep catch_main)
 catch_discover_tests(daemon_control_tests TEST_PREFIX "daemon control: ")
 
 # Counts every heap allocation in the process, so it lives in its own binary, left out of
@@ -19,7 +19,7 @@ if(NOT SDH_SANITIZE)
   target_compile_definitions(daemon_control_allocation_tests PRIVATE
                              SDH_SIM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios")
   target_include_directories(daemon_control_allocation_tests PRIVATE ${SDH_DAEMON_TEST_DIR}/../support)
-  target_link_libraries(daemon_control_allocation_tests PRIVATE sdh_daemon sdh_sim_plants catch_main)
+  target_link_libraries(daemon_control_allocation_tests PRIVATE sdh_lockstep catch_main)
   catch_discover_tests(daemon_control_allocation_tests TEST_PREFIX "daemon control alloc: ")
 
   add_executable(daemon_live_allocation_tests ${SDH_DAEMON_TEST_DIR}/test_live_allocations.cpp

@@ -1,0 +1,106 @@
+#include "episode.hpp"
+
+#include "lockstep_rig.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+namespace sdh::robustness {
+namespace {
+
+using daemon::Verb;
+
+/// Episodes run on several threads; MuJoCo 2.2 does not document its XML compiler as safe to
+/// run concurrently, so models are built one at a time (stepping them is independent).
+std::unique_ptr<lockstep::LockstepRig> make_rig(const EpisodePlan& plan, const EpisodeOptions& options) {
+  static std::mutex building;
+  daemon::DaemonConfig config;
+  config.core.params.enforce_friction_check = options.enforce_friction_check;
+  const std::lock_guard<std::mutex> lock(building);
+  return std::make_unique<lockstep::LockstepRig>(plan.scenario, config);
+}
+
+class Episode {
+ public:
+  Episode(const EpisodePlan& plan, const EpisodeOptions& options) : plan_(plan), rig_(make_rig(plan, options)) {
+    rig_->after_tick = [this] { watch(rig_->control->last_outputs()); };
+  }
+
+  EpisodeResult run() {
+    if (!grasp()) return finish(Ending::not_grasped);
+    for (const Verb verb : plan_.presses) {
+      if (!press(verb)) return finish(Ending::stuck);
+      ++result_.presses_made;
+      if (rig_->dropped()) return finish(Ending::fell);
+      judge();
+    }
+    // A slip started by the last press shows within a second of holding.
+    rig_->run_for(1.0);
+    return finish(rig_->dropped() ? Ending::fell : Ending::completed);
+  }
+
+ private:
+  bool grasp() {
+    if (!rig_->run_until(20.0, [&] { return rig_->control->ready(); })) return false;
+    const auto reply = rig_->request(Verb::close);
+    if (!reply || !reply->ok) return false;
+    return rig_->run_until(15.0, [&] { return rig_->state() == State::grasp || rig_->dropped(); }) &&
+           rig_->state() == State::grasp;
+  }
+
+  /// One key press, done when the daemon has no step waiting and the core is idle again (or the
+  /// object is gone: after a loss the core waits in init).
+  bool press(Verb verb) {
+    const auto reply = rig_->request(verb, 1);
+    if (!reply) return false;
+    return rig_->run_until(10.0, [&] {
+      const State s = rig_->state();
+      return rig_->dropped() || (rig_->control->queued_steps() == 0 && (s == State::grasp || s == State::init));
+    });
+  }
+
+  void judge() {
+    if (rig_->state() != State::grasp) return;
+    const double rotation_deg = rad_to_deg(rig_->simulator.truth().object_angle_rad) - grasped_truth_deg_;
+    result_.error_deg.push_back(std::abs(rig_->telemetry().orientation_deg - rotation_deg));
+    result_.min_rotation_deg = std::min(result_.min_rotation_deg, rotation_deg);
+    result_.max_rotation_deg = std::max(result_.max_rotation_deg, rotation_deg);
+  }
+
+  void watch(const Outputs& out) {
+    if (out.event == Event::grasped) grasped_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
+    if (out.event == Event::turn_started) ++result_.turns_executed;
+    if (out.event == Event::turn_refused) ++result_.refusals[static_cast<std::size_t>(out.refusal)];
+  }
+
+  EpisodeResult finish(Ending ending) {
+    result_.ending = ending;
+    result_.simulated_s = rig_->now_s;
+    return result_;
+  }
+
+  const EpisodePlan& plan_;
+  std::unique_ptr<lockstep::LockstepRig> rig_;
+  EpisodeResult result_;
+  double grasped_truth_deg_ = 0.0;
+};
+
+}  // namespace
+
+const char* to_string(Ending ending) {
+  switch (ending) {
+    case Ending::completed: return "completed";
+    case Ending::fell: return "fell";
+    case Ending::not_grasped: return "not_grasped";
+    case Ending::stuck: return "stuck";
+  }
+  return "?";
+}
+
+EpisodeResult run_episode(const EpisodePlan& plan, const EpisodeOptions& options) {
+  return Episode(plan, options).run();
+}
+
+}  // namespace sdh::robustness

@@ -1,0 +1,41 @@
+#pragma once
+// One robustness episode on the lockstep rig: the object is handed over, grasped, and turned by
+// the plan's presses, each once the previous one has finished; the emulator's ground truth,
+// which the daemon never sees, judges it.
+
+#include "episode_plan.hpp"
+
+#include <array>
+#include <vector>
+
+namespace sdh::robustness {
+
+/// How an episode ended.
+enum class Ending {
+  completed,    ///< every press made, the object still held
+  fell,         ///< the object left the fingers (the emulator's drop detection)
+  not_grasped,  ///< closing did not end in a grasp: no figure about turning applies
+  stuck,        ///< a press was not finished within 10 simulated seconds
+};
+const char* to_string(Ending ending);
+
+struct EpisodeResult {
+  Ending ending = Ending::completed;
+  int presses_made = 0;
+  int turns_executed = 0;
+  std::array<int, 16> refusals{};  ///< turn_refused events, by Refusal code
+  /// |φ − true rotation since the grasp| after each press while grasped, degrees.
+  std::vector<double> error_deg;
+  double min_rotation_deg = 0.0;  ///< true rotation since the grasp: most clockwise reached
+  double max_rotation_deg = 0.0;  ///< most counter-clockwise reached
+  double simulated_s = 0.0;
+};
+
+struct EpisodeOptions {
+  /// Off only for the control experiment: the core then executes steps that fail S_G.
+  bool enforce_friction_check = true;
+};
+
+EpisodeResult run_episode(const EpisodePlan& plan, const EpisodeOptions& options = {});
+
+}  // namespace sdh::robustness

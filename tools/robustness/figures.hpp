@@ -1,0 +1,45 @@
+#pragma once
+// The robustness figures from a set of episodes: falls with their 95% upper bound, the
+// orientation estimate's error, refusals by reason and the rotation reached per object family.
+
+#include "episode.hpp"
+
+#include <cstdio>
+#include <vector>
+
+namespace sdh::robustness {
+
+/// One-sided 95% Clopper–Pearson upper bound on a rate seen `events` times in `trials`: the p at
+/// which seeing at most `events` has probability 0.05 (1 − 0.05^(1/n) for none).
+double upper_bound_95(int events, int trials);
+
+/// The nearest-rank percentile (0–100) of `values`, which it sorts; 0 when empty.
+double percentile(std::vector<double>& values, double percent);
+
+struct FamilyFigures {
+  int episodes = 0;
+  int falls = 0;
+  std::vector<double> ccw_reached_deg;  ///< per grasped episode, the most counter-clockwise
+  std::vector<double> cw_reached_deg;   ///< and the most clockwise true rotation
+};
+
+struct Figures {
+  int episodes = 0;
+  int grasped = 0;  ///< episodes that reached a grasp: the trials of the fall rate
+  int falls = 0;
+  int not_grasped = 0;
+  int stuck = 0;
+  int presses = 0;
+  int turns_executed = 0;
+  std::vector<double> error_deg;
+  std::array<long, 16> refusals{};
+  std::array<FamilyFigures, kObjectFamilies> families{};
+  double simulated_s = 0.0;
+
+  void add(const EpisodePlan& plan, const EpisodeResult& result);
+};
+
+/// The summary as the README shows it; `wall_s` and `jobs` give the rate.
+void print(std::FILE* out, const char* title, Figures figures, double wall_s, int jobs);
+
+}  // namespace sdh::robustness

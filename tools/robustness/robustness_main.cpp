@@ -1,0 +1,95 @@
+// The robustness figures: seeded randomized episodes on the daemon and the emulator in lockstep,
+// run in parallel, summarised; then the control experiment, the same episodes with the friction
+// check off. Exits 1 when an object fell with the check on.
+//
+//   sdh-robustness [--episodes N] [--seed S] [--jobs J] [--control-episodes M] [--verbose]
+
+#include "figures.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+using namespace sdh::robustness;
+
+namespace {
+
+struct Run {
+  std::vector<EpisodePlan> plans;
+  std::vector<EpisodeResult> results;
+  double wall_s = 0.0;
+};
+
+/// Each job takes the next episode not yet taken; results land at their episode's index, so the
+/// figures do not depend on the number of jobs.
+Run run_all(const std::vector<EpisodePlan>& plans, const EpisodeOptions& options, int jobs) {
+  Run run{plans, std::vector<EpisodeResult>(plans.size()), 0.0};
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<std::size_t> next{0};
+  {
+    std::vector<std::jthread> workers;
+    for (int j = 0; j < jobs; ++j) {
+      workers.emplace_back([&] {
+        for (std::size_t i = next++; i < plans.size(); i = next++) run.results[i] = run_episode(plans[i], options);
+      });
+    }
+  }
+  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+Figures figures_of(const Run& run, bool verbose, bool list_endings) {
+  Figures figures;
+  for (std::size_t i = 0; i < run.plans.size(); ++i) {
+    const EpisodeResult& r = run.results[i];
+    figures.add(run.plans[i], r);
+    if (verbose || (list_endings && r.ending != Ending::completed)) {
+      std::printf("  episode %d: %s after %d presses (%d turned) — %s\n", run.plans[i].index, to_string(r.ending),
+                  r.presses_made, r.turns_executed, describe(run.plans[i]).c_str());
+    }
+  }
+  return figures;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int episodes = 1000;
+  std::uint64_t seed = 1;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int control_episodes = 100;
+  bool verbose = false;
+  CLI::App app{"Seeded randomized grasp-and-turn episodes on the emulated hand, and the robustness figures"};
+  app.add_option("--episodes", episodes, "episodes with the friction check on")->check(CLI::Range(1, 1000000));
+  app.add_option("--seed", seed, "the episode set: the same seed draws the same episodes");
+  app.add_option("--jobs", jobs, "episodes run at once (default: the number of cores)")->check(CLI::Range(1, 256));
+  app.add_option("--control-episodes", control_episodes,
+                 "the first episodes run again with the friction check off (0: none)")
+      ->check(CLI::Range(0, 1000000));
+  app.add_flag("--verbose", verbose, "one line per episode");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<EpisodePlan> plans;
+  for (int i = 0; i < std::max(episodes, control_episodes); ++i) plans.push_back(plan_episode(seed, i));
+  const std::vector<EpisodePlan> checked(plans.begin(), plans.begin() + episodes);
+  const std::vector<EpisodePlan> control(plans.begin(), plans.begin() + control_episodes);
+
+  std::printf("seed %llu, %d episodes, %d jobs\n", static_cast<unsigned long long>(seed), episodes, jobs);
+  const Run run = run_all(checked, EpisodeOptions{}, jobs);
+  Figures figures = figures_of(run, verbose, true);
+  print(stdout, "with the friction check (the controller as it ships)", figures, run.wall_s, jobs);
+
+  if (control_episodes > 0) {
+    EpisodeOptions off;
+    off.enforce_friction_check = false;
+    const Run control_run = run_all(control, off, jobs);
+    print(stdout, "control: the same episodes with the friction check off",
+          figures_of(control_run, verbose, false), control_run.wall_s, jobs);
+  }
+  return figures.falls == 0 ? 0 : 1;
+}
