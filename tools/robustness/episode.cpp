@@ -46,8 +46,14 @@ class Episode {
     if (!rig_->run_until(20.0, [&] { return rig_->control->ready(); })) return false;
     const auto reply = rig_->request(Verb::close);
     if (!reply || !reply->ok) return false;
-    return rig_->run_until(15.0, [&] { return rig_->state() == State::grasp || rig_->dropped(); }) &&
-           rig_->state() == State::grasp;
+    // Longer than the core's close timeout, so that the core says how closing ended.
+    const double timeout_s = rig_->config.core.params.close_timeout_s + 1.0;
+    const auto ended = [&] {
+      const Event e = result_.last_event;
+      return rig_->state() == State::grasp || rig_->dropped() || e == Event::nothing_grasped ||
+             e == Event::close_timeout;
+    };
+    return rig_->run_until(timeout_s, ended) && rig_->state() == State::grasp;
   }
 
   /// One key press, done when the daemon has no step waiting and the core is idle again (or the
@@ -70,6 +76,7 @@ class Episode {
   }
 
   void watch(const Outputs& out) {
+    if (out.event != Event::none) result_.last_event = out.event;
     if (out.event == Event::grasped) grasped_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
     if (out.event == Event::turn_started) ++result_.turns_executed;
     if (out.event == Event::turn_refused) ++result_.refusals[static_cast<std::size_t>(out.refusal)];

@@ -5,6 +5,8 @@
 
 #include "episode_plan.hpp"
 
+#include "sdh/codes.hpp"
+
 #include <array>
 #include <vector>
 
@@ -29,6 +31,8 @@ struct EpisodeResult {
   double min_rotation_deg = 0.0;  ///< true rotation since the grasp: most clockwise reached
   double max_rotation_deg = 0.0;  ///< most counter-clockwise reached
   double simulated_s = 0.0;
+  /// The core's last event: why closing ended without a grasp, or what it saw of a fall.
+  Event last_event = Event::none;
 };
 
 struct EpisodeOptions {

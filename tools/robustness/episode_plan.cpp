@@ -33,21 +33,20 @@ std::vector<sim::Vertex2> rounded_box(double width_mm, double height_mm, double 
   return out;
 }
 
-/// 5 to 8 vertices at random angles on an ellipse, at least 25° apart: always strictly convex.
-std::vector<sim::Vertex2> irregular_prism(Random& random, double half_width_mm, double half_height_mm) {
-  const int n = uniform_int(random, 5, 8);
-  constexpr double kMinGap = 25.0 * std::numbers::pi / 180.0;
-  const double free_rad = 2.0 * std::numbers::pi - n * kMinGap;
-  std::vector<double> cuts(static_cast<std::size_t>(n));
-  for (double& c : cuts) c = uniform(random, 0.0, free_rad);
-  std::sort(cuts.begin(), cuts.end());
-  const double offset = uniform(random, 0.0, 2.0 * std::numbers::pi);
-  std::vector<sim::Vertex2> out;
-  for (int k = 0; k < n; ++k) {
-    const double a = offset + cuts[static_cast<std::size_t>(k)] + k * kMinGap;
-    out.push_back({half_width_mm * std::cos(a), half_height_mm * std::sin(a)});
-  }
-  return out;
+/// An irregular hexagon with two parallel sides `width_mm` apart facing the pads, like the shipped
+/// wooden offcut: the sides' ends and the top and bottom vertices are drawn. A grasp on faces
+/// that are not parallel starts outside the friction cone, which no turning controller can mend.
+std::vector<sim::Vertex2> irregular_prism(Random& random, double width_mm, double height_mm) {
+  const double hw = 0.5 * width_mm;
+  const double side = 0.5 * height_mm;
+  const double corners[4] = {uniform(random, 0.4, 0.8) * side, uniform(random, 0.4, 0.8) * side,
+                             uniform(random, 0.4, 0.8) * side, uniform(random, 0.4, 0.8) * side};
+  // Beyond the farther of its two neighbouring corners, the top and bottom vertices keep the
+  // outline strictly convex wherever they sit between the sides.
+  const double bottom = std::max(corners[0], corners[1]) + uniform(random, 0.1, 0.4) * side;
+  const double top = std::max(corners[2], corners[3]) + uniform(random, 0.1, 0.4) * side;
+  return {{-hw, -corners[0]}, {uniform(random, -0.6, 0.6) * hw, -bottom}, {hw, -corners[1]},
+          {hw, corners[2]},   {uniform(random, -0.6, 0.6) * hw, top},     {-hw, corners[3]}};
 }
 
 std::string toml_outline(const std::vector<sim::Vertex2>& outline) {
@@ -81,7 +80,7 @@ std::string object_toml(Random& random, ObjectFamily family) {
       s << "kind = \"prism\"\n" << toml_outline(rounded_box(width_mm, height_mm, uniform(random, 2.0, 8.0)));
       break;
     case ObjectFamily::prism:
-      s << "kind = \"prism\"\n" << toml_outline(irregular_prism(random, 0.5 * width_mm, 0.5 * height_mm));
+      s << "kind = \"prism\"\n" << toml_outline(irregular_prism(random, width_mm, height_mm));
       break;
   }
   s << "depth_mm = " << uniform(random, 30.0, 50.0) << "\n";

@@ -13,7 +13,7 @@
 namespace sdh::robustness {
 
 /// The object families drawn. A rounded box is a prism whose outline is a box with arcs at the
-/// corners; an irregular prism is a convex polygon with 5 to 8 vertices on an ellipse.
+/// corners; an irregular prism is a convex hexagon with two parallel sides across the grasp.
 enum class ObjectFamily { box, cylinder, ellipse, rounded_box, prism };
 constexpr int kObjectFamilies = 5;
 const char* to_string(ObjectFamily family);

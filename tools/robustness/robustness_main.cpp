@@ -43,14 +43,16 @@ Run run_all(const std::vector<EpisodePlan>& plans, const EpisodeOptions& options
   return run;
 }
 
-Figures figures_of(const Run& run, bool verbose, bool list_endings) {
+/// Every episode that did not complete is listed, so that it can be looked at again.
+Figures figures_of(const Run& run, bool verbose) {
   Figures figures;
   for (std::size_t i = 0; i < run.plans.size(); ++i) {
     const EpisodeResult& r = run.results[i];
     figures.add(run.plans[i], r);
-    if (verbose || (list_endings && r.ending != Ending::completed)) {
-      std::printf("  episode %d: %s after %d presses (%d turned) — %s\n", run.plans[i].index, to_string(r.ending),
-                  r.presses_made, r.turns_executed, describe(run.plans[i]).c_str());
+    if (verbose || r.ending != Ending::completed) {
+      std::printf("  episode %d: %s after %d presses (%d turned, last event %s) — %s\n", run.plans[i].index,
+                  to_string(r.ending), r.presses_made, r.turns_executed, sdh::to_string(r.last_event),
+                  describe(run.plans[i]).c_str());
     }
   }
   return figures;
@@ -81,7 +83,7 @@ int main(int argc, char** argv) {
 
   std::printf("seed %llu, %d episodes, %d jobs\n", static_cast<unsigned long long>(seed), episodes, jobs);
   const Run run = run_all(checked, EpisodeOptions{}, jobs);
-  Figures figures = figures_of(run, verbose, true);
+  Figures figures = figures_of(run, verbose);
   print(stdout, "with the friction check (the controller as it ships)", figures, run.wall_s, jobs);
 
   if (control_episodes > 0) {
@@ -89,7 +91,7 @@ int main(int argc, char** argv) {
     off.enforce_friction_check = false;
     const Run control_run = run_all(control, off, jobs);
     print(stdout, "control: the same episodes with the friction check off",
-          figures_of(control_run, verbose, false), control_run.wall_s, jobs);
+          figures_of(control_run, verbose), control_run.wall_s, jobs);
   }
   return figures.falls == 0 ? 0 : 1;
 }

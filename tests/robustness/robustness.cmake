@@ -1,0 +1,5 @@
+# A fixed set of the randomized robustness episodes, and the control experiment without the
+# friction check. Included from tests/CMakeLists.txt, where catch_main is defined.
+add_executable(robustness_tests ${CMAKE_CURRENT_LIST_DIR}/test_robustness.cpp)
+target_link_libraries(robustness_tests PRIVATE sdh_robustness catch_main)
+catch_discover_tests(robustness_tests TEST_PREFIX "robustness: " PROPERTIES TIMEOUT 300)

@@ -1,0 +1,50 @@
+// The robustness figures' CI share: a fixed set of the seeded randomized episodes (scripts/robustness
+// runs a thousand), judged by the emulator's ground truth. With the friction check, every object
+// is grasped and none falls, whatever the operator presses; the control experiment turns the
+// check off, and then objects drop from the same kind of episodes.
+#include "episode.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+
+using namespace sdh;
+using namespace sdh::robustness;
+
+TEST_CASE("seeded randomized episodes: every object grasped, none falls, the limits are reached") {
+  constexpr std::uint64_t kSeed = 11;
+  constexpr int kEpisodes = 24;
+  int turns = 0;
+  int friction_refusals = 0;
+  for (int i = 0; i < kEpisodes; ++i) {
+    const EpisodePlan plan = plan_episode(kSeed, i);
+    INFO("episode " << i << ": " << describe(plan));
+    const EpisodeResult r = run_episode(plan);
+    REQUIRE(r.ending != Ending::not_grasped);
+    CHECK(r.ending != Ending::fell);
+    CHECK(r.ending != Ending::stuck);
+    CHECK(r.presses_made == static_cast<int>(plan.presses.size()));
+    turns += r.turns_executed;
+    friction_refusals += r.refusals[static_cast<std::size_t>(Refusal::friction)];
+  }
+  // The sessions turned the objects and pushed on where the check refused: not a set of objects
+  // the fingers could not move.
+  CHECK(turns > 1000);
+  CHECK(friction_refusals > 100);
+}
+
+TEST_CASE("control experiment: with the friction check off, objects drop from the same kind of episodes") {
+  constexpr std::uint64_t kSeed = 7;
+  constexpr int kEpisodes = 12;
+  EpisodeOptions off;
+  off.enforce_friction_check = false;
+  int falls = 0;
+  for (int i = 0; i < kEpisodes; ++i) {
+    const EpisodePlan plan = plan_episode(kSeed, i);
+    const EpisodeResult r = run_episode(plan, off);
+    if (r.ending == Ending::fell) ++falls;
+    // The check is the only difference: nothing it guards refuses a turn now.
+    CHECK(r.refusals[static_cast<std::size_t>(Refusal::friction)] == 0);
+  }
+  CHECK(falls >= 1);
+}
