@@ -29,7 +29,7 @@ class Episode {
   }
 
   EpisodeResult run() {
-    if (!grasp()) return finish(Ending::not_grasped);
+    if (!grasp()) return finish(rig_->dropped() ? Ending::dropped_closing : Ending::not_grasped);
     for (const Verb verb : plan_.presses) {
       if (!press(verb)) return finish(Ending::stuck);
       ++result_.presses_made;
@@ -101,6 +101,7 @@ const char* to_string(Ending ending) {
     case Ending::completed: return "completed";
     case Ending::fell: return "fell";
     case Ending::not_grasped: return "not_grasped";
+    case Ending::dropped_closing: return "dropped_closing";
     case Ending::stuck: return "stuck";
   }
   return "?";

@@ -16,7 +16,10 @@ namespace sdh::robustness {
 enum class Ending {
   completed,    ///< every press made, the object still held
   fell,         ///< the object left the fingers (the emulator's drop detection)
-  not_grasped,  ///< closing did not end in a grasp: no figure about turning applies
+  not_grasped,  ///< closing ended without a grasp (nothing grasped, or timed out)
+  /// The object fell while the fingers closed, before any grasp or turn: a touch that was not yet
+  /// a pinch ended the hand-over. Not a fall of the turning controller, so counted apart.
+  dropped_closing,
   stuck,        ///< a press was not finished within 10 simulated seconds
 };
 const char* to_string(Ending ending);

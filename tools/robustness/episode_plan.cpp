@@ -119,6 +119,13 @@ std::vector<daemon::Verb> press_sequence(Random& random) {
 
 }  // namespace
 
+double lowest_z_mm(const sim::ObjectSpec& object) {
+  // Turned a further 90°, the object's extent along x is its extent along z, mirrored.
+  sim::ObjectSpec turned = object;
+  turned.angle_rad += 0.5 * std::numbers::pi;
+  return object.z_mm - sim::extent_x(turned).max_mm;
+}
+
 const char* to_string(ObjectFamily family) {
   switch (family) {
     case ObjectFamily::box: return "box";
@@ -152,7 +159,7 @@ std::string describe(const EpisodePlan& plan) {
   s.precision(3);
   s << to_string(plan.family) << " across " << extent.max_mm - extent.min_mm << " mm, " << o.mass_kg * 1000.0
     << " g, mu " << o.mu_true << ", at x " << o.x_mm << " z " << o.z_mm << " tilt " << rad_to_deg(o.angle_rad)
-    << "°; presses ";
+    << "°, lowest z " << lowest_z_mm(o) << "; presses ";
   // Run-length form: +12 is twelve ccw presses, -3 three cw.
   for (std::size_t i = 0; i < plan.presses.size();) {
     std::size_t j = i;

@@ -30,6 +30,9 @@ struct EpisodePlan {
 /// Episode `index` of the set drawn from `seed`: the same pair always gives the same episode.
 EpisodePlan plan_episode(std::uint64_t seed, int index);
 
+/// The height of the object's lowest point in Σ_O, mm.
+double lowest_z_mm(const sim::ObjectSpec& object);
+
 /// The plan's object and presses in one line, to reproduce an episode by hand.
 std::string describe(const EpisodePlan& plan);
 

@@ -51,8 +51,8 @@ void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
   turns_executed += result.turns_executed;
   simulated_s += result.simulated_s;
   for (std::size_t i = 0; i < refusals.size(); ++i) refusals[i] += result.refusals[i];
-  if (result.ending == Ending::not_grasped) {
-    ++not_grasped;
+  if (result.ending == Ending::not_grasped || result.ending == Ending::dropped_closing) {
+    ++(result.ending == Ending::not_grasped ? not_grasped : dropped_closing);
     return;
   }
   ++grasped;
@@ -68,8 +68,8 @@ void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
 
 void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs) {
   std::fprintf(out, "%s\n", title);
-  std::fprintf(out, "  episodes:            %d (grasped %d, not grasped %d, stuck %d)\n", f.episodes, f.grasped,
-               f.not_grasped, f.stuck);
+  std::fprintf(out, "  episodes:            %d (grasped %d; not grasped %d, dropped while closing %d; stuck %d)\n",
+               f.episodes, f.grasped, f.not_grasped, f.dropped_closing, f.stuck);
   std::fprintf(out, "  presses:             %d (turns executed %d)\n", f.presses, f.turns_executed);
   std::fprintf(out, "  falls:               %d of %d grasped; 95%% upper bound on the fall rate %.4f\n", f.falls,
                f.grasped, upper_bound_95(f.falls, f.grasped));

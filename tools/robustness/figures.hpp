@@ -28,6 +28,7 @@ struct Figures {
   int grasped = 0;  ///< episodes that reached a grasp: the trials of the fall rate
   int falls = 0;
   int not_grasped = 0;
+  int dropped_closing = 0;
   int stuck = 0;
   int presses = 0;
   int turns_executed = 0;

@@ -2,7 +2,7 @@
 // run in parallel, summarised; then the control experiment, the same episodes with the friction
 // check off. Exits 1 when an object fell with the check on.
 //
-//   sdh-robustness [--episodes N] [--seed S] [--jobs J] [--control-episodes M] [--verbose]
+//   sdh-robustness [--episodes N] [--first I] [--seed S] [--jobs J] [--control-episodes M] [--verbose]
 
 #include "figures.hpp"
 
@@ -62,12 +62,14 @@ Figures figures_of(const Run& run, bool verbose) {
 
 int main(int argc, char** argv) {
   int episodes = 1000;
+  int first = 0;
   std::uint64_t seed = 1;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int control_episodes = 100;
   bool verbose = false;
   CLI::App app{"Seeded randomized grasp-and-turn episodes on the emulated hand, and the robustness figures"};
   app.add_option("--episodes", episodes, "episodes with the friction check on")->check(CLI::Range(1, 1000000));
+  app.add_option("--first", first, "the first episode's index, to look at one again")->check(CLI::NonNegativeNumber);
   app.add_option("--seed", seed, "the episode set: the same seed draws the same episodes");
   app.add_option("--jobs", jobs, "episodes run at once (default: the number of cores)")->check(CLI::Range(1, 256));
   app.add_option("--control-episodes", control_episodes,
@@ -77,7 +79,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::vector<EpisodePlan> plans;
-  for (int i = 0; i < std::max(episodes, control_episodes); ++i) plans.push_back(plan_episode(seed, i));
+  for (int i = 0; i < std::max(episodes, control_episodes); ++i) plans.push_back(plan_episode(seed, first + i));
   const std::vector<EpisodePlan> checked(plans.begin(), plans.begin() + episodes);
   const std::vector<EpisodePlan> control(plans.begin(), plans.begin() + control_episodes);
 
