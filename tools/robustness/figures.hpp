@@ -4,6 +4,7 @@
 
 #include "episode.hpp"
 
+#include <array>
 #include <cstdio>
 #include <vector>
 
