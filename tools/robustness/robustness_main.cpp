@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
   const Run run = run_all(checked, EpisodeOptions{}, jobs);
   Figures figures = figures_of(run, verbose);
   print(stdout, "with the friction check (the controller as it ships)", figures, run.wall_s, jobs);
+  std::fflush(stdout);  // the main figures stand on their own while the control runs
 
   if (control_episodes > 0) {
     EpisodeOptions off;
