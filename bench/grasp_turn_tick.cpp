@@ -6,7 +6,7 @@ namespace sdh::bench {
 
 namespace {
 
-/// The scripted session's slab (scripts/run): faces tilted so the contacts sit unevenly.
+/// The scripted session's slab (sdh-core-scenario): faces tilted so the contacts sit unevenly.
 test::SlabObject tilted_slab() {
   test::SlabObject slab;
   slab.face_tilt_rad = {deg_to_rad(3.0), deg_to_rad(-2.0)};
