@@ -2,4 +2,5 @@
 # friction check. Included from tests/CMakeLists.txt, where catch_main is defined.
 add_executable(robustness_tests ${CMAKE_CURRENT_LIST_DIR}/test_robustness.cpp)
 target_link_libraries(robustness_tests PRIVATE sdh_robustness catch_main)
-catch_discover_tests(robustness_tests TEST_PREFIX "robustness: " PROPERTIES TIMEOUT 300)
+# Label long: minutes under the sanitizers, and the same code as the short tests (see .ci/run).
+catch_discover_tests(robustness_tests TEST_PREFIX "robustness: " PROPERTIES LABELS long TIMEOUT 300)
