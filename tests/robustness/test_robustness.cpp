@@ -29,8 +29,9 @@ TEST_CASE("seeded randomized episodes: every grasped object held to the end, the
     turns += r.turns_executed;
     friction_refusals += r.refusals[static_cast<std::size_t>(Refusal::friction)];
   }
-  // Enough grasps for the set to say something (20 of the 24 when this test was written).
-  CHECK(grasped >= kEpisodes / 2);
+  // Nearly every hand-over must end in a grasp (24 of the 24 when this was written): a close that
+  // drops objects is a regression, even if it never drops one it holds.
+  CHECK(grasped >= kEpisodes - 2);
   // The sessions turned the objects and pushed on where the check refused: not a set of objects
   // the fingers could not move.
   CHECK(turns > 1000);
