@@ -8,16 +8,37 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
+#include <vector>
 
 using namespace daemon_test;
 
 namespace {
 
+/// The corners of the object's outline where the truth puts it (Σ_O, mm); none for a round one.
+std::vector<Vec2> corners_mm(const sim::ObjectSpec& object, const sim::GroundTruth& truth) {
+  std::vector<sim::Vertex2> outline = object.vertices;  // a prism's, about its centroid
+  if (object.kind == sim::ObjectKind::box) {
+    const double w = 0.5 * object.width_mm;
+    const double h = 0.5 * object.height_mm;
+    outline = {{-w, -h}, {w, -h}, {w, h}, {-w, h}};
+  } else if (object.kind != sim::ObjectKind::prism) {
+    outline.clear();
+  }
+  const double c = std::cos(truth.object_angle_rad);
+  const double s = std::sin(truth.object_angle_rad);
+  std::vector<Vec2> corners;
+  for (const sim::Vertex2& v : outline) {
+    corners.emplace_back(truth.object_x_mm + c * v.x_mm - s * v.z_mm, truth.object_z_mm + s * v.x_mm + c * v.z_mm);
+  }
+  return corners;
+}
+
 /// What one session saw, step by step.
 class Session {
  public:
-  explicit Session(const std::string& object) : rig(object) {
+  explicit Session(const std::string& object) : rig(object), object_(scenario(object).object) {
     rig.after_tick = [this] { watch(rig.control->last_outputs()); };
   }
 
@@ -25,6 +46,12 @@ class Session {
     REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
     REQUIRE(rig.request(Verb::close).ok);
     REQUIRE(rig.run_until(15.0, [&] { return rig.state() == State::grasp; }));
+    // The fingertip pads hold it, and nothing else touches it.
+    const sim::GroundTruth& t = rig.simulator.truth();
+    CHECK(t.pads[1].contact);
+    CHECK(t.pads[3].contact);
+    CHECK_FALSE(t.pads[0].contact);
+    CHECK_FALSE(t.pads[2].contact);
   }
 
   /// One operator key press; true when the core executed it.
@@ -54,9 +81,12 @@ class Session {
   bool every_move_passed_friction = true;
   double max_error_deg = 0.0;
   double grasped_truth_deg = 0.0;
+  /// The closest a fingertip contact came to a corner of the object while it was held.
+  double min_corner_distance_mm = std::numeric_limits<double>::infinity();
 
  private:
   void watch(const Outputs& out) {
+    watch_corners();
     if (out.event == Event::grasped) grasped_truth_deg = rad_to_deg(rig.simulator.truth().object_angle_rad);
     if (out.event == Event::turn_started) {
       ++moves;
@@ -65,6 +95,20 @@ class Session {
     if (out.event == Event::turn_refused && out.refusal != Refusal::friction && out.refusal != Refusal::joint_limit &&
         out.refusal != Refusal::unreachable) {
       ++unexplained_refusals;
+    }
+  }
+  // A pad on a corner is a fragile grasp: the corner may slip past the pad's end.
+  void watch_corners() {
+    const sim::GroundTruth& t = rig.simulator.truth();
+    const State state = rig.state();
+    if (state != State::grasp && state != State::turn_cw && state != State::turn_ccw) return;
+    const std::vector<Vec2> corners = corners_mm(object_, t);
+    for (const int pad : {1, 3}) {
+      if (!t.pads[pad].contact) continue;
+      const Vec2 contact(t.pads[pad].point_x_mm, t.pads[pad].point_z_mm);
+      for (const Vec2& corner : corners) {
+        min_corner_distance_mm = std::min(min_corner_distance_mm, (contact - corner).norm());
+      }
     }
   }
   void check_step() {
@@ -76,15 +120,15 @@ class Session {
     const ForceBand& band = rig.config.core.params.force_band;
     if (t.grasp_force_n > band.min_n && t.grasp_force_n < band.max_n) ++force_in_band;
   }
+
+  const sim::ObjectSpec object_;
 };
 
 }  // namespace
 
 TEST_CASE("each shipped object turned to both limits and back, held throughout, estimate within 2°") {
-  // plastic_cylinder is left out: at its scenario height the 25 mm tube sits between the
-  // proximal links, below where the fingertip pads close.
-  const std::string object =
-      GENERATE(as<std::string>{}, "wood_cylinder", "wood_block", "wood_prism", "cardboard_box", "plastic_ellipse");
+  const std::string object = GENERATE(as<std::string>{}, "wood_cylinder", "plastic_cylinder", "wood_block",
+                                      "wood_prism", "cardboard_box", "plastic_ellipse");
   INFO(object);
   Session s(object);
   s.grasp();
@@ -93,7 +137,10 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   // At the edge of the cone the measured contacts' noise may let one more step pass the check
   // now and then (and so may a force adjustment there); the object must stay put all the same.
   const double ccw_limit_deg = s.turn_to_limit(Verb::ccw, 10, 240);
-  CHECK(ccw_limit_deg > 3.0);
+  // Flat sides turn least: the curved pads roll along them, about 1.7 mm per degree, and the
+  // line between the contacts tilts out of the cone of μ = 0.4 after some 2.2° (the round objects
+  // go past 10°).
+  CHECK(ccw_limit_deg > 1.5);
   const int moves_at_limit = s.moves;
   for (int n = 0; n < 20; ++n) s.turn(Verb::ccw);
   CHECK(s.moves - moves_at_limit <= 5);
@@ -101,7 +148,7 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
 
   // Back, clockwise, to the other limit.
   const double cw_limit_deg = s.turn_to_limit(Verb::cw, 10, 480);
-  CHECK(cw_limit_deg < -3.0);
+  CHECK(cw_limit_deg < -1.5);
   const int moves_at_cw_limit = s.moves;
   for (int n = 0; n < 20; ++n) s.turn(Verb::cw);
   CHECK(s.moves - moves_at_cw_limit <= 5);
@@ -114,6 +161,7 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   CHECK(s.every_move_passed_friction);
   CHECK(s.unexplained_refusals == 0);
   CHECK(s.max_error_deg < 2.0);
+  CHECK(s.min_corner_distance_mm > 2.0);
   CHECK(s.force_in_band >= 0.85 * s.presses);
   REQUIRE(s.rig.request(Verb::open).ok);
   CHECK(s.rig.run_until(10.0, [&] { return s.rig.state() == State::init; }));

@@ -18,6 +18,15 @@ inline Scenario shipped(const std::string& name) {
   return load_scenario(std::string(SDH_SIM_SCENARIO_DIR) + "/" + name + ".toml");
 }
 
+/// A shipped object centred at the height where the fingertips' flat parts, upright in
+/// flat_pinch, face its sides. The scenario files place objects higher, where a closing hand's
+/// pads meet them on their curved part; the tests of the pinch itself want the flat part.
+inline Scenario for_flat_pinch(const std::string& name) {
+  Scenario s = shipped(name);
+  s.object.z_mm = 112.0;
+  return s;
+}
+
 /// Targets for a pinch with both fingertips' flat parts vertical, pressed `squeeze_mm` into the
 /// object's sides (each), axis 0 at 90°, thumb straight.
 inline std::array<double, kAxes> flat_pinch(const HandGeometry& hand, const ObjectSpec& object, double squeeze_mm) {

@@ -25,7 +25,7 @@ double displacement_mm(const GroundTruth& a, const GroundTruth& b) {
 TEST_CASE("Every shipped object is held for 10 s by a 2 N pinch with creep below 0.5 mm") {
   for (const std::string& name : shipped_scenarios()) {
     CAPTURE(name);
-    const Scenario s = shipped(name);
+    const Scenario s = for_flat_pinch(name);
     Simulator sim(s);
     sim.set_targets(flat_pinch(HandGeometry{}, s.object, kSqueezeFor2N_mm));
     sim.start_move();
@@ -44,7 +44,7 @@ TEST_CASE("Every shipped object is held for 10 s by a 2 N pinch with creep below
 TEST_CASE("Opening the fingers drops the object") {
   for (const std::string& name : {std::string("wood_block"), std::string("plastic_cylinder")}) {
     CAPTURE(name);
-    const Scenario s = shipped(name);
+    const Scenario s = for_flat_pinch(name);
     Simulator sim(s);
     sim.set_targets(flat_pinch(HandGeometry{}, s.object, kSqueezeFor2N_mm));
     sim.start_move();
@@ -95,7 +95,7 @@ TEST_CASE("A grasp whose contact segment leaves the friction cone slips, inside 
 }
 
 TEST_CASE("A target inside the object gives a bounded force") {
-  const Scenario s = shipped("wood_block");
+  const Scenario s = for_flat_pinch("wood_block");
   SECTION("1 mm inside: on the order of 1-3 N") {
     Simulator sim(s);
     sim.set_targets(flat_pinch(HandGeometry{}, s.object, 1.0));

@@ -87,7 +87,7 @@ TEST_CASE("In a simulated pinch the pads read the true contact force and place")
   for (const std::string& name : {std::string("plastic_cylinder"), std::string("wood_cylinder"),
                                   std::string("plastic_ellipse")}) {
     CAPTURE(name);
-    const Scenario s = shipped(name);
+    const Scenario s = for_flat_pinch(name);
     Simulator sim(s);
     sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.8));
     sim.start_move();
@@ -107,7 +107,7 @@ TEST_CASE("In a simulated pinch the pads read the true contact force and place")
 TEST_CASE("A box pressing on the pad's joint end reads in the first row") {
   // Its flat side bears on the flat part's lower edge (the fingertip yields about the distal
   // joint); texel centres stop 1.7 mm from the end, so the barycenter cannot go lower.
-  const Scenario s = shipped("wood_block");
+  const Scenario s = for_flat_pinch("wood_block");
   Simulator sim(s);
   sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.8));
   sim.start_move();

@@ -30,7 +30,7 @@ TEST_CASE("Ground truth is written as one JSON line in a fixed format") {
 }
 
 TEST_CASE("The truth reports contacts on the fingertips, slip while the object falls") {
-  const Scenario s = shipped("plastic_cylinder");
+  const Scenario s = for_flat_pinch("plastic_cylinder");
   Simulator sim(s);
   sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.8));
   sim.start_move();
