@@ -104,6 +104,9 @@ class Core {
   std::array<double, kFingers> along_at_turn_mm_{};  ///< where the contacts were when it began
   double turn_sense_ = 1.0;                           ///< +1 counter-clockwise, −1 clockwise
   double last_regulation_s_ = 0.0;
+  /// A tactile frame shows the grasp as it is only when taken at or after this: the end of the
+  /// last move, or the last force adjustment plus settle_time_s.
+  double tactile_current_from_s_ = 0.0;
   double lost_since_s_ = 0.0;
   bool lost_suspected_ = false;
 

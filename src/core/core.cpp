@@ -246,6 +246,7 @@ void Core::enter_grasp(const Inputs& in, const Measurement& m) {
   const double commanded_distance = (commanded.point[1] - commanded.point[0]).norm();
   squeeze_mm_ = std::clamp(m.distance_mm - commanded_distance, 0.0, config_.params.max_squeeze_mm);
   last_regulation_s_ = in.time_s;
+  tactile_current_from_s_ = in.time_s;
   enter(State::grasp, in);
 }
 
@@ -337,7 +338,7 @@ bool Core::regulate_force(const Inputs& in, const Measurement& m, Outputs& out) 
   if (!m.both || in.time_s - last_regulation_s_ < p.regulation_interval_s) return false;
   // Only a tactile frame taken after the last adjustment had time to act shows its effect: acting
   // on an older one again and again (frames lost for a while) opened the grasp step after step.
-  if (in.time_s - in.tactile_age_s < last_regulation_s_ + p.settle_time_s) return false;
+  if (in.time_s - in.tactile_age_s < tactile_current_from_s_) return false;
 
   const double squeeze =
       std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);
@@ -353,6 +354,7 @@ bool Core::regulate_force(const Inputs& in, const Measurement& m, Outputs& out) 
   }
   squeeze_mm_ = squeeze;
   last_regulation_s_ = in.time_s;
+  tactile_current_from_s_ = in.time_s + p.settle_time_s;
   set_targets(next, out);
   return true;
 }
@@ -367,6 +369,11 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     regulate_force(in, m, out);
   };
   if (!m.fresh) return refuse(Refusal::stale_input);
+  // The turn waits for a tactile frame taken since the last move or force adjustment ended: an
+  // older one shows neither the contacts nor the force as they are, and its force acted on turn
+  // after turn (frames late on a lossy link) opened the grasp a λ per press until it dropped.
+  // Frames come 30 times a second; none for max_input_age_s refuses the turn as stale above.
+  if (in.time_s - in.tactile_age_s < tactile_current_from_s_) return;
   if (!m.both) return refuse(Refusal::no_contact);
 
   const double squeeze =
@@ -424,16 +431,20 @@ void Core::run_move(const Inputs& in, const Measurement& m, Outputs& out) {
   if (object_lost(in, m)) return lose_object(in, out);
   if (settled(in)) {
     out.event = Event::move_done;
-    if (m.both) {
+    // The rolling is measured on a frame taken once the fingers were still; an older one keeps
+    // the last step's estimate.
+    if (m.both && in.time_s - in.tactile_age_s >= settle_since_s_) {
       for (int i = 0; i < kFingers; ++i) {
         rolling_mm_per_step_[i] = turn_sense_ * (in.contacts[i].along_mm - along_at_turn_mm_[i]);
       }
     }
     last_regulation_s_ = in.time_s;
+    tactile_current_from_s_ = in.time_s;
     enter(State::grasp, in);
   } else if (in.time_s - state_entered_s_ >= config_.params.move_timeout_s) {
     out.event = Event::move_timeout;
     last_regulation_s_ = in.time_s;
+    tactile_current_from_s_ = in.time_s;
     enter(State::grasp, in);
   }
 }

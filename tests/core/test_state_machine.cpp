@@ -306,6 +306,37 @@ TEST_CASE("a force adjustment waits for a tactile frame that shows the last one'
   CHECK(adjustments == 2);
 }
 
+TEST_CASE("a turn waits for a tactile frame taken since the last move ended", "[state_machine]") {
+  CoreConfig config;
+  config.params.max_input_age_s = 3.0;  // readings this old still count (a slow link)
+  Rig rig(config);
+  rig.grasp(2.2);
+  rig.step(Command::turn_ccw);
+  REQUIRE(rig.run_for(1.0).state == State::grasp);  // the move ended and settled
+  // The frames stop coming: the newest, too weak, was taken before that move ended.
+  rig.touch(1.2);
+  rig.in.tactile_age_s = 1.0;
+  const double squeeze = rig.last.squeeze_mm;
+  rig.step(Command::turn_ccw);
+  for (int i = 0; i < 100; ++i) {
+    rig.in.tactile_age_s += 0.01;
+    const Outputs out = rig.step();
+    REQUIRE_FALSE(out.targets_changed);
+    REQUIRE(out.state == State::turn_ccw);
+  }
+  CHECK(rig.last.squeeze_mm == squeeze);
+  // Older than max_input_age_s: refused as stale, the grasp as it was.
+  rig.in.tactile_age_s = 3.5;
+  CHECK(rig.step().refusal == Refusal::stale_input);
+  CHECK(rig.last.squeeze_mm == squeeze);
+  // A frame taken since: turned, its force acted on once.
+  rig.in.tactile_age_s = 0.0;
+  rig.step(Command::turn_ccw);
+  const Outputs turned = rig.step();
+  CHECK(turned.event == Event::turn_started);
+  CHECK(turned.squeeze_mm == Approx(squeeze + 1.0));
+}
+
 TEST_CASE("an object lost while holding is reported, and turning stops", "[state_machine]") {
   for (const State from : {State::grasp, State::move}) {
     Rig rig;

@@ -4,6 +4,8 @@
 # Nothing here sleeps a fixed time to let something happen: every wait is for a state, with a
 # deadline.
 
+stack_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+
 stack_init() {
   transport=$1 sim=$2 daemon=$3 client=$4
   iface=${SDH_VCAN_INTERFACE:-vcan0}
@@ -22,6 +24,10 @@ fail() {
   for f in "$work"/*.out "$work"/*.err; do
     [ -s "$f" ] && { echo "--- $f" >&2; grep -v "client [0-9]* \(dis\)\?connected" "$f" | tail -n 25 >&2; }
   done
+  [ -s "$work/telemetry.jsonl" ] && {
+    echo "--- the daemon's telemetry where its state, event, refusal or faults changed (the last 30):" >&2
+    "$stack_dir/telemetry-changes" "$work/telemetry.jsonl" | tail -n 30 >&2
+  }
   [ -f "$work/truth.jsonl" ] && { echo "--- first dropped line of the ground truth:" >&2; grep -m 1 '"dropped":true' "$work/truth.jsonl" >&2; }
   exit 1
 }
@@ -107,6 +113,9 @@ start_daemon() {
   daemon_pid=$!
   pids+=("$daemon_pid")
   wait_for 60 status_has "links=up,up" || fail "the daemon did not bring the hand up"
+  # Its telemetry, for fail() to show what it did; the watch ends with the daemon.
+  "$client" watch >>"$work/telemetry.jsonl" 2>/dev/null &
+  pids+=($!)
 }
 
 # Clears as an operator would, until the faults stay cleared: a cause may take a while to go

@@ -224,7 +224,11 @@ void Simulator::update_drop(double dt_s) {
     return truth_.pads[f * 2].normal_force_n + truth_.pads[f * 2 + 1].normal_force_n;
   };
   if (!truth_.released) {
-    if (finger_force(0) >= config_.release_force_n && finger_force(1) >= config_.release_force_n) {
+    const double follow = std::min(1.0, dt_s / config_.release_average_s);
+    for (int f = 0; f < 2; ++f) grip_force_n_[f] += follow * (finger_force(f) - grip_force_n_[f]);
+    const bool gripped = grip_force_n_[0] >= config_.release_force_n && grip_force_n_[1] >= config_.release_force_n;
+    gripped_s_ = gripped ? gripped_s_ + dt_s : 0.0;
+    if (gripped_s_ >= config_.release_average_s) {
       truth_.released = true;
       release_z_mm_ = truth_.object_z_mm;
     }

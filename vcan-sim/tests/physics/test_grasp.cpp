@@ -120,3 +120,36 @@ TEST_CASE("A target inside the object gives a bounded force") {
     CHECK(grasp_force_n(sim.truth()) < 0.6 * force);
   }
 }
+
+TEST_CASE("The hand-over lets go of a grip it feels, not of fingers that touch and leave") {
+  const Scenario s = for_flat_pinch("wood_block");
+  const SimConfig config;
+  const auto both_press = [&](const GroundTruth& t) {
+    return t.pads[0].normal_force_n + t.pads[1].normal_force_n >= config.release_force_n &&
+           t.pads[2].normal_force_n + t.pads[3].normal_force_n >= config.release_force_n;
+  };
+  Simulator sim(s, config);
+  sim.set_targets(flat_pinch(HandGeometry{}, s.object, kSqueezeFor2N_mm));
+  sim.start_move();
+  for (int i = 0; i < 3000 && !both_press(sim.truth()); ++i) sim.step(0.001);
+  REQUIRE(both_press(sim.truth()));
+  CHECK_FALSE(sim.truth().released);
+
+  SECTION("held on: released once the averaged grip has lasted") {
+    double pressed_s = 0.0;
+    while (!sim.truth().released && pressed_s < 1.0) {
+      sim.step(0.001);
+      pressed_s += 0.001;
+    }
+    CHECK(pressed_s >= config.release_average_s);
+    CHECK(pressed_s < 0.3);
+  }
+  SECTION("let go at once: the object stays where it was handed over") {
+    sim.set_targets({deg_to_rad(90.0), deg_to_rad(-15.0), deg_to_rad(25.0), 0.0, 0.0, deg_to_rad(-15.0), deg_to_rad(25.0)});
+    sim.start_move();
+    run(sim, 1.0);
+    CHECK_FALSE(sim.truth().released);
+    CHECK_FALSE(sim.truth().dropped);
+    CHECK(sim.truth().object_z_mm == Approx(s.object.z_mm).margin(0.01));
+  }
+}

@@ -54,8 +54,13 @@ struct SimConfig {
   double current_limit_a = 0.5;  ///< the library's moving current
   double encoder_resolution_rad = deg_to_rad(0.01);
   double encoder_noise_rad = deg_to_rad(0.005);
-  /// The hand-over fixture lets go when each finger presses the object with at least this.
+  /// The hand-over fixture lets go once each finger's force on the object, averaged over
+  /// release_average_s (first order), has stayed at or above release_force_n for
+  /// release_average_s: a person handing it over lets go of a grip they feel, not of a finger
+  /// that knocks against the object and bounces off. Averaged, because against the held object
+  /// a pad's contact comes and goes from one step to the next.
   double release_force_n = 0.3;
+  double release_average_s = 0.05;
   /// Dropped: fallen this far below where it was released, or a finger without contact this long.
   double drop_distance_mm = 15.0;
   double drop_no_contact_s = 0.1;
@@ -114,6 +119,8 @@ class Simulator {
   std::array<double, kAxes> current_limit_a_;
   double carry_s_ = 0.0;
   double release_z_mm_ = 0.0;
+  std::array<double, 2> grip_force_n_{};  ///< each finger's averaged force on the held object
+  double gripped_s_ = 0.0;  ///< how long both averages have been at release_force_n or above
   std::array<double, 2> no_contact_s_{};
   std::array<double, 3> fixture_pose_{};
   std::vector<double> jac_a_, jac_b_;
