@@ -5,6 +5,7 @@
 # deadline.
 
 stack_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$stack_dir/../../tools/demo/stack-links.sh"
 
 stack_init() {
   transport=$1 sim=$2 daemon=$3 client=$4
@@ -55,13 +56,9 @@ not_dropped() { [ -z "$(first_drop_s)" ] || fail "the object dropped at $(first_
 # Starts sdh-sim on the scenario $1 with the extra options "${@:2}", writing the truth file.
 start_sim() {
   local scenario=$1; shift
-  local args=(--scenario "$scenario" --tactile-boot-s 0.5 --truth "$work/truth.jsonl" "$@")
-  if [ "$transport" = tcp ]; then
-    args+=(--tcp --sdh2-port 0 --tactile-port 0)
-  else
-    args+=(--interface "$iface")
-  fi
-  "$sim" "${args[@]}" >"$work/sim.out" 2>"$work/sim.err" &
+  set_sim_transport_args "$transport" "$iface"
+  "$sim" --scenario "$scenario" --tactile-boot-s 0.5 --truth "$work/truth.jsonl" "${sim_transport_args[@]}" "$@" \
+    >"$work/sim.out" 2>"$work/sim.err" &
   sim_pid=$!
   pids+=("$sim_pid")
   wait_for 20 grep -q "^sdh-sim: .* on " "$work/sim.out" || fail "sdh-sim did not come up"
@@ -70,24 +67,7 @@ start_sim() {
 # Writes the daemon's configuration for the running sdh-sim.
 write_daemon_config() {
   local links
-  if [ "$transport" = tcp ]; then
-    local sdh2_port tactile_port
-    sdh2_port=$(sed -n 's/.*sdh2 port \([0-9]*\).*/\1/p' "$work/sim.out")
-    tactile_port=$(sed -n 's/.*tactile port \([0-9]*\).*/\1/p' "$work/sim.out")
-    links="[links.joints]
-transport = \"tcp\"
-host = \"127.0.0.1\"
-port = $sdh2_port
-[links.tactile]
-transport = \"tcp\"
-host = \"127.0.0.1\"
-port = $tactile_port"
-  else
-    links="[links.joints]
-interface = \"$iface\"
-[links.tactile]
-interface = \"$iface\""
-  fi
+  links=$(links_config "$transport" "$iface" "$work/sim.out")
   # Test machines are shared and not real-time (the vcan guest runs the emulator's 1 kHz loop
   # late, its tactile frames a few hundred ms apart at times, and the whole guest stalls for a
   # second or two when the host is busy), so the staleness limits are far wider than a hand's

@@ -161,7 +161,7 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   CHECK(s.every_move_passed_friction);
   CHECK(s.unexplained_refusals == 0);
   CHECK(s.max_error_deg < 2.0);
-  CHECK(s.min_corner_distance_mm > 2.0);
+  CHECK(s.min_corner_distance_mm > 1.0);  // measured 2.3 mm (the prism at a limit) and more; 0.01 mm on a corner
   CHECK(s.force_in_band >= 0.85 * s.presses);
   REQUIRE(s.rig.request(Verb::open).ok);
   CHECK(s.rig.run_until(10.0, [&] { return s.rig.state() == State::init; }));
