@@ -34,10 +34,12 @@ void DsaconServer::poll(double now_s, link::ByteChannel& channel) {
   booted_ = now_s >= power_up_s_ + config_.boot_delay_s;
 
   std::array<std::uint8_t, 256> chunk{};
+  const auto on_packet = [&](const dsacon::Packet& packet) { handle(packet, now_s); };
   while (const std::size_t n = channel.receive(chunk)) {
-    parser_.feed(std::span<const std::uint8_t>(chunk).first(n),
-                 [&](const dsacon::Packet& packet) { handle(packet, now_s); });
+    parser_.feed(std::span<const std::uint8_t>(chunk).first(n), on_packet);
+    last_receive_s_ = now_s;
   }
+  if (parser_.buffered() > 0 && now_s - last_receive_s_ >= config_.command_gap_timeout_s) parser_.drain(on_packet);
 
   if ((pushing_ || single_frame_) && now_s >= next_frame_s_) {
     push_frame(now_s);

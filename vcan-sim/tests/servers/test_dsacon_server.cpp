@@ -210,6 +210,18 @@ TEST_CASE("dsacon server sets and reads sensitivity and threshold") {
   CHECK(rig.exchange(hex("aa aa aa 14 01 00 02 41 e1")) == hex("aa aa aa 14 04 00 00 00 2c 01 e2 9d"));
 }
 
+TEST_CASE("dsacon server gives up a command whose bytes stop coming, and takes the next") {
+  Rig rig;
+  // "stop push mode" with its first length byte lost on the line: it declares 256 bytes of payload.
+  Bytes broken = kStopPush;
+  broken.erase(broken.begin() + 4);
+  CHECK(packets(rig.exchange(broken, 0.2)).empty());
+  const std::vector<Parsed> replies = packets(rig.exchange(kStopPush));
+  REQUIRE(replies.size() == 1);
+  CHECK(replies[0].command == 0x03);
+  CHECK(rig.server.parser_counters().truncated == 1);
+}
+
 TEST_CASE("dsacon server tactile dropout leaves frames out") {
   SECTION("at random, about the rate asked") {
     DsaconServerConfig config = Rig::booted_config();

@@ -40,6 +40,11 @@ struct DsaconServerConfig {
   float fullscale = 4095.0f;
   float factory_sensitivity = 0.5f;
   std::uint16_t factory_threshold = 0;  ///< the emulator's choice; the reference gives none
+  /// A command whose bytes stop coming for this long is given up (the emulator's receiver has an
+  /// inter-byte timeout; the reference gives none): a length field damaged on the line would
+  /// otherwise hold every later command back until that many bytes had come, and a client's
+  /// bring-up sends a few bytes a second.
+  double command_gap_timeout_s = 0.05;
   /// The quirk of some controller firmware: asked for a single frame, it starts pushing.
   bool single_frame_floods = false;
   /// Tactile dropout: pushed frames that are not sent, at random (seeded) and in a window.
@@ -100,6 +105,7 @@ class DsaconServer {
   double power_up_s_ = 0.0;
   int escapes_sent_ = 0;
   double last_due_s_ = 0.0;
+  double last_receive_s_ = 0.0;  ///< when the last byte from the client came
 
   bool pushing_ = false;
   bool rle_ = false;
