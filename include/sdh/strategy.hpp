@@ -14,11 +14,15 @@ inline double grasp_force(double force_1_n, double force_2_n) { return 0.5 * (fo
 struct ForceBand {
   double min_n;          ///< F_min
   double max_n;          ///< F_max
-  double step_mm;        ///< λ
+  double step_mm;        ///< λ: how far the distance shrinks at or below F_min
+  /// How far it grows at or above F_max: a fraction of λ, because releasing is the direction that
+  /// drops the object. Near a pad's joint end the grip is stiff (about 3 N per mm on the
+  /// emulator), and a whole λ there took a grasp from just above F_max to well below F_min.
+  double release_step_mm = 0.25;
 };
 
 /// Eq (17) with its sign corrected: d is the distance between the contacts, so a force at or
-/// below F_min must shrink it (−λ) and one at or above F_max must grow it (+λ).
+/// below F_min must shrink it (−λ) and one at or above F_max must grow it (+release_step_mm).
 double distance_change(const ForceBand& band, double grasp_force_n);
 
 /// Angle of the segment P1→P2 in Σ_O, measured from x towards z (counter-clockwise as seen with

@@ -45,6 +45,8 @@ const char* first_config_error(const CoreConfig& config) {
   if (!(p.force_band.max_n > p.desired_force_n && std::isfinite(p.force_band.max_n)))
     return "params.max_force_n must be above params.desired_force_n";
   if (!positive(p.force_band.step_mm)) return "params.distance_step_mm must be > 0";
+  if (!(positive(p.force_band.release_step_mm) && p.force_band.release_step_mm <= p.force_band.step_mm))
+    return "params.release_step_mm must be > 0 and at most params.distance_step_mm";
   if (!positive(p.turn_step_rad) || p.turn_step_rad > deg_to_rad(5.0))
     return "params.turn_step_deg must be > 0 and at most 5 degrees";
   if (!positive(p.friction_coefficient)) return "params.friction_coefficient must be > 0";

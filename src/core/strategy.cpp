@@ -6,7 +6,7 @@ namespace sdh {
 
 double distance_change(const ForceBand& band, double grasp_force_n) {
   if (grasp_force_n <= band.min_n) return -band.step_mm;
-  if (grasp_force_n >= band.max_n) return +band.step_mm;
+  if (grasp_force_n >= band.max_n) return +band.release_step_mm;
   return 0.0;
 }
 

@@ -167,6 +167,7 @@ void read_params(Section s, CoreConfig& core) {
   s.number("min_force_n", p.force_band.min_n, positive, "> 0");
   s.number("max_force_n", p.force_band.max_n, positive, "> 0");
   s.number("distance_step_mm", p.force_band.step_mm, positive, "> 0");
+  s.number("release_step_mm", p.force_band.release_step_mm, positive, "> 0");
   s.scaled("turn_step_deg", p.turn_step_rad, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 5; }, "in (0, 5]");
   s.number("friction_coefficient", p.friction_coefficient, positive, "> 0");
   s.number("max_squeeze_mm", p.max_squeeze_mm, positive, "> 0");

@@ -36,6 +36,7 @@ TEST_CASE("each inconsistency is rejected with the field it concerns", "[params]
       {"min_force_n", [](CoreConfig& c) { c.params.force_band.min_n = 2.5; }},
       {"max_force_n", [](CoreConfig& c) { c.params.force_band.max_n = 1.8; }},
       {"distance_step_mm", [](CoreConfig& c) { c.params.force_band.step_mm = 0.0; }},
+      {"release_step_mm", [](CoreConfig& c) { c.params.force_band.release_step_mm = 1.5; }},
       {"turn_step", [](CoreConfig& c) { c.params.turn_step_rad = deg_to_rad(10.0); }},
       {"friction_coefficient", [](CoreConfig& c) { c.params.friction_coefficient = std::nan(""); }},
       {"lost_force_n", [](CoreConfig& c) { c.params.lost_force_n = 1.6; }},

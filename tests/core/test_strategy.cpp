@@ -23,14 +23,15 @@ TEST_CASE("eq (15): the grasp force is the mean of the pads", "[strategy]") {
   CHECK(grasp_force(0.0, 2.0) == 1.0);
 }
 
-TEST_CASE("eq (17), sign corrected: too little force closes, too much opens", "[strategy]") {
+TEST_CASE("eq (17), sign corrected: too little force closes by λ, too much opens by the release step", "[strategy]") {
   CHECK(distance_change(kBand, 1.0) == -1.0);
   CHECK(distance_change(kBand, 1.5) == -1.0);  // F_k <= F_min
   CHECK(distance_change(kBand, 1.51) == 0.0);
   CHECK(distance_change(kBand, 2.0) == 0.0);
   CHECK(distance_change(kBand, 2.99) == 0.0);
-  CHECK(distance_change(kBand, 3.0) == 1.0);   // F_k >= F_max
-  CHECK(distance_change(kBand, 10.0) == 1.0);
+  CHECK(distance_change(kBand, 3.0) == kBand.release_step_mm);   // F_k >= F_max
+  CHECK(distance_change(kBand, 10.0) == kBand.release_step_mm);
+  CHECK(kBand.release_step_mm < kBand.step_mm);
 }
 
 TEST_CASE("the paper's operating point: one step from a horizontal grasp", "[strategy]") {
