@@ -4,8 +4,12 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "SDH_FUZZ needs clang (CXX=clang++-14)")
 endif()
 
+# All the fuzzers and what they link, and nothing else: scripts/fuzz builds just this.
+add_custom_target(fuzzers)
+
 function(sdh_add_fuzzer name)
   add_executable(${name} ${name}.cpp)
+  add_dependencies(fuzzers ${name})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} PRIVATE ${ARGN})
