@@ -24,6 +24,9 @@ if(SDH_WERROR)
   add_compile_options(-Werror)
 endif()
 if(SDH_SANITIZE)
+  # -O1, as the sanitizers' authors advise, and line tables only: reports still name file and
+  # line, and the instrumented build takes half as long as at -O2 -g.
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 reports false positives inside libstdc++ under ASan.
