@@ -11,6 +11,7 @@
 #include "sdh/tactile.hpp"
 
 #include <array>
+#include <optional>
 
 namespace sdh {
 
@@ -38,7 +39,9 @@ struct Outputs {
   double contact_distance_mm = 0.0; ///< d_k (eq 18)
   bool force_signal = false;        ///< S_F: F_k > F_d
   FrictionCheck current_friction{}; ///< of the measured configuration
-  FrictionCheck planned_friction{}; ///< of the turn computed this step (S_G), if any
+  /// S_G of the turn computed this step; empty when none got that far (no turn asked for, or
+  /// refused before: stale readings, no contact, out of reach).
+  std::optional<FrictionCheck> planned_friction;
 
   bool grasp_established = false;  ///< an orientation reference exists
   double orientation_rad = 0.0;    ///< φ: last estimate since the grasp, cw negative

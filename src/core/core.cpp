@@ -407,7 +407,7 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     planned.normal[i] = tip_direction_to_world(then, rolled.normal);
   }
   out.planned_friction = check_friction(planned.point, planned.normal, p.friction_coefficient);
-  if (p.enforce_friction_check && !out.planned_friction.holds) return refuse(Refusal::friction);
+  if (p.enforce_friction_check && !out.planned_friction->holds) return refuse(Refusal::friction);
 
   squeeze_mm_ = squeeze;
   set_targets(next, out);

@@ -84,6 +84,7 @@ Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& ou
   t.grasp_force_n = out.grasp_force_n;
   t.force_signal = out.force_signal;
   t.friction_signal = out.current_friction.holds;
+  if (out.planned_friction) t.turn_friction_signal = out.planned_friction->holds;
   for (int i = 0; i < kFingers; ++i) {
     t.joints_deg[2 * i] = rad_to_deg(in.joints[i].proximal_rad);
     t.joints_deg[2 * i + 1] = rad_to_deg(in.joints[i].distal_rad);
@@ -110,6 +111,9 @@ std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
   w.key("grasp_force_n"), w.number(t.grasp_force_n);
   w.key("s_f"), w.boolean(t.force_signal);
   w.key("s_g"), w.boolean(t.friction_signal);
+  w.key("s_g_turn");
+  if (t.turn_friction_signal) w.boolean(*t.turn_friction_signal);
+  else w.raw("null");
   w.key("joints_deg"), w.numbers(t.joints_deg);
   w.key("targets_deg"), w.numbers(t.targets_deg);
   w.key("squeeze_mm"), w.number(t.squeeze_mm);

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 namespace sdh::daemon {
@@ -30,6 +31,8 @@ struct Telemetry {
   double grasp_force_n = 0.0;
   bool force_signal = false;     ///< S_F
   bool friction_signal = false;  ///< S_G of the current configuration
+  /// S_G of the turn computed this tick, which decided whether it ran; empty on other ticks.
+  std::optional<bool> turn_friction_signal;
   std::array<double, 4> joints_deg{};   ///< axes 1, 2, 5, 6 as measured
   std::array<double, 4> targets_deg{};  ///< axes 1, 2, 5, 6 as commanded
   double squeeze_mm = 0.0;

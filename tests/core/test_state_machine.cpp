@@ -212,7 +212,8 @@ TEST_CASE("a turn moves the contacts by one step on the circle", "[state_machine
     REQUIRE(out.state == State::move);
     CHECK(out.event == Event::turn_started);
     CHECK(out.targets_changed);
-    CHECK(out.planned_friction.holds);
+    REQUIRE(out.planned_friction);
+    CHECK(out.planned_friction->holds);
     const VirtualLink link = virtual_link(pad_point(rig.config.hand.tip_pad, 20.0).position_mm);
     const Vec2 p1 = forward_contact(rig.config.hand, 0, out.targets[0], link);
     const Vec2 p2 = forward_contact(rig.config.hand, 1, out.targets[1], link);
@@ -396,6 +397,7 @@ TEST_CASE("a turn with a pad out of contact is refused", "[state_machine]") {
   const Outputs out = rig.step();
   CHECK(out.refusal == Refusal::no_contact);
   CHECK(out.state == State::grasp);
+  CHECK_FALSE(out.planned_friction);  // refused before any turn was computed: nothing to judge
 }
 
 TEST_CASE("non-finite readings are treated as unusable, never propagated", "[state_machine]") {
@@ -430,6 +432,7 @@ TEST_CASE("turn refusals carry their reason", "[state_machine]") {
       const Outputs out = rig.step();
       CHECK(out.refusal == Refusal::unreachable);
       CHECK(out.event == Event::turn_refused);
+      CHECK_FALSE(out.planned_friction);
       CHECK(out.state == State::grasp);
       CHECK_FALSE(out.targets_changed);
     }
@@ -460,7 +463,8 @@ TEST_CASE("turn refusals carry their reason", "[state_machine]") {
       rig.step(dir);
       const Outputs out = rig.step();
       CHECK(out.refusal == Refusal::friction);
-      CHECK_FALSE(out.planned_friction.holds);
+      REQUIRE(out.planned_friction);
+      CHECK_FALSE(out.planned_friction->holds);
       CHECK(out.state == State::grasp);
     }
   }

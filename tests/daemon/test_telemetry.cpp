@@ -23,6 +23,7 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
   out.command = Command::turn_cw;
   out.refusal = Refusal::friction;
   out.event = Event::turn_refused;
+  out.planned_friction = FrictionCheck{.holds = false};
   out.grasp_established = true;
   out.orientation_rad = deg_to_rad(-14.88);
   out.contact_segment_rad = deg_to_rad(-9.0);
@@ -36,7 +37,7 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
   CHECK(std::string(buffer.data(), n) ==
         "{\"tick\":42,\"time_s\":12.500,\"state\":\"grasp\",\"command\":\"cw\",\"event\":\"turn_refused\","
         "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"contact_segment_deg\":-9.000,\"pad_force_n\":[2.250,0.000],"
-        "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
+        "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":false,\"s_g_turn\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
         "\"targets_deg\":[-10.000,20.000,5.000,-2.500],\"squeeze_mm\":1.000,\"queued_steps\":3,"
         "\"faults\":[],\"joint_link\":\"down\",\"tactile_link\":\"down\",\"joints_age_s\":0.000,"
         "\"tactile_age_s\":0.000}\n");
@@ -54,6 +55,7 @@ TEST_CASE("latched faults, link phases and missing readings in the JSON line", "
   const std::size_t n = write_json_line(t, buffer);
   REQUIRE(n > 0);
   const std::string line(buffer.data(), n);
+  CHECK_THAT(line, Catch::Matchers::Contains("\"s_g\":false,\"s_g_turn\":null,"));  // no turn computed
   CHECK_THAT(line, Catch::Matchers::Contains(
                        "\"faults\":[\"hand_link_timeout\",\"tactile_stale\"],\"joint_link\":\"up\","
                        "\"tactile_link\":\"bringup\",\"joints_age_s\":0.012,\"tactile_age_s\":null}"));
@@ -73,6 +75,7 @@ TEST_CASE("the longest record fits kMaxJsonBytes", "[telemetry]") {
   t.refusal = Refusal::already_grasped;
   t.event = Event::nothing_grasped;
   t.joint_link = t.tactile_link = LinkPhase::bringup;
+  t.turn_friction_signal = false;
   std::array<char, kMaxJsonBytes> buffer{};
   CHECK(write_json_line(t, buffer) > 0);
 }

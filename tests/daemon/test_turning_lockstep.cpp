@@ -90,7 +90,7 @@ class Session {
     if (out.event == Event::grasped) grasped_truth_deg = rad_to_deg(rig.simulator.truth().object_angle_rad);
     if (out.event == Event::turn_started) {
       ++moves;
-      every_move_passed_friction = every_move_passed_friction && out.planned_friction.holds;
+      every_move_passed_friction = every_move_passed_friction && out.planned_friction && out.planned_friction->holds;
     }
     if (out.event == Event::turn_refused && out.refusal != Refusal::friction && out.refusal != Refusal::joint_limit &&
         out.refusal != Refusal::unreachable) {

@@ -50,7 +50,7 @@ ScenarioSummary run_scenario(const CoreConfig& config, const SlabObject& object,
     summary.dropped = summary.dropped || (plant.dropped() && !released);
     if (out.event == Event::turn_started) {
       ++summary.executed_turns;
-      summary.every_move_passed_friction = summary.every_move_passed_friction && out.planned_friction.holds;
+      summary.every_move_passed_friction = summary.every_move_passed_friction && out.planned_friction && out.planned_friction->holds;
     }
     if (out.event == Event::turn_refused) {
       ++summary.refused_turns;
