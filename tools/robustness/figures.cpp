@@ -62,6 +62,14 @@ void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
   }
   if (result.ending == Ending::stuck) ++stuck;
   error_deg.insert(error_deg.end(), result.error_deg.begin(), result.error_deg.end());
+  const auto worst = std::max_element(result.error_deg.begin(), result.error_deg.end());
+  if (worst != result.error_deg.end() && *worst >= kEstimateBoundDeg) ++episodes_beyond_bound;
+  if (worst != result.error_deg.end() && *worst > worst_error_deg) {
+    worst_error_deg = *worst;
+    worst_error_episode = plan.index;
+    worst_error_press = static_cast<int>(worst - result.error_deg.begin()) + 1;
+    worst_error_plan = describe(plan);
+  }
   family.ccw_reached_deg.push_back(result.max_rotation_deg);
   family.cw_reached_deg.push_back(result.min_rotation_deg);
 }
@@ -79,6 +87,12 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
   const double max = percentile(f.error_deg, 100.0);
   std::fprintf(out, "  estimate error:      p50 %.3f°, p95 %.3f°, max %.3f° (%zu presses while grasped)\n", p50, p95,
                max, samples);
+  std::fprintf(out, "  beyond %.0f°:           %d of %d grasped episodes, after some press\n", kEstimateBoundDeg,
+               f.episodes_beyond_bound, f.grasped);
+  if (f.worst_error_episode >= 0) {
+    std::fprintf(out, "  largest error:       episode %d, after press %d while grasped: %s\n", f.worst_error_episode,
+                 f.worst_error_press, f.worst_error_plan.c_str());
+  }
   std::fprintf(out, "  refusals:           ");
   for (std::size_t i = 0; i < f.refusals.size(); ++i) {
     if (f.refusals[i] > 0) std::fprintf(out, " %s %ld", to_string(static_cast<Refusal>(i)), f.refusals[i]);

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 namespace sdh::robustness {
@@ -16,6 +17,9 @@ double upper_bound_95(int events, int trials);
 
 /// The nearest-rank percentile (0–100) of `values`, which it sorts; 0 when empty.
 double percentile(std::vector<double>& values, double percent);
+
+/// The estimate's error the experiments hold to (the texel pitch bounds what is achievable).
+constexpr double kEstimateBoundDeg = 2.0;
 
 struct FamilyFigures {
   int episodes = 0;
@@ -34,6 +38,13 @@ struct Figures {
   int presses = 0;
   int turns_executed = 0;
   std::vector<double> error_deg;
+  /// Grasped episodes whose estimate was off by kEstimateBoundDeg or more after some press.
+  int episodes_beyond_bound = 0;
+  /// The episode with the largest estimate error, to be looked at again (--first, --verbose).
+  double worst_error_deg = 0.0;
+  int worst_error_episode = -1;
+  int worst_error_press = 0;  ///< counted from 1 over the presses while grasped
+  std::string worst_error_plan;
   std::array<long, 16> refusals{};
   std::array<FamilyFigures, kObjectFamilies> families{};
   double simulated_s = 0.0;

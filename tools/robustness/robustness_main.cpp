@@ -43,16 +43,18 @@ Run run_all(const std::vector<EpisodePlan>& plans, const EpisodeOptions& options
   return run;
 }
 
-/// Every episode that did not complete is listed, so that it can be looked at again.
+/// Every episode that did not complete, or whose estimate left kEstimateBoundDeg, is listed, so
+/// that it can be looked at again.
 Figures figures_of(const Run& run, bool verbose) {
   Figures figures;
   for (std::size_t i = 0; i < run.plans.size(); ++i) {
     const EpisodeResult& r = run.results[i];
     figures.add(run.plans[i], r);
-    if (verbose || r.ending != Ending::completed) {
-      std::printf("  episode %d: %s after %d presses (%d turned, last event %s) — %s\n", run.plans[i].index,
-                  to_string(r.ending), r.presses_made, r.turns_executed, sdh::to_string(r.last_event),
-                  describe(run.plans[i]).c_str());
+    const double max_error_deg = r.error_deg.empty() ? 0.0 : *std::max_element(r.error_deg.begin(), r.error_deg.end());
+    if (verbose || r.ending != Ending::completed || max_error_deg >= kEstimateBoundDeg) {
+      std::printf("  episode %d: %s after %d presses (%d turned, last event %s, estimate error max %.2f°) — %s\n",
+                  run.plans[i].index, to_string(r.ending), r.presses_made, r.turns_executed,
+                  sdh::to_string(r.last_event), max_error_deg, describe(run.plans[i]).c_str());
     }
   }
   return figures;
