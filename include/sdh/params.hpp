@@ -9,7 +9,8 @@
 namespace sdh {
 
 struct ManipulationParams {
-  /// F_d: closing ends (S_F) when the mean pad force exceeds it. Paper: 2 N.
+  /// F_d: closing ends (S_F) when the mean pad force exceeds it (paper: 2 N) and each pad feels
+  /// more than F_min (this project's addition: a pinch on both sides).
   double desired_force_n = 2.0;
   /// F_min, F_max and λ of eq (17). The paper gives only λ = 1 mm; the band around F_d is
   /// this project's choice: wide enough that one λ step does not jump across it.

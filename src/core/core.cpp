@@ -257,7 +257,12 @@ void Core::set_targets(const OpposedJoints& targets, Outputs& out) {
 
 void Core::run_close(const Inputs& in, const Measurement& m, Outputs& out) {
   const ManipulationParams& p = config_.params;
-  if (m.both && m.force_n > p.desired_force_n) {
+  // The paper's S_F (the mean force above F_d) alone can hold while one pad barely touches: the
+  // object, still held by whoever hands it over, presses on one finger only. Let go then, it
+  // turns between the pads (7° on the emulator) after the orientation's reference was taken.
+  // So each pad must also feel more than F_min: a pinch on both sides.
+  const bool both_pressed = std::min(m.pad_force_n[0], m.pad_force_n[1]) > p.force_band.min_n;
+  if (m.both && m.force_n > p.desired_force_n && both_pressed) {
     enter_grasp(in, m);
     out.event = Event::grasped;
     return;

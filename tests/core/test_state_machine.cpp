@@ -202,6 +202,24 @@ TEST_CASE("closing is guarded per finger: a finger that feels F_d stops", "[stat
   CHECK(rig.last.targets[1].proximal_rad > before[1].proximal_rad);
 }
 
+TEST_CASE("closing ends only when both pads are pressed, not when the mean alone exceeds F_d", "[state_machine]") {
+  Rig rig;
+  rig.step(Command::close);
+  // 5.7 N and 1.0 N: a mean of 3.35 N, above F_d, but one pad only grazes the object (pressed on
+  // the other finger by whoever hands it over, on the emulator; let go, it turned 7°).
+  rig.in.contacts = {pad_contact(5.7), pad_contact(1.0)};
+  const OpposedJoints before = rig.last.targets;
+  rig.step();
+  CHECK(rig.last.state == State::close);
+  CHECK(rig.last.event == Event::none);
+  CHECK(rig.last.targets[1].proximal_rad > before[1].proximal_rad);  // the grazing finger closes on
+  CHECK(rig.last.targets[0].proximal_rad == before[0].proximal_rad);
+  rig.in.contacts = {pad_contact(5.7), pad_contact(1.6)};  // both above F_min = 1.5 N
+  rig.step();
+  CHECK(rig.last.state == State::grasp);
+  CHECK(rig.last.event == Event::grasped);
+}
+
 TEST_CASE("a turn moves the contacts by one step on the circle", "[state_machine]") {
   for (const Command dir : {Command::turn_cw, Command::turn_ccw}) {
     Rig rig;
