@@ -5,6 +5,9 @@ add_test(NAME "demo: session summary and figures on tcp"
          COMMAND ${CMAKE_CURRENT_LIST_DIR}/demo-session tcp ${CMAKE_BINARY_DIR}
                  ${CMAKE_SOURCE_DIR}/vcan-sim/scenarios/wood_block.toml)
 set_tests_properties("demo: session summary and figures on tcp" PROPERTIES TIMEOUT 180)
+# check-examples on made-up recordings: each assertion it makes, broken alone, fails it.
+add_test(NAME "demo: check-examples fails each assertion it makes"
+         COMMAND ${CMAKE_CURRENT_LIST_DIR}/test_check_examples.py)
 # The paper's Examples 1–7 on each shipped object on vcan, with Δφ chosen so that each limit is
 # a score of steps away (see examples-1-7).
 foreach(object_and_step IN ITEMS wood_cylinder:1.5 plastic_cylinder:1.0 plastic_ellipse:0.75
