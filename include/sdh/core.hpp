@@ -22,6 +22,11 @@ struct Inputs {
   std::array<Contact, kFingers> contacts{};  ///< fingertip pads of finger 0 and finger 1
   double tactile_age_s = 0.0;    ///< how old `contacts` is at time_s
   Command command = Command::none;
+  /// The latest targets have not reached the hand yet: a slow link, or a hand still carrying out
+  /// its last move, makes them wait (on the SDH2 until `p` and then `m` are answered). Until
+  /// they have, fingers standing still do not mean a move has ended, and no tactile frame shows
+  /// their effect. Callers that cannot tell leave it false.
+  bool targets_pending = false;
 };
 
 struct Outputs {
@@ -87,6 +92,7 @@ class Core {
   bool object_lost(const Inputs& in, const Measurement& m);
   void lose_object(const Inputs& in, Outputs& out);
   bool settled(const Inputs& in);
+  void await_targets(const Inputs& in);
   void set_targets(const OpposedJoints& targets, Outputs& out);
 
   CoreConfig config_;

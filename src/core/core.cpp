@@ -145,6 +145,7 @@ Outputs Core::step(const Inputs& in) {
     }
   }
 
+  if (in.targets_pending) await_targets(in);
   if (!handle_command(in, out)) {
     switch (state_) {
       case State::init: break;
@@ -420,6 +421,15 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
   turn_sense_ = sense;
   for (int i = 0; i < kFingers; ++i) along_at_turn_mm_[i] = in.contacts[i].along_mm;
   enter(State::move, in);
+}
+
+void Core::await_targets(const Inputs& in) {
+  // Time runs from when the hand has the targets. A move timed from when they were computed
+  // ended before the hand began it (the link held them back until its last move was over), and
+  // the next step was then planned from fingers still on their way.
+  settle_reference_ = in.joints;
+  settle_since_s_ = in.time_s;
+  tactile_current_from_s_ = std::max(tactile_current_from_s_, in.time_s + config_.params.settle_time_s);
 }
 
 bool Core::settled(const Inputs& in) {

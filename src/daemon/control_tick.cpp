@@ -100,6 +100,7 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
 Inputs ControlTick::make_inputs(double now_s) const {
   Inputs in;
   in.time_s = now_s;
+  in.targets_pending = joint_link_.targets_pending();
   constexpr double kNever = std::numeric_limits<double>::infinity();
   if (const auto& angles = joint_link_.angles_deg()) {
     in.joints = planar_from_axes_deg(*angles);

@@ -47,6 +47,8 @@ void JointLink::set_targets(const OpposedJoints& targets) {
   have_wanted_ = true;
 }
 
+bool JointLink::targets_pending() const { return have_wanted_ && !(have_sent_ && same(wanted_, sent_)); }
+
 std::optional<HandError> JointLink::take_hand_error() {
   std::optional<HandError> error = hand_error_;
   hand_error_.reset();

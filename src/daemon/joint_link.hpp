@@ -73,6 +73,9 @@ class JointLink {
   void set_targets(const OpposedJoints& targets);
   /// Forgets targets not yet moved to: the hand keeps what it last moved to.
   void hold() { have_wanted_ = false; }
+  /// Targets set are still on their way: not yet sent (a move still under way holds them back),
+  /// or their `m` not yet answered.
+  bool targets_pending() const;
   /// What the firmware holds now, axes 1, 2, 5, 6: the last targets it took with `m`, or those
   /// read at bring-up.
   const OpposedJoints& firmware_targets() const { return have_sent_ ? sent_ : held_targets_; }

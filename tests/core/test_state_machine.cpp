@@ -274,6 +274,46 @@ TEST_CASE("moves end when the fingers settle, or after a timeout", "[state_machi
   CHECK(slow.core.state() == State::grasp);
 }
 
+TEST_CASE("a move settles only once the hand has its targets, timed from then", "[state_machine]") {
+  Rig rig;
+  drive_to(rig, State::move);
+  // The link holds the targets back (the hand's last move still under way): the fingers stand
+  // still, as they would on their way to the old targets' end, and the move is not over.
+  rig.in.targets_pending = true;
+  REQUIRE(rig.run_for(1.0).state == State::move);
+  rig.in.targets_pending = false;
+  double waited_s = 0.0;
+  while (rig.step().state == State::move && waited_s < 1.0) waited_s += 0.01;
+  CHECK(rig.last.event == Event::move_done);
+  CHECK(waited_s == Approx(rig.config.params.settle_time_s).margin(0.015));
+  // Targets that never reach the hand still end the move at its timeout.
+  Rig stuck;
+  drive_to(stuck, State::move);
+  stuck.in.targets_pending = true;
+  Event ended = Event::none;
+  for (int i = 0; i < 400 && stuck.core.state() == State::move; ++i) ended = stuck.step().event;
+  CHECK(ended == Event::move_timeout);
+}
+
+TEST_CASE("a force adjustment's tactile frames count only from settle_time after the hand has it", "[state_machine]") {
+  Rig rig;
+  rig.grasp(2.2);
+  rig.touch(1.2);  // below F_min: the next regulation squeezes
+  for (int i = 0; i < 100 && rig.last.event != Event::force_adjusted; ++i) rig.step();
+  REQUIRE(rig.last.event == Event::force_adjusted);
+  const double squeeze = rig.last.squeeze_mm;
+  // The adjustment waits on the link for a second; frames meanwhile show the force before it.
+  rig.in.targets_pending = true;
+  for (int i = 0; i < 100; ++i) REQUIRE(rig.step().squeeze_mm == squeeze);
+  rig.step(Command::turn_ccw);
+  REQUIRE(rig.step().state == State::turn_ccw);  // the turn waits for a frame that shows it
+  rig.in.targets_pending = false;
+  double waited_s = 0.0;
+  while (rig.step().state == State::turn_ccw && waited_s < 1.0) waited_s += 0.01;
+  CHECK(rig.last.event == Event::turn_started);
+  CHECK(waited_s == Approx(rig.config.params.settle_time_s).margin(0.015));
+}
+
 TEST_CASE("holding idle regulates the force into the band", "[state_machine]") {
   Rig rig;
   rig.grasp(2.2);

@@ -276,3 +276,28 @@ TEST_CASE("with only joint_limit latched, open brings the fingers back and clear
   CHECK(rig.request(Verb::clear).ok);
   CHECK(rig.control->faults().empty());
 }
+
+TEST_CASE("on a slow joint link a turn step ends after the hand has carried it out, not before it began") {
+  // Each request answered after 50 ms: a turn's `p`, and then its `m` behind a `pos` on the line,
+  // reach the hand 0.15–0.2 s after the core set the targets, as long as settle_time_s. Timed
+  // from the targets, each step "settled" on fingers that had not begun to move: the object had
+  // not turned when the next step was planned.
+  sim::Sdh2ServerConfig firmware;
+  firmware.reply_latency_s = 0.05;
+  ControlRig rig("wood_cylinder", {}, firmware);
+  grasp(rig);
+  rig.run_for(1.0);
+  const double step_deg = rad_to_deg(rig.config.core.params.turn_step_rad);
+  const auto angle_deg = [&] { return rad_to_deg(rig.simulator.truth().object_angle_rad); };
+  const auto moves = [&] { return rig.count(Event::move_done) + rig.count(Event::move_timeout); };
+  for (int press = 0; press < 4; ++press) {
+    const double before_deg = angle_deg();
+    const int moves_before = moves();
+    REQUIRE(rig.request(Verb::ccw).ok);
+    REQUIRE(rig.run_until(5.0, [&] { return moves() > moves_before; }));
+    INFO("press " << press);
+    CHECK(rig.count(Event::move_timeout) == 0);
+    CHECK(angle_deg() - before_deg > 0.5 * step_deg);
+  }
+  CHECK_FALSE(rig.dropped());
+}
