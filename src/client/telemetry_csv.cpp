@@ -50,7 +50,7 @@ std::string csv_header() {
   Row h;
   for (const char* name :
        {"tick", "time_s", "state", "command", "event", "refusal", "grasped", "orientation_deg", "contact_segment_deg",
-        "pad_force_n_1", "pad_force_n_2", "grasp_force_n", "s_f", "s_g"}) {
+        "pad_force_n_1", "pad_force_n_2", "grasp_force_n", "s_f", "s_g", "s_g_turn"}) {
     h.cell(name);
   }
   for (const char* array : {"joints_deg", "targets_deg"}) {
@@ -78,6 +78,7 @@ std::string csv_row(const TelemetryRecord& r) {
   row.number(r.grasp_force_n);
   row.flag(r.s_f);
   row.flag(r.s_g);
+  row.flag(r.s_g_turn);
   row.numbers(r.joints_deg);
   row.numbers(r.targets_deg);
   row.number(r.squeeze_mm);

@@ -42,6 +42,12 @@ class FieldReader {
     if (!v->is_boolean()) return fail(name, "expected true or false");
     out = v->get<bool>();
   }
+  /// A flag that is null when it does not apply: left absent then.
+  void flag_or_null(const char* name, std::optional<bool>& out) {
+    const json* v = find(name);
+    if (!v || v->is_null()) return;
+    flag(name, out);
+  }
   template <std::size_t N>
   void numbers(const char* name, std::optional<std::array<double, N>>& out) {
     const json* v = find(name);
@@ -112,6 +118,7 @@ TelemetryParse parse_telemetry_line(std::string_view line) {
   f.number("grasp_force_n", r.grasp_force_n);
   f.flag("s_f", r.s_f);
   f.flag("s_g", r.s_g);
+  f.flag_or_null("s_g_turn", r.s_g_turn);
   f.numbers("joints_deg", r.joints_deg);
   f.numbers("targets_deg", r.targets_deg);
   f.number("squeeze_mm", r.squeeze_mm);

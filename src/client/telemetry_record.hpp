@@ -27,6 +27,7 @@ struct TelemetryRecord {
   std::optional<double> grasp_force_n;
   std::optional<bool> s_f;
   std::optional<bool> s_g;
+  std::optional<bool> s_g_turn;  ///< S_G of the turn planned that tick; absent (null) when none was
   std::optional<std::array<double, 4>> joints_deg;   ///< axes 1, 2, 5, 6 as measured
   std::optional<std::array<double, 4>> targets_deg;  ///< axes 1, 2, 5, 6 as commanded
   std::optional<double> squeeze_mm;

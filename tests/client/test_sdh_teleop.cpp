@@ -23,7 +23,7 @@ std::string telemetry_line(int tick, double time_s) {
   s << "{\"tick\":" << tick << ",\"time_s\":" << time_s
     << ",\"state\":\"grasp\",\"command\":\"none\",\"event\":\"none\",\"refusal\":\"none\",\"grasped\":true,"
        "\"orientation_deg\":-1.250,\"contact_segment_deg\":-0.750,\"pad_force_n\":[2.000,2.100],\"grasp_force_n\":2.050,\"s_f\":true,"
-       "\"s_g\":true,\"joints_deg\":[-10.000,20.000,5.000,-2.500],\"targets_deg\":[-10.000,20.000,5.000,-2."
+       "\"s_g\":true,\"s_g_turn\":null,\"joints_deg\":[-10.000,20.000,5.000,-2.500],\"targets_deg\":[-10.000,20.000,5.000,-2."
        "500],"
        "\"squeeze_mm\":0.100,\"queued_steps\":0,\"faults\":[],\"joint_link\":\"up\",\"tactile_link\":\"up\","
        "\"joints_age_s\":0.001,\"tactile_age_s\":0.020}\n";
@@ -237,7 +237,7 @@ TEST_CASE("record writes a header and one row per line for --seconds of daemon t
   CHECK(rows[0].find("joints_deg_1,joints_deg_2,joints_deg_3,joints_deg_4") != std::string::npos);
   CHECK(
       rows[1] ==
-      "1,10,grasp,none,none,none,1,-1.25,-0.75,2,2.1,2.05,1,1,-10,20,5,-2.5,-10,20,5,-2.5,0.1,0,,up,up,0.001,0.02");
+      "1,10,grasp,none,none,none,1,-1.25,-0.75,2,2.1,2.05,1,1,,-10,20,5,-2.5,-10,20,5,-2.5,0.1,0,,up,up,0.001,0.02");
   CHECK(rows[3].starts_with("3,10.2,"));
   remove_temporary_directory(directory);
 }

@@ -28,7 +28,7 @@ TEST_CASE("the header names every column, arrays one column per element", "[clie
   CHECK(
       csv_header() ==
       "tick,time_s,state,command,event,refusal,grasped,orientation_deg,contact_segment_deg,pad_force_n_1,pad_force_n_2,"
-      "grasp_force_n,s_f,s_g,joints_deg_1,joints_deg_2,joints_deg_3,joints_deg_4,targets_deg_1,targets_deg_2,"
+      "grasp_force_n,s_f,s_g,s_g_turn,joints_deg_1,joints_deg_2,joints_deg_3,joints_deg_4,targets_deg_1,targets_deg_2,"
       "targets_deg_3,targets_deg_4,squeeze_mm,queued_steps,faults,joint_link,tactile_link,joints_age_s,"
       "tactile_age_s\n");
 }
@@ -48,6 +48,7 @@ TEST_CASE("a full record's row", "[client][csv]") {
   r.grasp_force_n = 1.125;
   r.s_f = false;
   r.s_g = true;
+  r.s_g_turn = false;
   r.joints_deg = {{-10.0, 20.0, 5.0, -2.5}};
   r.targets_deg = {{-9.0, 21.0, 6.0, -1.5}};
   r.squeeze_mm = 1.0;
@@ -59,7 +60,7 @@ TEST_CASE("a full record's row", "[client][csv]") {
   r.tactile_age_s = 0.25;
   const std::string row = csv_row(r);
   CHECK(row ==
-        "42,12.5,grasp,cw,turn_refused,friction,1,-14.88,-9.5,2.25,0,1.125,0,1,-10,20,5,-2.5,-9,21,6,-1.5,1,3,"
+        "42,12.5,grasp,cw,turn_refused,friction,1,-14.88,-9.5,2.25,0,1.125,0,1,0,-10,20,5,-2.5,-9,21,6,-1.5,1,3,"
         "tactile_stale bus_off,up,bringup,0.002,0.25\n");
   CHECK(cells(row) == cells(csv_header()));
 }
@@ -71,7 +72,7 @@ TEST_CASE("absent fields are empty cells, NaN is nan, no faults an empty cell", 
   r.faults = std::vector<std::string>{};
   const std::string row = csv_row(r);
   CHECK(cells(row) == cells(csv_header()));
-  CHECK(row == "1,,,,,,,nan,,,,,,,,,,,,,,,,,,,,,\n");
+  CHECK(row == "1,,,,,,,nan,,,,,,,,,,,,,,,,,,,,,,\n");
 }
 
 TEST_CASE("cells with separators or quotes are quoted", "[client][csv]") {

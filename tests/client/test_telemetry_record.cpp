@@ -15,7 +15,7 @@ namespace {
 const std::string kFullLine =
     "{\"tick\":42,\"time_s\":12.500,\"state\":\"grasp\",\"command\":\"cw\",\"event\":\"turn_refused\","
     "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"pad_force_n\":[2.250,0.000],"
-    "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":true,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
+    "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":true,\"s_g_turn\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
     "\"targets_deg\":[-9.000,21.000,6.000,-1.500],\"squeeze_mm\":1.000,\"queued_steps\":3,"
     "\"faults\":[\"tactile_stale\",\"bus_off\"],\"joint_link\":\"up\",\"tactile_link\":\"bringup\","
     "\"joints_age_s\":0.002,\"tactile_age_s\":0.250}";
@@ -41,6 +41,7 @@ TEST_CASE("every field of a watch line", "[client][telemetry]") {
   CHECK(*r.grasp_force_n == Approx(1.125));
   CHECK(r.s_f == false);
   CHECK(r.s_g == true);
+  CHECK(r.s_g_turn == false);
   REQUIRE(r.joints_deg);
   CHECK((*r.joints_deg)[1] == Approx(20.0));
   CHECK((*r.joints_deg)[3] == Approx(-2.5));
@@ -100,4 +101,16 @@ TEST_CASE("garbage and wrong types give an error naming what was wrong", "[clien
   // The first bad field is the one named.
   CHECK(error_of("{\"tick\":\"x\",\"state\":3}") ==
         "field 'tick': expected a count (an integer of 0 or more)");
+}
+
+TEST_CASE("s_g_turn is absent when null (no turn planned that tick) and refused when not a flag", "[client][telemetry]") {
+  const TelemetryParse none = parse_telemetry_line("{\"tick\":7,\"s_g_turn\":null}");
+  REQUIRE(none.record);
+  CHECK_FALSE(none.record->s_g_turn);
+  const TelemetryParse held = parse_telemetry_line("{\"tick\":8,\"s_g_turn\":true}");
+  REQUIRE(held.record);
+  CHECK(held.record->s_g_turn == true);
+  const TelemetryParse bad = parse_telemetry_line("{\"tick\":9,\"s_g_turn\":1}");
+  CHECK_FALSE(bad.record);
+  CHECK(bad.error == "field 's_g_turn': expected true or false");
 }
