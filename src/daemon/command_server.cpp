@@ -9,6 +9,7 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <optional>
 
 namespace sdh::daemon {
 
@@ -17,17 +18,14 @@ namespace {
 /// Bytes read from one client per wake-up: a flooding client cannot starve the others.
 constexpr std::size_t kReadChunk = 4096;
 
-std::string peer_description(int fd) {
-  const PeerCredentialsResult peer = read_peer_credentials(fd);
-  return peer.credentials ? describe(*peer.credentials) : peer.error;
-}
 
 }  // namespace
 
 struct CommandServer::Client {
   int fd = -1;
   std::uint64_t number = 0;
-  std::string peer;
+  std::string peer;                         ///< its credentials described, or why there are none
+  std::optional<PeerCredentials> credentials;
   LineAssembler lines;
   /// Replies in the order their commands arrived; one waits for the control thread until ready.
   struct Slot {
@@ -46,7 +44,7 @@ struct CommandServer::Client {
 };
 
 CommandServer::CommandServer(int listen_fd, ControlQueues& queues, const ServerSettings& settings,
-                             std::function<void(const std::string&)> log)
+                             Log log)
     : listen_fd_(listen_fd), queues_(queues), settings_(settings), log_(std::move(log)) {
   epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
   epoll_event event{};
@@ -100,12 +98,14 @@ void CommandServer::accept_clients() {
     auto client = std::make_unique<Client>();
     client->fd = fd;
     client->number = next_client_++;
-    client->peer = peer_description(fd);
+    PeerCredentialsResult peer = read_peer_credentials(fd);
+    client->peer = peer.credentials ? describe(*peer.credentials) : peer.error;
+    client->credentials = std::move(peer.credentials);
     epoll_event event{};
     event.events = EPOLLIN;
     event.data.u64 = client->number;
     epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd, &event);
-    if (log_) log_("client " + std::to_string(client->number) + " connected: " + client->peer);
+    log_client(*client, "connected");
     clients_.emplace(client->number, std::move(client));
     counters_.clients = clients_.size();
   }
@@ -250,7 +250,17 @@ void CommandServer::drop(Client& client, const char* reason, DropCause cause) {
   if (cause == DropCause::slow_reader) ++counters_.slow_clients_dropped;
   epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, client.fd, nullptr);
   close(client.fd);
-  if (log_) log_("client " + std::to_string(client.number) + " " + reason + ": " + client.peer);
+  log_client(client, reason);
+}
+
+void CommandServer::log_client(const Client& client, const char* what) const {
+  if (!log_) return;
+  const std::string line = "client " + std::to_string(client.number) + " " + what + ": " + client.peer;
+  if (!client.credentials) return log_(line, {});
+  const std::string pid = std::to_string(client.credentials->pid);
+  const std::string uid = std::to_string(client.credentials->uid);
+  const std::array<LogField, 3> fields{{{"PEER_PID", pid}, {"PEER_UID", uid}, {"PEER_USER", client.credentials->user}}};
+  log_(line, std::span<const LogField>(fields.data(), client.credentials->user.empty() ? 2 : 3));
 }
 
 void CommandServer::remove_closed() {

@@ -10,6 +10,7 @@
 // dropped for that client and counted.
 
 #include "control_messages.hpp"
+#include "journal_log.hpp"
 #include "line_assembler.hpp"
 #include "reply_text.hpp"
 
@@ -17,6 +18,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -36,9 +38,10 @@ struct ServerSettings {
 class CommandServer {
  public:
   /// `listen_fd`: a listening, non-blocking AF_UNIX stream socket; the server does not own it.
-  /// `log` receives one line per client connected or dropped (with the peer's credentials).
-  CommandServer(int listen_fd, ControlQueues& queues, const ServerSettings& settings,
-                std::function<void(const std::string&)> log);
+  /// `log` receives one line per client connected or dropped, with the peer's credentials in it
+  /// and as the fields PEER_PID, PEER_UID and PEER_USER (when the peer has them).
+  using Log = std::function<void(const std::string& line, std::span<const LogField> fields)>;
+  CommandServer(int listen_fd, ControlQueues& queues, const ServerSettings& settings, Log log);
   ~CommandServer();
   CommandServer(const CommandServer&) = delete;
   CommandServer& operator=(const CommandServer&) = delete;
@@ -72,13 +75,14 @@ class CommandServer {
   void flush(Client& client);
   enum class DropCause : std::uint8_t { peer, slow_reader };
   void drop(Client& client, const char* reason, DropCause cause = DropCause::peer);
+  void log_client(const Client& client, const char* what) const;
   void remove_closed();
 
   int listen_fd_;
   int epoll_fd_ = -1;
   ControlQueues& queues_;
   ServerSettings settings_;
-  std::function<void(const std::string&)> log_;
+  Log log_;
   std::function<void(const Telemetry&)> observer_;
   bool control_running_ = false;
 

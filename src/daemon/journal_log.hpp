@@ -9,7 +9,7 @@
 //   sdh-teleopd: warning: tactile link down (FAULT=tactile_stale CODE=2)
 //
 // How the daemon uses it:
-//   journal_log(LogPriority::warning, "tactile link down", {{"FAULT", "tactile_stale"}, {"CODE", "2"}});
+//   journal_log(LogPriority::warning, "tactile link down", {{"FAULT", "tactile_stale"}, {"FAULT_CODE", "2"}});
 // The real-time thread never calls it (it formats on the heap and makes system calls): it
 // publishes events through its queues, and a non-real-time thread logs them. Any thread may
 // call it; entries are never interleaved.

@@ -1,11 +1,11 @@
 #pragma once
 // Who is on the other end of a connected Unix socket, as the kernel recorded it when the peer
-// connected (SO_PEERCRED): for the daemon's "peer connected" log line, so that every command on
-// the hand can be traced to a user and a process.
+// connected (SO_PEERCRED): for the daemon's "client N connected" log line, so that every command
+// on the hand can be traced to a user and a process.
 //
 // How the daemon uses it, on its client thread, right after accept4():
 //   PeerCredentialsResult peer = read_peer_credentials(client_fd);
-//   journal_log(LogPriority::info, "peer connected: " + describe(*peer.credentials),
+//   journal_log(LogPriority::info, "client 3 connected: " + describe(*peer.credentials),
 //               {{"PEER_PID", ...}, {"PEER_UID", ...}, {"PEER_USER", ...}});
 // The user name is looked up through NSS (getpwuid_r), which may read files or ask a service:
 // not for the real-time thread.

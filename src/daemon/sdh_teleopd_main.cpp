@@ -26,6 +26,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -148,7 +149,9 @@ int run(const Arguments& args) {
   // The queues and the tick are large and are made once here, never on the real-time thread.
   auto queues = std::make_unique<ControlQueues>();
   CommandServer server(listening.socket->fd(), *queues, ServerSettings{},
-                       [](const std::string& line) { journal_log(LogPriority::info, line); });
+                       [](const std::string& line, std::span<const LogField> fields) {
+                         journal_log(LogPriority::info, line, fields);
+                       });
 
   std::optional<HandTransport> joints;
   std::optional<HandTransport> tactile;

@@ -16,7 +16,7 @@
 using namespace sdh;
 using namespace sdh::test;
 
-TEST_CASE("10,000 steps through close, turns, regulation and open allocate nothing", "[allocations]") {
+TEST_CASE("12,000 steps through close, turns, regulation and open allocate nothing", "[allocations]") {
   const CoreConfig config{};
   Core core(config);
   SlabObject object;

@@ -13,7 +13,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace sdh;
@@ -290,4 +292,36 @@ TEST_CASE("line assembler: CRLF, chunking, overlong lines") {
   CHECK(got[2].second);
   CHECK(got[3] == std::make_pair(std::string("help"), false));
   CHECK(lines.pending() == 0);
+}
+
+TEST_CASE("connecting and leaving are logged with the peer's credentials as journal fields") {
+  Listener listener;
+  auto queues = std::make_unique<ControlQueues>();
+  struct Entry {
+    std::string line;
+    std::vector<std::pair<std::string, std::string>> fields;
+  };
+  std::vector<Entry> log;
+  CommandServer server(listener.fd, *queues, ServerSettings{},
+                       [&](const std::string& line, std::span<const LogField> fields) {
+                         Entry e{line, {}};
+                         for (const LogField& f : fields) e.fields.emplace_back(f.key, f.value);
+                         log.push_back(e);
+                       });
+  {
+    TestClient client(listener.path);
+    for (int i = 0; i < 50 && log.empty(); ++i) server.poll(1);
+  }
+  for (int i = 0; i < 50 && log.size() < 2; ++i) server.poll(1);
+  REQUIRE(log.size() == 2);
+  const std::string pid = std::to_string(getpid());
+  const std::string uid = std::to_string(getuid());
+  CHECK(log[0].line.rfind("client 1 connected: pid " + pid + ", uid " + uid, 0) == 0);
+  CHECK(log[1].line.rfind("client 1 disconnected: pid " + pid, 0) == 0);
+  for (const Entry& e : log) {
+    REQUIRE(e.fields.size() >= 2);
+    CHECK(e.fields[0] == std::pair<std::string, std::string>{"PEER_PID", pid});
+    CHECK(e.fields[1] == std::pair<std::string, std::string>{"PEER_UID", uid});
+    for (const auto& [key, value] : e.fields) CHECK(is_journal_field_name(key));
+  }
 }
