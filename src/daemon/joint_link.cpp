@@ -208,8 +208,15 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
       sent_ = sending_;
       have_sent_ = true;
       ++counters_.target_writes;
-      // `m` answers with the move's duration; the next targets wait for it to end.
-      move_end_s_ = now_s + (std::isfinite(result.reply.values[0]) ? std::max(0.0, result.reply.values[0]) : 0.0);
+      // `m` answers with the move's duration; the next targets wait for it to end (re-targeting a
+      // move jerks on older firmware). A duration no move can have is not waited for: believed,
+      // one reply of 100000 s would hold every later target back for good.
+      if (const double duration_s = result.reply.values[0]; duration_s >= 0.0 && duration_s <= kLongestMove_s) {
+        move_end_s_ = now_s + duration_s;
+      } else {
+        move_end_s_ = now_s;
+        ++counters_.implausible_durations;
+      }
       break;
     case kTagPosition:
       if (all_values(result.reply)) {

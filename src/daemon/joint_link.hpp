@@ -56,7 +56,14 @@ struct JointLinkCounters {
   std::uint64_t target_writes = 0;  ///< `p` + `m` cycles completed
   std::uint64_t hand_errors = 0;    ///< requests the firmware refused
   std::uint64_t failed_requests = 0;  ///< requests that got no reply after every attempt
+  /// `m` replies whose duration was no time at all (negative, not finite) or longer than any
+  /// move the daemon commands: the next targets did not wait for them.
+  std::uint64_t implausible_durations = 0;
 };
+
+/// Longer than any move the daemon commands: the base's 90° at its 20 °/s take 4.5 s, a finger
+/// crosses its 180° range at 60 °/s in 3 s.
+constexpr double kLongestMove_s = 10.0;
 
 /// Requests in a row without a reply (each after all its attempts) that start a new bring-up.
 constexpr int kSilentCyclesForBringup = 3;

@@ -124,6 +124,7 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        field("joint_target_writes", loop.joint_link.target_writes) + "," +
        field("joint_bringups", loop.joint_link.bringups) + "," + field("joint_hand_errors", loop.joint_link.hand_errors) +
        "," + field("joint_failed_requests", loop.joint_link.failed_requests) + "," +
+       field("joint_implausible_durations", loop.joint_link.implausible_durations) + "," +
        field("joint_retries", loop.joint_retries) + "," + field("joint_timeouts", loop.joint_timeouts) + "," +
        field("tactile_frames", loop.tactile_frames) + "," + field("tactile_invalid_frames", loop.tactile_invalid_frames) +
        "," + field("tactile_restarts", loop.tactile_restarts) + "," +

@@ -301,3 +301,22 @@ TEST_CASE("on a slow joint link a turn step ends after the hand has carried it o
   }
   CHECK_FALSE(rig.dropped());
 }
+
+TEST_CASE("a firmware that answers m with an absurd duration is counted and does not hold motion back") {
+  // Believed, M=100000 would keep every later target from going out: closing would stall, and
+  // neither a turn nor open would reach the hand.
+  sim::Sdh2ServerConfig firmware;
+  firmware.reported_move_duration_s = 1e5;
+  ControlRig rig("wood_block", {}, firmware);
+  grasp(rig);
+  const double grasped_deg = rig.telemetry().orientation_deg;
+  REQUIRE(rig.request(Verb::ccw, 4).ok);
+  REQUIRE(turns_done(rig, 10.0));
+  CHECK(rig.count(Event::move_done) >= 3);
+  CHECK(rig.telemetry().orientation_deg - grasped_deg > 0.5);
+  CHECK(rig.control->joint_link().counters().implausible_durations > 0);
+  CHECK(rig.telemetry().faults.empty());
+  CHECK_FALSE(rig.dropped());
+  REQUIRE(rig.request(Verb::open).ok);
+  CHECK(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
+}

@@ -192,6 +192,7 @@ Sdh2Server::Answer Sdh2Server::answer(const ReceivedRequest& request) {
         return out;
       }
       out.values[0] = plant_.start_move();
+      if (config_.reported_move_duration_s) out.values[0] = *config_.reported_move_duration_s;
       out.value_count = 1;
       ++counters_.moves;
       return out;

@@ -17,6 +17,7 @@
 #include "sdh/sim/joint_plant.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 namespace sdh::sim {
@@ -45,6 +46,8 @@ struct Sdh2ServerConfig {
   double reply_latency_s = 0.004;
   /// Firmware 0.0.2.16: a binary write with nb_valid < 7 sets the other axes to 0.
   bool partial_binary_write_zeroes_others = false;
+  /// A confused firmware: `m` answers this duration instead of the move's own (which still runs).
+  std::optional<double> reported_move_duration_s;
   /// A real hand's line keeps a crashed client's half command and unsent replies across a
   /// reconnect; false clears both when the channel comes back.
   bool keep_stale_bytes_on_reconnect = true;
