@@ -76,6 +76,9 @@ int signal_descriptor() {
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);  // before any thread starts, so all inherit it
+  // A log line to a stderr whose reader has gone (`2>&1 | tee` and tee killed) must fail with
+  // EPIPE, not kill the daemon holding an object. Sockets are written with MSG_NOSIGNAL anyway.
+  signal(SIGPIPE, SIG_IGN);
   return signalfd(-1, &set, SFD_NONBLOCK | SFD_CLOEXEC);
 }
 

@@ -40,6 +40,11 @@ if(NOT SDH_SANITIZE)
   catch_discover_tests(daemon_live_allocation_tests TEST_PREFIX "daemon live alloc: " PROPERTIES TIMEOUT 120)
 endif()
 
+# A log line to a stderr nobody reads fails; it does not kill the daemon (SIGPIPE).
+add_test(NAME "daemon: a stderr nobody reads does not stop it"
+         COMMAND ${SDH_DAEMON_TEST_DIR}/stderr-without-reader $<TARGET_FILE:sdh-teleopd>)
+set_tests_properties("daemon: a stderr nobody reads does not stop it" PROPERTIES TIMEOUT 60)
+
 # The whole stack as three processes: sdh-sim, sdh-teleopd and sdh-teleop, on TCP loopback and on
 # vcan through the runner.
 set(SDH_END_TO_END ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-end-to-end)
