@@ -1,5 +1,8 @@
 #include "config.hpp"
 
+#include "sdh/link/dsacon_commands.hpp"
+#include "sdh/link/sdh2_exchange.hpp"
+
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -11,6 +14,12 @@
 namespace sdh::daemon {
 
 namespace {
+
+std::string format(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
 /// Walks one table of the file: reads the keys it knows, remembers them, and names the first
 /// problem with its place in the file.
@@ -121,11 +130,6 @@ class Section {
     return table_ ? table_->get(key) : nullptr;
   }
   std::string qualified(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
-  static std::string format(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
   void fail(const toml::node* node, std::string_view key, const std::string& reason) {
     fail_at(node ? node->source() : toml::source_region{}, key, reason);
   }
@@ -196,6 +200,24 @@ void read_tactile(Section s, TactileCalibration& t) {
   s.refuse_unknown();
 }
 
+/// What the fault limits must leave the links they watch, or empty when they do. The joint link's
+/// exchange is built in (the SDH2's own timings), as is the tactile controller's push rate.
+std::string first_faults_error(const DaemonConfig& c) {
+  const sdh2::ExchangeConfig joints{};
+  const double recovery_s = joints.binary_timeout_s + joints.drain_s;
+  if (c.joint_link_timeout_s <= recovery_s) {
+    return "faults.joint_link_timeout_s must be above " + format(recovery_s) +
+           " s, what the joint link takes to recover from one lost reply (its timeout and the drain after it): "
+           "one lost reply would latch hand_link_timeout";
+  }
+  const double two_frames_s = 2.0 / dsacon::kPushFramesPerSecond;
+  if (c.tactile_stale_s <= two_frames_s) {
+    return "faults.tactile_stale_s must be above " + format(two_frames_s) +
+           " s, two of the tactile controller's frame intervals: one late frame would latch tactile_stale";
+  }
+  return {};
+}
+
 }  // namespace
 
 ConfigResult parse_config(std::string_view text, const std::string& source_name) {
@@ -254,6 +276,9 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
 
   // What no single key can say: relations between them, as the core defines them.
   if (const char* problem = first_config_error(c.core)) return {std::nullopt, source_name + ": " + problem};
+  if (const std::string problem = first_faults_error(c); !problem.empty()) {
+    return {std::nullopt, source_name + ": " + problem};
+  }
   return {c, {}};
 }
 

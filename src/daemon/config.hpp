@@ -34,7 +34,10 @@ struct DaemonConfig {
   double loop_rate_hz = 100.0;
   rt::RealtimeSettings realtime{};
   CoreConfig core{};
-  double joint_link_timeout_s = 0.5;  ///< no joint reply for this long: fault
+  /// No joint reply for this long: fault. Above what one lost reply costs the link (0.1 s for
+  /// the reply, 0.5 s of drain): a single lost frame is ridden through; the core acts on no
+  /// reading older than max_input_age_s meanwhile.
+  double joint_link_timeout_s = 1.0;
   double tactile_stale_s = 0.25;      ///< no tactile frame for this long: fault
   std::string socket_path = "/run/sdh-teleop/command.sock";
   std::string socket_group = "sdh-teleop";

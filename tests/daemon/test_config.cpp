@@ -80,6 +80,10 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
       {"[sockets]\npath = \"/tmp/x\"\n", "sockets: is not a known setting"},
       {"[params]\nmin_force_n = 2.5\n", "bad.toml: params.min_force_n must be > 0 and below params.desired_force_n"},
       {"[params]\nlost_force_n = 1.6\n", "params.lost_force_n must be >= 0 and below params.min_force_n"},
+      {"[faults]\njoint_link_timeout_s = 0.5\n",
+       "bad.toml: faults.joint_link_timeout_s must be above 0.6 s, what the joint link takes to recover from one lost reply"},
+      {"[faults]\ntactile_stale_s = 0.05\n",
+       "bad.toml: faults.tactile_stale_s must be above 0.0666667 s, two of the tactile controller's frame intervals"},
       {"[params\n", "bad.toml:1:"},
   };
   for (const auto& c : cases) {
