@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 using namespace daemon_test;
 using Catch::Detail::Approx;
 
@@ -319,4 +321,24 @@ TEST_CASE("a firmware that answers m with an absurd duration is counted and does
   CHECK_FALSE(rig.dropped());
   REQUIRE(rig.request(Verb::open).ok);
   CHECK(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
+}
+
+TEST_CASE("every shipped object grasped by the daemon and held 10 s stays put: the emulator's friction does not creep") {
+  // Held well inside the friction cone, an object must not move. With MuJoCo's impratio at 10
+  // the wood cylinder rolled down one pad and slid on the other, 2.7° and 0.8 mm in 10 s, where
+  // the daemon grasps it (on the pads' arcs); the estimate, which assumes no slip, cannot see
+  // that, and every later figure inherits it.
+  for (const char* name : {"wood_cylinder", "plastic_cylinder", "plastic_ellipse", "cardboard_box", "wood_block",
+                           "wood_prism"}) {
+    CAPTURE(name);
+    ControlRig rig(name);
+    grasp(rig);
+    rig.run_for(1.0);
+    const sim::GroundTruth held = rig.simulator.truth();
+    rig.run_for(10.0);
+    const sim::GroundTruth later = rig.simulator.truth();
+    CHECK(std::abs(rad_to_deg(later.object_angle_rad - held.object_angle_rad)) < 0.2);
+    CHECK(std::hypot(later.object_x_mm - held.object_x_mm, later.object_z_mm - held.object_z_mm) < 0.1);
+    CHECK_FALSE(later.dropped);
+  }
 }

@@ -26,7 +26,9 @@ struct ModelTuning {
   double contact_dampratio = 1.0;
   /// Elliptic friction cones (the true cone, not a pyramid) with a high impratio, and the
   /// noslip pass: without it MuJoCo's soft friction lets a held 22 g block creep 0.35 mm in 10 s.
-  double impratio = 10.0;
+  /// At impratio 10 the wood cylinder, held by the daemon on the pads' arcs well inside the cone,
+  /// still rolled down one pad and slid on the other: 2.7° and 0.8 mm in 10 s; at 100, 0.05°.
+  double impratio = 100.0;
   int noslip_iterations = 20;
   int solver_iterations = 50;
   int arc_segments = 8;  ///< chords of the R60 arc
