@@ -18,7 +18,6 @@ namespace {
 /// Bytes read from one client per wake-up: a flooding client cannot starve the others.
 constexpr std::size_t kReadChunk = 4096;
 
-
 }  // namespace
 
 struct CommandServer::Client {

@@ -23,12 +23,12 @@ constexpr std::uint8_t kAcquireOn = 1u << 7;
 constexpr std::uint8_t kAcquireSingleShot = 1u << 6;
 constexpr std::uint8_t kAcquireRle = 1u << 0;
 
-/// Configure acquisition (0x03), payload [flags, rate u16 LE]. The library never sets single
-/// shot: it asks for one frame with acquisition on and rate 0, and stops pushing with
-/// acquisition off and rate 0. Any rate above 0 pushes at the controller's highest (30 fps).
 /// The rate the controller pushes frames at when asked for any rate above 0.
 constexpr double kPushFramesPerSecond = 30.0;
 
+/// Configure acquisition (0x03), payload [flags, rate u16 LE]. The library never sets single
+/// shot: it asks for one frame with acquisition on and rate 0, and stops pushing with
+/// acquisition off and rate 0. Any rate above 0 pushes at the controller's highest (30 fps).
 struct AcquisitionConfig {
   bool acquire = false;
   bool single_shot = false;
