@@ -50,6 +50,7 @@ add_library(sdh_core STATIC
   src/core/orientation.cpp
   src/core/params.cpp
   src/core/sdh_axes.cpp
+  src/core/slip.cpp
   src/core/strategy.cpp
   src/core/tactile.cpp
 )

@@ -14,6 +14,8 @@ add_executable(core_tests
   core/test_sdh_axes.cpp
   core/test_state_machine.cpp
   core/test_strategy.cpp
+  core/test_slip.cpp
+  core/test_slip_handling.cpp
   core/test_tactile.cpp
 )
 target_link_libraries(core_tests PRIVATE sdh_core sdh_test_support catch_main)

@@ -40,6 +40,8 @@ enum class Refusal : std::uint8_t {
   friction = 8,         ///< S_G false: the next configuration would let the object slip
   stale_input = 9,      ///< the joint or tactile readings are too old to act on
   no_contact = 10,      ///< a pad does not feel the object
+  pad_edge = 11,        ///< a contact is, or would roll to, within the margin of its pad's end or edge
+  slip = 12,            ///< the object slipped lately; turns wait until the grip is still again
 };
 
 /// Things that happened in a step, for telemetry and the operator.
@@ -55,6 +57,7 @@ enum class Event : std::uint8_t {
   turn_refused = 8,     ///< a computed turn was not executed; the refusal says why
   force_adjusted = 9,   ///< holding idle, the squeeze changed to bring the force into band
   turn_started = 10,    ///< a computed turn passed all checks: S_turn → S_move
+  slip = 11,            ///< the object slipped on the pads; Outputs::slip says how
 };
 
 const char* to_string(State state);

@@ -8,6 +8,7 @@
 #include "sdh/kinematics.hpp"
 #include "sdh/orientation.hpp"
 #include "sdh/params.hpp"
+#include "sdh/slip.hpp"
 #include "sdh/tactile.hpp"
 
 #include <array>
@@ -52,6 +53,17 @@ struct Outputs {
   double orientation_rad = 0.0;    ///< φ: last estimate since the grasp, cw negative
   double contact_segment_rad = 0.0; ///< the paper's φ: the contact segment's turn since the grasp
   double squeeze_mm = 0.0;         ///< how far the targets sit inside the object
+  /// Each pad's contact along its surface from the joint end (c_x), as measured; 0 without one.
+  std::array<double, kFingers> contact_along_mm{};
+
+  /// A slip seen this step (event `slip`, unless a weightier event took the step), with evidence.
+  SlipReport slip{};
+  /// How far the force band has risen for this grasp: each slip raises it by grip_step_n.
+  double grip_raise_n = 0.0;
+  /// How far φ may be off the object's true turn (see ManipulationParams), and whether that is
+  /// still within trusted_uncertainty_rad. Meaningless without a grasp.
+  double orientation_uncertainty_rad = 0.0;
+  bool orientation_trusted = true;
 };
 
 class Core {
@@ -85,6 +97,15 @@ class Core {
   bool regulate_force(const Inputs& in, const Measurement& m, Outputs& out);
   void run_turn(const Inputs& in, const Measurement& m, double turn_rad, Outputs& out);
   void run_move(const Inputs& in, const Measurement& m, Outputs& out);
+
+  /// The force band of this grasp: the configured one raised by the slips seen.
+  ForceBand band() const;
+  /// Feeds a new tactile frame to the slip detector; returns what it saw.
+  SlipReport watch_for_slip(const Inputs& in, const Measurement& m);
+  /// Acts on a slip: the band rises, the grip squeezes at once, turns wait (in `sense`, or both
+  /// when 0), and the estimate's uncertainty grows.
+  void react_to_slip(const Inputs& in, const SlipReport& slip, double sense, Outputs& out);
+  bool near_pad_edge(double along_mm, double across_mm) const;
 
   void enter(State next, const Inputs& in);
   void enter_open(const Inputs& in, Outputs& out);
@@ -121,6 +142,16 @@ class Core {
 
   OpposedJoints settle_reference_{};
   double settle_since_s_ = 0.0;
+
+  SlipDetector slip_detector_;
+  double last_frame_s_ = -1e300;   ///< when the last tactile frame the detector saw was taken
+  OpposedJoints slip_joints_{};    ///< the joints the contacts are watched at; moved, they start afresh
+  bool have_rolling_ = false;      ///< rolling_mm_per_step_ was measured on a step of this grasp
+  double grip_raise_n_ = 0.0;
+  bool squeeze_now_ = false;       ///< a slip asks for the force regulation without waiting
+  double slip_quiet_until_s_ = -1e300;
+  double slip_sense_ = 0.0;        ///< the sense turns are refused in after a slip; 0 both
+  double uncertainty_rad_ = 0.0;
 };
 
 }  // namespace sdh

@@ -3,6 +3,7 @@
 
 #include "sdh/geometry.hpp"
 #include "sdh/kinematics.hpp"
+#include "sdh/slip.hpp"
 #include "sdh/strategy.hpp"
 #include "sdh/tactile.hpp"
 
@@ -56,6 +57,39 @@ struct ManipulationParams {
   double move_timeout_s = 3.0;
   /// Holding idle, the force is regulated at most this often, so each λ step is felt first.
   double regulation_interval_s = 0.25;
+
+  /// A turn is refused (`pad_edge`) when a contact is, or would roll to, within these of its pad's
+  /// ends, or within a texel of its side edges. At the tip end the object rolls off into nothing:
+  /// on a round object the segment always passes through the centre, so the cone check alone
+  /// never stops the contact rolling, and one that rolled to 4.5 mm of the pad's end fell; a
+  /// contact on the very end is no contact to turn on (its force flickered between 0 and 15 N).
+  /// At the joint end the proximal link is behind the pad, but the first row's centre is 1.7 mm
+  /// from it and the barycenter cannot show a contact beyond: there the contact is no longer
+  /// measured (the wood cylinder reached it at ±25°).
+  double pad_tip_margin_mm = 5.0;
+  double pad_joint_margin_mm = 2.0;
+  /// Whether a turn near a pad's end is refused. Always on in use; off only for the robustness
+  /// control experiment, like enforce_friction_check.
+  bool enforce_pad_edge = true;
+
+  /// What counts as a slip (see slip.hpp).
+  SlipParams slip{};
+  /// Whether a slip is acted on. Always on in use; off only for the robustness control experiment.
+  bool enforce_slip_handling = true;
+  /// After a slip, turns are refused (`slip`) until none has been seen for this long: in the
+  /// sense of the step that slipped, or in both when it slipped at rest.
+  double slip_quiet_s = 0.5;
+  /// Each slip raises the whole force band (F_d, F_min, F_max) by this, so the grip the object
+  /// needs is learnt from the slips themselves: the pads measure no shear, and an object's weight
+  /// is unknown. The band never rises above `max_grip_force_n` (its F_max).
+  double grip_step_n = 0.5;
+  double max_grip_force_n = 6.0;
+  /// The estimate's uncertainty: a fraction of each executed step's turn (the estimate over a
+  /// session stays within a few per cent of the truth when nothing slips), and per millimetre a
+  /// detected slip moved a contact. The estimate is not trusted beyond `trusted_uncertainty_rad`.
+  double uncertainty_per_turn = 0.03;
+  double uncertainty_per_slip_mm_rad = deg_to_rad(0.5);
+  double trusted_uncertainty_rad = deg_to_rad(2.0);
 };
 
 struct CoreConfig {

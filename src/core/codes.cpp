@@ -39,6 +39,8 @@ const char* to_string(Refusal refusal) {
     case Refusal::friction: return "friction";
     case Refusal::stale_input: return "stale_input";
     case Refusal::no_contact: return "no_contact";
+    case Refusal::pad_edge: return "pad_edge";
+    case Refusal::slip: return "slip";
   }
   return "unknown";
 }
@@ -56,6 +58,7 @@ const char* to_string(Event event) {
     case Event::turn_refused: return "turn_refused";
     case Event::force_adjusted: return "force_adjusted";
     case Event::turn_started: return "turn_started";
+    case Event::slip: return "slip";
   }
   return "unknown";
 }

@@ -86,7 +86,28 @@ struct Core::Measurement {
   double distance_mm = 0.0;
 };
 
-Core::Core(const CoreConfig& config) : config_(config), orientation_(config.hand) {}
+Core::Core(const CoreConfig& config)
+    : config_(config), orientation_(config.hand), slip_detector_(config.params.slip) {}
+
+ForceBand Core::band() const {
+  ForceBand b = config_.params.force_band;
+  b.min_n += grip_raise_n_;
+  b.max_n += grip_raise_n_;
+  return b;
+}
+
+bool Core::near_pad_edge(double along_mm, double across_mm) const {
+  const HandGeometry& h = config_.hand;
+  const ManipulationParams& p = config_.params;
+  if (!p.enforce_pad_edge) return false;
+  const double length = h.tip_pad.surface_length_mm();
+  if (along_mm < p.pad_joint_margin_mm || along_mm > length - p.pad_tip_margin_mm) return true;
+  // The distal pad is narrower in its rows at the tip end (the controller's mask).
+  const PadLayout& pad = h.distal_pad;
+  const double narrow_from_mm = length - pad.narrow_rows * pad.pitch_mm;
+  const int cols = along_mm > narrow_from_mm ? pad.narrow_cols : pad.cols;
+  return std::abs(across_mm) > 0.5 * cols * pad.pitch_mm - pad.pitch_mm;
+}
 
 Core::Measurement Core::measure(const Inputs& in) const {
   Measurement m;
@@ -126,6 +147,7 @@ Outputs Core::step(const Inputs& in) {
   out.command = in.command;
   out.inputs_fresh = m.fresh;
   out.both_contacts = m.both;
+  for (int i = 0; i < kFingers; ++i) out.contact_along_mm[i] = in.contacts[i].present ? in.contacts[i].along_mm : 0.0;
   if (m.both) {
     out.contact_points_mm = m.contact.point;
     out.grasp_force_n = m.force_n;
@@ -146,6 +168,8 @@ Outputs Core::step(const Inputs& in) {
   }
 
   if (in.targets_pending) await_targets(in);
+  const SlipReport slip = watch_for_slip(in, m);
+  if (slip.detected()) react_to_slip(in, slip, 0.0, out);
   if (!handle_command(in, out)) {
     switch (state_) {
       case State::init: break;
@@ -158,7 +182,12 @@ Outputs Core::step(const Inputs& in) {
     }
   }
 
+  // A slip is the step's event unless the step did something weightier (lost, refused, ...).
+  if (out.slip.detected() && (out.event == Event::none || out.event == Event::force_adjusted)) out.event = Event::slip;
   last_time_s_ = std::max(last_time_s_, in.time_s);
+  out.grip_raise_n = grip_raise_n_;
+  out.orientation_uncertainty_rad = uncertainty_rad_;
+  out.orientation_trusted = uncertainty_rad_ <= config_.params.trusted_uncertainty_rad;
   out.state = state_;
   out.targets = targets_;
   out.grasp_established = grasp_established_;
@@ -241,6 +270,12 @@ void Core::enter_grasp(const Inputs& in, const Measurement& m) {
   orientation_rad_ = 0.0;
   contact_segment_rad_ = 0.0;
   rolling_mm_per_step_ = {};
+  have_rolling_ = false;
+  grip_raise_n_ = 0.0;
+  squeeze_now_ = false;
+  slip_quiet_until_s_ = -1e300;
+  uncertainty_rad_ = 0.0;
+  slip_detector_.reset();
   // The closing targets already press into the object; carry that squeeze over so the
   // first force regulation continues from it instead of releasing the grasp.
   const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
@@ -341,13 +376,16 @@ void Core::run_grasp(const Inputs& in, const Measurement& m, Outputs& out) {
 
 bool Core::regulate_force(const Inputs& in, const Measurement& m, Outputs& out) {
   const ManipulationParams& p = config_.params;
-  if (!m.both || in.time_s - last_regulation_s_ < p.regulation_interval_s) return false;
+  if (!m.both || (!squeeze_now_ && in.time_s - last_regulation_s_ < p.regulation_interval_s)) return false;
   // Only a tactile frame taken after the last adjustment had time to act shows its effect: acting
   // on an older one again and again (frames lost for a while) opened the grasp step after step.
   if (in.time_s - in.tactile_age_s < tactile_current_from_s_) return false;
-
-  const double squeeze =
-      std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);
+  // A slip squeezes by λ at once, as far as F_max allows: the grip it slipped in was too weak,
+  // whatever the band said of it.
+  const ForceBand b = band();
+  const double change = squeeze_now_ && m.force_n < b.max_n ? -b.step_mm : distance_change(b, m.force_n);
+  squeeze_now_ = false;
+  const double squeeze = std::clamp(squeeze_mm_ - change, 0.0, p.max_squeeze_mm);
   if (squeeze == squeeze_mm_) return false;
   const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
   const auto points = next_contact_points(commanded.point[0], commanded.point[1],
@@ -375,15 +413,21 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     regulate_force(in, m, out);
   };
   if (!m.fresh) return refuse(Refusal::stale_input);
+  // After a slip, turns wait until the grip has been still for slip_quiet_s.
+  const double sense = turn_rad > 0.0 ? 1.0 : -1.0;
+  if (p.enforce_slip_handling && in.time_s < slip_quiet_until_s_ && (slip_sense_ == 0.0 || slip_sense_ == sense))
+    return refuse(Refusal::slip);
   // The turn waits for a tactile frame taken since the last move or force adjustment ended: an
   // older one shows neither the contacts nor the force as they are, and its force acted on turn
   // after turn (frames late on a lossy link) opened the grasp a λ per press until it dropped.
   // Frames come 30 times a second; none for max_input_age_s refuses the turn as stale above.
   if (in.time_s - in.tactile_age_s < tactile_current_from_s_) return;
   if (!m.both) return refuse(Refusal::no_contact);
+  for (int i = 0; i < kFingers; ++i) {
+    if (near_pad_edge(in.contacts[i].along_mm, in.contacts[i].across_mm)) return refuse(Refusal::pad_edge);
+  }
 
-  const double squeeze =
-      std::clamp(squeeze_mm_ - distance_change(p.force_band, m.force_n), 0.0, p.max_squeeze_mm);
+  const double squeeze = std::clamp(squeeze_mm_ - distance_change(band(), m.force_n), 0.0, p.max_squeeze_mm);
   const double next_distance = m.distance_mm - squeeze;
   if (next_distance <= 0.0) return refuse(Refusal::unreachable);
   const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
@@ -400,14 +444,15 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
   // targets' change; and each contact rolls along its pad as much as it did in the last step
   // (a two-joint finger cannot keep its tip's orientation, so the pads roll on the object, by an
   // amount that depends on the object's unknown curvature; the last step measured it).
-  const double sense = turn_rad > 0.0 ? 1.0 : -1.0;
   ContactFrame planned;
   for (int i = 0; i < kFingers; ++i) {
     const FingerJoints reached{in.joints[i].proximal_rad + next[i].proximal_rad - targets_[i].proximal_rad,
                                in.joints[i].distal_rad + next[i].distal_rad - targets_[i].distal_rad};
     const FingerPose then = forward_pose(config_.hand, i, reached);
-    const double along = std::clamp(in.contacts[i].along_mm + sense * rolling_mm_per_step_[i], 0.0,
-                                    config_.hand.tip_pad.surface_length_mm());
+    const double along = in.contacts[i].along_mm + sense * rolling_mm_per_step_[i];
+    // The pads' extent bounds a turn as much as friction does: on a round object the segment
+    // always passes through the centre, so the cone check alone never stops the contact rolling off.
+    if (near_pad_edge(along, in.contacts[i].across_mm)) return refuse(Refusal::pad_edge);
     const PadPoint rolled = pad_point(config_.hand.tip_pad, along);
     planned.point[i] = tip_point_to_world(then, rolled.position_mm);
     planned.normal[i] = tip_direction_to_world(then, rolled.normal);
@@ -418,6 +463,7 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
   squeeze_mm_ = squeeze;
   set_targets(next, out);
   out.event = Event::turn_started;
+  uncertainty_rad_ += p.uncertainty_per_turn * std::abs(turn_rad);
   turn_sense_ = sense;
   for (int i = 0; i < kFingers; ++i) along_at_turn_mm_[i] = in.contacts[i].along_mm;
   enter(State::move, in);
@@ -449,9 +495,17 @@ void Core::run_move(const Inputs& in, const Measurement& m, Outputs& out) {
     // The rolling is measured on a frame taken once the fingers were still; an older one keeps
     // the last step's estimate.
     if (m.both && in.time_s - in.tactile_age_s >= settle_since_s_) {
-      for (int i = 0; i < kFingers; ++i) {
-        rolling_mm_per_step_[i] = turn_sense_ * (in.contacts[i].along_mm - along_at_turn_mm_[i]);
+      std::array<double, kFingers> rolled{};
+      for (int i = 0; i < kFingers; ++i) rolled[i] = turn_sense_ * (in.contacts[i].along_mm - along_at_turn_mm_[i]);
+      // A non-slipping object rolls on the pads from one step to the next much as it did in the
+      // last: its curvature under the pads changes slowly.
+      if (have_rolling_) {
+        const SlipReport slip =
+            slip_detector_.check_rolling(rolled, rolling_mm_per_step_, in.time_s - state_entered_s_);
+        if (slip.detected()) react_to_slip(in, slip, turn_sense_, out);
       }
+      rolling_mm_per_step_ = rolled;
+      have_rolling_ = true;
     }
     last_regulation_s_ = in.time_s;
     tactile_current_from_s_ = in.time_s;
@@ -462,6 +516,39 @@ void Core::run_move(const Inputs& in, const Measurement& m, Outputs& out) {
     tactile_current_from_s_ = in.time_s;
     enter(State::grasp, in);
   }
+}
+
+SlipReport Core::watch_for_slip(const Inputs& in, const Measurement& m) {
+  if (!grasp_established_ || !m.both) {
+    slip_detector_.reset();
+    return {};
+  }
+  const double frame_s = in.time_s - in.tactile_age_s;
+  if (frame_s <= last_frame_s_) return {};  // the detector has seen this frame
+  last_frame_s_ = frame_s;
+  // Still: holding, with nothing on its way to the hand, on a frame taken since the last move or
+  // force adjustment had its effect, and the joints where they were (right after the grasp the
+  // closing fingers still converge on the object, and their contacts move with them).
+  const bool joints_still = max_joint_difference(in.joints, slip_joints_) <= config_.params.settle_tolerance_rad;
+  if (!joints_still) slip_joints_ = in.joints;
+  const bool still =
+      state_ == State::grasp && !in.targets_pending && frame_s >= tactile_current_from_s_ && joints_still;
+  return slip_detector_.observe(frame_s, in.contacts, still);
+}
+
+void Core::react_to_slip(const Inputs& in, const SlipReport& slip, double sense, Outputs& out) {
+  const ManipulationParams& p = config_.params;
+  out.slip = slip;
+  uncertainty_rad_ += p.uncertainty_per_slip_mm_rad * slip.distance_mm;
+  if (!p.enforce_slip_handling) return;
+  const double headroom = p.max_grip_force_n - p.force_band.max_n;
+  grip_raise_n_ = std::clamp(grip_raise_n_ + p.grip_step_n, 0.0, std::max(0.0, headroom));
+  squeeze_now_ = true;
+  // A slip at rest refuses both senses; one seen after a step refuses that step's sense, unless
+  // turns already wait for a slip in the other.
+  const bool quiet = in.time_s < slip_quiet_until_s_;
+  slip_sense_ = quiet && slip_sense_ != sense ? 0.0 : sense;
+  slip_quiet_until_s_ = in.time_s + p.slip_quiet_s;
 }
 
 }  // namespace sdh

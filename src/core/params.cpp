@@ -68,6 +68,26 @@ const char* first_config_error(const CoreConfig& config) {
     return "params.move_timeout_s must be above params.settle_time_s";
   if (!(p.regulation_interval_s >= 0.0 && std::isfinite(p.regulation_interval_s)))
     return "params.regulation_interval_s must be >= 0";
+  const double half_pad_mm = 0.5 * pad.surface_length_mm();
+  if (!(p.pad_tip_margin_mm >= 0.0 && p.pad_tip_margin_mm < half_pad_mm))
+    return "params.pad_tip_margin_mm must be >= 0 and below half the pad's length";
+  if (!(p.pad_joint_margin_mm >= 0.0 && p.pad_joint_margin_mm < half_pad_mm))
+    return "params.pad_joint_margin_mm must be >= 0 and below half the pad's length";
+  if (!positive(p.slip.creep_mm)) return "params.slip_creep_mm must be > 0";
+  if (!(p.slip.force_drop_fraction > 0.0 && p.slip.force_drop_fraction < 1.0))
+    return "params.slip_force_drop_fraction must be in (0, 1)";
+  if (!positive(p.slip.rolling_mm)) return "params.slip_rolling_mm must be > 0";
+  if (!(p.slip.smoothing > 0.0 && p.slip.smoothing <= 1.0)) return "params.slip_smoothing must be in (0, 1]";
+  if (p.slip.reference_frames < 1 || p.slip.reference_frames > 30) return "params.slip_reference_frames must be in [1, 30]";
+  if (!(p.slip_quiet_s >= 0.0 && std::isfinite(p.slip_quiet_s))) return "params.slip_quiet_s must be >= 0";
+  if (!(p.grip_step_n >= 0.0 && std::isfinite(p.grip_step_n))) return "params.grip_step_n must be >= 0";
+  if (!(p.max_grip_force_n >= p.force_band.max_n && std::isfinite(p.max_grip_force_n)))
+    return "params.max_grip_force_n must be at least params.max_force_n";
+  if (!(p.uncertainty_per_turn >= 0.0 && std::isfinite(p.uncertainty_per_turn)))
+    return "params.uncertainty_per_turn must be >= 0";
+  if (!(p.uncertainty_per_slip_mm_rad >= 0.0 && std::isfinite(p.uncertainty_per_slip_mm_rad)))
+    return "params.uncertainty_per_slip_mm_deg must be >= 0";
+  if (!positive(p.trusted_uncertainty_rad)) return "params.trusted_uncertainty_deg must be > 0";
   return nullptr;
 }
 

@@ -189,6 +189,18 @@ void read_params(Section s, CoreConfig& core) {
   s.number("settle_time_s", p.settle_time_s, positive, "> 0");
   s.number("move_timeout_s", p.move_timeout_s, positive, "> 0");
   s.number("regulation_interval_s", p.regulation_interval_s, non_negative, ">= 0");
+  s.number("pad_tip_margin_mm", p.pad_tip_margin_mm, non_negative, ">= 0");
+  s.number("pad_joint_margin_mm", p.pad_joint_margin_mm, non_negative, ">= 0");
+  s.number("slip_creep_mm", p.slip.creep_mm, positive, "> 0");
+  s.number("slip_force_drop_fraction", p.slip.force_drop_fraction, [](double v) { return v > 0 && v < 1; },
+           "in (0, 1)");
+  s.number("slip_rolling_mm", p.slip.rolling_mm, positive, "> 0");
+  s.number("slip_quiet_s", p.slip_quiet_s, non_negative, ">= 0");
+  s.number("grip_step_n", p.grip_step_n, non_negative, ">= 0");
+  s.number("max_grip_force_n", p.max_grip_force_n, positive, "> 0");
+  s.number("uncertainty_per_turn", p.uncertainty_per_turn, non_negative, ">= 0");
+  s.scaled("uncertainty_per_slip_mm_deg", p.uncertainty_per_slip_mm_rad, deg_to_rad(1.0), non_negative, ">= 0");
+  s.scaled("trusted_uncertainty_deg", p.trusted_uncertainty_rad, deg_to_rad(1.0), positive, "> 0");
   s.refuse_unknown();
 }
 

@@ -92,6 +92,11 @@ Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& ou
     t.targets_deg[2 * i + 1] = rad_to_deg(out.targets[i].distal_rad);
   }
   t.squeeze_mm = out.squeeze_mm;
+  t.contact_along_mm = out.contact_along_mm;
+  t.slip = out.slip;
+  t.grip_raise_n = out.grip_raise_n;
+  t.orientation_uncertainty_deg = rad_to_deg(out.orientation_uncertainty_rad);
+  t.orientation_trusted = out.orientation_trusted;
   t.queued_steps = queued_steps;
   return t;
 }
@@ -117,6 +122,22 @@ std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
   w.key("joints_deg"), w.numbers(t.joints_deg);
   w.key("targets_deg"), w.numbers(t.targets_deg);
   w.key("squeeze_mm"), w.number(t.squeeze_mm);
+  w.key("contact_along_mm"), w.numbers(t.contact_along_mm);
+  w.key("slip");
+  if (t.slip.detected()) {
+    w.raw("{\"kind\":"), w.string(to_string(t.slip.kind));
+    w.raw(",\"pad\":"), w.integer(static_cast<std::uint64_t>(t.slip.pad < 0 ? 0 : t.slip.pad));
+    w.raw(",\"distance_mm\":"), w.number(t.slip.distance_mm);
+    w.raw(",\"speed_mm_s\":"), w.number(t.slip.speed_mm_s);
+    w.raw(",\"force_drop_n\":"), w.number(t.slip.force_drop_n);
+    w.raw(",\"along_mm\":"), w.numbers(t.slip.along_mm);
+    w.raw("}");
+  } else {
+    w.raw("null");
+  }
+  w.key("grip_raise_n"), w.number(t.grip_raise_n);
+  w.key("orientation_uncertainty_deg"), w.number(t.orientation_uncertainty_deg);
+  w.key("orientation_trusted"), w.boolean(t.orientation_trusted);
   w.key("queued_steps"), w.integer(static_cast<std::uint64_t>(t.queued_steps < 0 ? 0 : t.queued_steps));
   w.key("faults"), w.raw("[");
   bool first = true;

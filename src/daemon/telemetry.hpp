@@ -36,6 +36,11 @@ struct Telemetry {
   std::array<double, 4> joints_deg{};   ///< axes 1, 2, 5, 6 as measured
   std::array<double, 4> targets_deg{};  ///< axes 1, 2, 5, 6 as commanded
   double squeeze_mm = 0.0;
+  std::array<double, kFingers> contact_along_mm{};  ///< each pad's contact from its joint end; 0 without
+  SlipReport slip{};             ///< a slip seen this tick, with its evidence (kind none otherwise)
+  double grip_raise_n = 0.0;     ///< how far the force band has risen for this grasp, by slips
+  double orientation_uncertainty_deg = 0.0;
+  bool orientation_trusted = true;
   int queued_steps = 0;          ///< turn steps waiting for the core
   FaultSet faults{};             ///< latched
   LinkPhase joint_link = LinkPhase::down;
@@ -50,6 +55,6 @@ Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& ou
 /// Writes `t` as one JSON object and a newline into `out`; returns the bytes written, or 0 when
 /// `out` is too small (kMaxJsonBytes always suffices). Allocation-free.
 std::size_t write_json_line(const Telemetry& t, std::span<char> out);
-constexpr std::size_t kMaxJsonBytes = 1024;
+constexpr std::size_t kMaxJsonBytes = 1536;
 
 }  // namespace sdh::daemon

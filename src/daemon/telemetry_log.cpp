@@ -60,6 +60,12 @@ void TelemetryLog::log_event(const Telemetry& t) {
     case Event::turn_refused:
       return journal_log(LogPriority::info, std::string("turn refused: ") + to_string(t.refusal) + where,
                          {event, {"REFUSAL", to_string(t.refusal)}});
+    case Event::slip: {
+      char evidence[160];
+      std::snprintf(evidence, sizeof evidence, "object slipped (%s): pad %d moved %.1f mm at %.1f mm/s, grasp force fell %.2f N",
+                    to_string(t.slip.kind), t.slip.pad, t.slip.distance_mm, t.slip.speed_mm_s, t.slip.force_drop_n);
+      return journal_log(LogPriority::warning, evidence + where, {event, {"SLIP", to_string(t.slip.kind)}});
+    }
     case Event::none:
     case Event::move_done:
     case Event::force_adjusted:

@@ -7,7 +7,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -78,6 +80,11 @@ class Session {
   int presses = 0;
   int force_in_band = 0;
   int unexplained_refusals = 0;
+  std::array<int, 16> refusals{};  ///< by reason
+  int slips = 0;                   ///< seen by the core's slip detector
+  /// How near the pads' ends the contacts came while held (measured, from the joint end).
+  double min_along_mm = std::numeric_limits<double>::infinity();
+  double max_along_mm = -std::numeric_limits<double>::infinity();
   bool every_move_passed_friction = true;
   double max_error_deg = 0.0;
   double grasped_truth_deg = 0.0;
@@ -92,9 +99,17 @@ class Session {
       ++moves;
       every_move_passed_friction = every_move_passed_friction && out.planned_friction && out.planned_friction->holds;
     }
+    if (out.event == Event::turn_refused) ++refusals[static_cast<std::size_t>(out.refusal)];
     if (out.event == Event::turn_refused && out.refusal != Refusal::friction && out.refusal != Refusal::joint_limit &&
-        out.refusal != Refusal::unreachable) {
+        out.refusal != Refusal::unreachable && out.refusal != Refusal::pad_edge) {
       ++unexplained_refusals;
+    }
+    if (out.slip.detected()) ++slips;
+    if (out.grasp_established && out.both_contacts) {
+      for (const double along : out.contact_along_mm) {
+        min_along_mm = std::min(min_along_mm, along);
+        max_along_mm = std::max(max_along_mm, along);
+      }
     }
   }
   // A pad on a corner is a fragile grasp: the corner may slip past the pad's end.
@@ -132,6 +147,13 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   INFO(object);
   Session s(object);
   s.grasp();
+  const auto refusals_and_slips = [&] {
+    std::string text = std::to_string(s.slips) + " slips; refusals:";
+    for (std::size_t r = 0; r < s.refusals.size(); ++r) {
+      if (s.refusals[r] > 0) text += std::string(" ") + to_string(static_cast<Refusal>(r)) + " " + std::to_string(s.refusals[r]);
+    }
+    return text;
+  };
 
   // Examples 1–6: counter-clockwise to the limit, pushed on there (the paper's steps 175–186).
   // At the edge of the cone the measured contacts' noise may let one more step pass the check
@@ -158,6 +180,12 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   for (int n = 0; n < 8; ++n) CHECK(s.turn(Verb::ccw));
   for (int n = 0; n < 12; ++n) CHECK(s.turn(n % 2 == 0 ? Verb::cw : Verb::ccw));
 
+  // The README's limits table comes from these lines.
+  std::printf("%s: limits %+.1f° / %+.1f°, estimate error max %.2f°, force in band %.1f%% of %d presses, "
+              "contacts %.1f–%.1f mm along the pads, %s\n",
+              object.c_str(), ccw_limit_deg, cw_limit_deg, s.max_error_deg, 100.0 * s.force_in_band / s.presses,
+              s.presses, s.min_along_mm, s.max_along_mm, refusals_and_slips().c_str());
+  INFO(refusals_and_slips());
   CHECK(s.every_move_passed_friction);
   CHECK(s.unexplained_refusals == 0);
   CHECK(s.max_error_deg < 2.0);

@@ -1,6 +1,7 @@
 // The robustness figures' CI share: fixed sets of the seeded randomized episodes (scripts/robustness
 // runs a thousand), judged by the emulator's ground truth. With the friction check every grasped
-// object stays held, whatever the operator presses; the control experiment turns the check off,
+// object stays held, whatever the operator presses; the control experiment turns the protections off
+// (the friction check, the pad-edge bound, slip handling),
 // and then objects drop from the same kind of episodes.
 #include "episode.hpp"
 
@@ -38,21 +39,22 @@ TEST_CASE("seeded randomized episodes: every grasped object held to the end, the
   CHECK(friction_refusals > 100);
 }
 
-TEST_CASE("control experiment: with the friction check off, objects drop from the same kind of episodes") {
+TEST_CASE("control experiment: with the friction check, the pad-edge bound and slip handling off, objects drop") {
   // Without the check about one episode in eight drops its object (scripts/robustness); episodes
   // 32–35 of seed 7 dropped two when this test was written, and none with the check.
   constexpr std::uint64_t kSeed = 7;
   constexpr int kFirst = 32;
   constexpr int kEpisodes = 4;
-  EpisodeOptions off;
-  off.enforce_friction_check = false;
+  const EpisodeOptions off{.enforce_friction_check = false, .enforce_pad_edge = false, .enforce_slip_handling = false};
   int falls = 0;
   for (int i = kFirst; i < kFirst + kEpisodes; ++i) {
     const EpisodePlan plan = plan_episode(kSeed, i);
     const EpisodeResult r = run_episode(plan, off);
     if (r.ending == Ending::fell) ++falls;
-    // The check is the only difference: nothing it guards refuses a turn now.
+    // Nothing the protections guard refuses a turn now.
     CHECK(r.refusals[static_cast<std::size_t>(Refusal::friction)] == 0);
+    CHECK(r.refusals[static_cast<std::size_t>(Refusal::pad_edge)] == 0);
+    CHECK(r.refusals[static_cast<std::size_t>(Refusal::slip)] == 0);
   }
   CHECK(falls >= 1);
 }

@@ -11,6 +11,9 @@ import tomllib
 
 SHIPPED_CONFIG = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "config", "sdh-teleopd.toml")
 TEXT_COLUMNS = ("phase", "command", "outcome", "refusal")
+# The refusals that say the object has reached a limit of the hand or of the method; the others
+# (stale_input, no_contact, slip, busy) say the next press may go.
+LIMIT_REFUSALS = ("friction", "joint_limit", "unreachable", "pad_edge")
 
 
 def daemon_params(directory):

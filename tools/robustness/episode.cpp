@@ -18,6 +18,8 @@ std::unique_ptr<lockstep::LockstepRig> make_rig(const EpisodePlan& plan, const E
   static std::mutex building;
   daemon::DaemonConfig config;
   config.core.params.enforce_friction_check = options.enforce_friction_check;
+  config.core.params.enforce_pad_edge = options.enforce_pad_edge;
+  config.core.params.enforce_slip_handling = options.enforce_slip_handling;
   const std::lock_guard<std::mutex> lock(building);
   return std::make_unique<lockstep::LockstepRig>(plan.scenario, config);
 }

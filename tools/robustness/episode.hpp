@@ -38,9 +38,11 @@ struct EpisodeResult {
   Event last_event = Event::none;
 };
 
+/// The core's protections, each off only for the control experiment (ManipulationParams).
 struct EpisodeOptions {
-  /// Off only for the control experiment: the core then executes steps that fail S_G.
-  bool enforce_friction_check = true;
+  bool enforce_friction_check = true;  ///< off: the core executes steps that fail S_G
+  bool enforce_pad_edge = true;        ///< off: it turns on contacts at their pads' ends
+  bool enforce_slip_handling = true;   ///< off: slips are seen, and nothing reacts to them
 };
 
 EpisodeResult run_episode(const EpisodePlan& plan, const EpisodeOptions& options = {});

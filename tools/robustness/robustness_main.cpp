@@ -1,6 +1,6 @@
 // The robustness figures: seeded randomized episodes on the daemon and the emulator in lockstep,
 // run in parallel, summarised; then the control experiment, the same episodes with the friction
-// check off. Exits 1 when an object fell with the check on.
+// check, the pad-edge bound and slip handling off. Exits 1 when an object fell with the check on.
 //
 //   sdh-robustness [--episodes N] [--first I] [--seed S] [--jobs J] [--control-episodes M] [--verbose]
 
@@ -92,10 +92,9 @@ int main(int argc, char** argv) {
   std::fflush(stdout);  // the main figures stand on their own while the control runs
 
   if (control_episodes > 0) {
-    EpisodeOptions off;
-    off.enforce_friction_check = false;
+    const EpisodeOptions off{.enforce_friction_check = false, .enforce_pad_edge = false, .enforce_slip_handling = false};
     const Run control_run = run_all(control, off, jobs);
-    print(stdout, "control: the same episodes with the friction check off",
+    print(stdout, "control: the same episodes with the friction check, the pad-edge bound and slip handling off",
           figures_of(control_run, verbose), control_run.wall_s, jobs);
   }
   return figures.falls == 0 ? 0 : 1;
