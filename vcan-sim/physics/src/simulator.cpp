@@ -104,6 +104,9 @@ Simulator::Simulator(const Scenario& scenario, const SimConfig& config)
     }
   }
   const ObjectSpec& o = scenario.object;
+  constexpr double kGravity_m_s2 = 9.81;  // the model's, make_mjcf
+  hold_force_n_ = std::max(config.release_force_n,
+                           config.weight_factor * o.mass_kg * kGravity_m_s2 / (2.0 * o.mu_true));
   fixture_pose_ = {o.x_mm / kMm, o.z_mm / kMm, o.angle_rad};
   for (int k = 0; k < 3; ++k) h_->data->qpos[h_->object_qpos[k]] = fixture_pose_[k];
   mj_forward(h_->model, h_->data);
@@ -226,9 +229,17 @@ void Simulator::update_drop(double dt_s) {
   if (!truth_.released) {
     const double follow = std::min(1.0, dt_s / config_.release_average_s);
     for (int f = 0; f < 2; ++f) grip_force_n_[f] += follow * (finger_force(f) - grip_force_n_[f]);
-    const bool gripped = grip_force_n_[0] >= config_.release_force_n && grip_force_n_[1] >= config_.release_force_n;
-    gripped_s_ = gripped ? gripped_s_ + dt_s : 0.0;
-    if (gripped_s_ >= config_.release_average_s) {
+    const auto both_at = [&](double force_n) { return grip_force_n_[0] >= force_n && grip_force_n_[1] >= force_n; };
+    const bool touched = both_at(config_.release_force_n);
+    gripped_s_ = both_at(hold_force_n_) ? gripped_s_ + dt_s : 0.0;
+    touched_s_ = touched ? touched_s_ + dt_s : 0.0;
+    if (patience_s_ >= 0.0) {
+      patience_s_ += dt_s;
+    } else if (touched_s_ >= config_.release_average_s) {
+      patience_s_ = 0.0;
+    }
+    const bool out_of_patience = patience_s_ >= config_.release_patience_s && touched;
+    if (gripped_s_ >= config_.release_average_s || out_of_patience) {
       truth_.released = true;
       release_z_mm_ = truth_.object_z_mm;
     }

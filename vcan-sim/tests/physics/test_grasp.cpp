@@ -153,3 +153,84 @@ TEST_CASE("The hand-over lets go of a grip it feels, not of fingers that touch a
     CHECK(sim.truth().object_z_mm == Approx(s.object.z_mm).margin(0.01));
   }
 }
+
+namespace {
+
+/// The wood block made heavy: 250 g at μ 0.6 wants 2.04 N per finger to be carried.
+Scenario heavy_block() {
+  Scenario s = for_flat_pinch("wood_block");
+  s.object.mass_kg = 0.25;
+  return s;
+}
+
+double carrying_force_n(const ObjectSpec& o) { return o.mass_kg * 9.81 / (2.0 * o.mu_true); }
+
+/// Steps in 1 ms until released or `limit_s`; returns the time taken.
+double until_released(Simulator& sim, double limit_s) {
+  double t = 0.0;
+  while (!sim.truth().released && t < limit_s) {
+    sim.step(0.001);
+    t += 0.001;
+  }
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("The hand-over holds a heavy object until the grip could carry its weight") {
+  const Scenario s = heavy_block();
+  SimConfig config;
+  config.release_patience_s = 1e9;  // only the grip decides here
+  Simulator sim(s, config);
+  // About 1 N per finger: a firm touch, half of what the weight wants.
+  sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.4));
+  sim.start_move();
+  run(sim, 3.0);
+  REQUIRE(grasp_force_n(sim.truth()) > config.release_force_n);
+  REQUIRE(grasp_force_n(sim.truth()) < carrying_force_n(s.object));
+  CHECK_FALSE(sim.truth().released);
+  CHECK(sim.truth().object_z_mm == Approx(s.object.z_mm).margin(0.01));
+  // Squeezed harder, past the weight's share: let go, and the grip holds it.
+  sim.set_targets(flat_pinch(HandGeometry{}, s.object, 1.6));
+  sim.start_move();
+  CHECK(until_released(sim, 1.0) < 0.5);
+  REQUIRE(sim.truth().released);
+  CHECK(grasp_force_n(sim.truth()) >= carrying_force_n(s.object));
+  run(sim, 2.0);
+  CHECK_FALSE(sim.truth().dropped);
+  CHECK(sim.truth().object_z_mm > s.object.z_mm - 1.0);
+}
+
+TEST_CASE("The hand-over lets go after its patience, and a grip too weak for the weight lets the object slide") {
+  const Scenario s = heavy_block();
+  const SimConfig config;
+  REQUIRE(config.weight_factor == 1.0);
+  Simulator sim(s, config);
+  sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.4));
+  sim.start_move();
+  const auto both_grip = [&](const GroundTruth& t) {
+    return t.pads[0].normal_force_n + t.pads[1].normal_force_n >= config.release_force_n &&
+           t.pads[2].normal_force_n + t.pads[3].normal_force_n >= config.release_force_n;
+  };
+  for (int i = 0; i < 3000 && !both_grip(sim.truth()); ++i) sim.step(0.001);
+  REQUIRE(both_grip(sim.truth()));
+  // From the first grip: the averages' settling, then the patience.
+  const double waited_s = until_released(sim, 3.0);
+  CHECK(waited_s >= config.release_patience_s);
+  CHECK(waited_s < config.release_patience_s + 0.3);
+  REQUIRE(sim.truth().released);
+  REQUIRE(grasp_force_n(sim.truth()) < carrying_force_n(s.object));
+  run(sim, 1.0);
+  CHECK(sim.truth().object_z_mm < s.object.z_mm - 2.0);
+}
+
+TEST_CASE("Without the weight's share the hand-over lets go of a heavy object at a touch, as before") {
+  const Scenario s = heavy_block();
+  SimConfig config;
+  config.weight_factor = 0.0;
+  Simulator sim(s, config);
+  sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.4));
+  sim.start_move();
+  CHECK(until_released(sim, 1.5) < 0.9);
+  CHECK(sim.truth().released);
+}

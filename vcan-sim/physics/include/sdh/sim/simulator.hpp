@@ -54,13 +54,29 @@ struct SimConfig {
   double current_limit_a = 0.5;  ///< the library's moving current
   double encoder_resolution_rad = deg_to_rad(0.01);
   double encoder_noise_rad = deg_to_rad(0.005);
-  /// The hand-over fixture lets go once each finger's force on the object, averaged over
-  /// release_average_s (first order), has stayed at or above release_force_n for
-  /// release_average_s: a person handing it over lets go of a grip they feel, not of a finger
-  /// that knocks against the object and bounces off. Averaged, because against the held object
-  /// a pad's contact comes and goes from one step to the next.
+  /// The hand-over fixture lets go once each finger's normal force on the object (both its
+  /// pads), averaged over release_average_s (first order), has stayed for release_average_s at
+  /// or above the larger of release_force_n and weight_factor · m·g / (2·μ_true): a person
+  /// handing an object over lets go of a grip they feel, not of a finger that knocks against it
+  /// and bounces off, and of a heavy object only once the grip feels firm enough to carry it.
+  /// Averaged, because against the held object a pad's contact comes and goes from one step to
+  /// the next.
   double release_force_n = 0.3;
   double release_average_s = 0.05;
+  /// m·g / (2·μ_true) is the normal force per finger at which friction on both sides carries
+  /// the weight exactly. 1.0 lets go at that point and no later: the grip could hold the object,
+  /// with no margin, so a controller that then loosens it lets it slide. 0 is the hand-over
+  /// before the weight counted (a 0.3 N touch let go of objects up to 60 g; a 250 g one then
+  /// dropped before the controller held it). For the shipped objects (20–30 g, μ 0.5–0.65)
+  /// the weight's share is below release_force_n, so they are let go of as before.
+  double weight_factor = 1.0;
+  /// A person does not hold on forever: once both fingers have gripped at release_force_n for
+  /// release_average_s (where the fixture let go before the weight counted), it lets go after
+  /// release_patience_s anyway, as soon as both still grip at release_force_n. An object the
+  /// hand grips too weakly for its weight then slides, and the controller has to cope. 1 s is
+  /// several times what the core's closing takes from the first touch to F_d (0.1–0.3 s on the
+  /// emulator), so a grip that was going to firm up has done so; infinity never gives up.
+  double release_patience_s = 1.0;
   /// Dropped: fallen this far below where it was released, or a finger without contact this long.
   double drop_distance_mm = 15.0;
   double drop_no_contact_s = 0.1;
@@ -120,7 +136,10 @@ class Simulator {
   double carry_s_ = 0.0;
   double release_z_mm_ = 0.0;
   std::array<double, 2> grip_force_n_{};  ///< each finger's averaged force on the held object
-  double gripped_s_ = 0.0;  ///< how long both averages have been at release_force_n or above
+  double hold_force_n_ = 0.0;  ///< the averaged force per finger at which the fixture lets go
+  double gripped_s_ = 0.0;  ///< how long both averages have been at hold_force_n_ or above
+  double touched_s_ = 0.0;  ///< how long both averages have been at release_force_n or above
+  double patience_s_ = -1.0;  ///< time since both gripped at release_force_n; negative before
   std::array<double, 2> no_contact_s_{};
   std::array<double, 3> fixture_pose_{};
   std::vector<double> jac_a_, jac_b_;

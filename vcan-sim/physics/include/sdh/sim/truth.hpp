@@ -25,7 +25,7 @@ struct GroundTruth {
   double object_z_mm = 0.0;
   double object_angle_rad = 0.0;  ///< counter-clockwise, as φ
   std::array<PadTruth, kTruthPads> pads{};
-  bool released = false;  ///< the hand-over fixture has let go (both fingers touched the object)
+  bool released = false;  ///< the hand-over fixture has let go (both fingers gripped it; SimConfig)
   bool dropped = false;   ///< latched: the object left the fingers
   double dropped_at_s = -1.0;
 };
