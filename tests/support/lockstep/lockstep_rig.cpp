@@ -15,12 +15,12 @@ sim::DsaconServerConfig quick_boot() {
 }  // namespace
 
 LockstepRig::LockstepRig(const sim::Scenario& scenario, daemon::DaemonConfig daemon_config,
-                         const sim::Sdh2ServerConfig& firmware)
+                         const sim::Sdh2ServerConfig& firmware, const sim::SimConfig& sim_config)
     : trace(std::getenv("SDH_TEST_TRACE") != nullptr),
       config(daemon_config),
-      simulator(scenario),
+      simulator(scenario, sim_config),
       joints(simulator),
-      tactile(simulator, sim::SimConfig{}.tactile.frame_rate_hz),
+      tactile(simulator, sim_config.tactile.frame_rate_hz),
       sdh2_server(joints, firmware),
       dsacon_server(tactile, quick_boot()),
       control(std::make_unique<daemon::ControlTick>(config, queues)) {}

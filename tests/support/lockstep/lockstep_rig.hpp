@@ -26,8 +26,9 @@ namespace sdh::lockstep {
 struct LockstepRig {
   static constexpr double kPhysicsStep_s = 0.001;
 
+  /// `sim_config` is the emulator's (the hand-over fixture, the tactile frame rate, ...).
   explicit LockstepRig(const sim::Scenario& scenario, daemon::DaemonConfig daemon_config = {},
-                       const sim::Sdh2ServerConfig& firmware = {});
+                       const sim::Sdh2ServerConfig& firmware = {}, const sim::SimConfig& sim_config = {});
 
   /// One physics millisecond, the servers unless silenced, and the control tick when it is due.
   void step();
