@@ -1,5 +1,6 @@
 // The robustness figures' CI share: fixed sets of the seeded randomized episodes (scripts/robustness
-// runs a thousand), judged by the emulator's ground truth. With the friction check every grasped
+// runs a thousand), judged by the emulator's ground truth. On the v1 draw, the one these sets
+// were chosen from (the wide draw's objects are meant to find the controller's limits). With the friction check every grasped
 // object stays held, whatever the operator presses; the control experiment turns the check off,
 // and then objects drop from the same kind of episodes.
 #include "episode.hpp"
@@ -18,7 +19,7 @@ TEST_CASE("seeded randomized episodes: every grasped object held to the end, the
   int turns = 0;
   int friction_refusals = 0;
   for (int i = 0; i < kEpisodes; ++i) {
-    const EpisodePlan plan = plan_episode(kSeed, i);
+    const EpisodePlan plan = plan_episode(kSeed, i, Draw::v1);
     INFO("episode " << i << ": " << describe(plan));
     const EpisodeResult r = run_episode(plan);
     // The hand-over can fail before the controller holds anything; the figures count it apart.
@@ -48,7 +49,7 @@ TEST_CASE("control experiment: with the friction check off, objects drop from th
   off.enforce_friction_check = false;
   int falls = 0;
   for (int i = kFirst; i < kFirst + kEpisodes; ++i) {
-    const EpisodePlan plan = plan_episode(kSeed, i);
+    const EpisodePlan plan = plan_episode(kSeed, i, Draw::v1);
     const EpisodeResult r = run_episode(plan, off);
     if (r.ending == Ending::fell) ++falls;
     // The check is the only difference: nothing it guards refuses a turn now.

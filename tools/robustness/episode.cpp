@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 
@@ -19,7 +20,7 @@ std::unique_ptr<lockstep::LockstepRig> make_rig(const EpisodePlan& plan, const E
   daemon::DaemonConfig config;
   config.core.params.enforce_friction_check = options.enforce_friction_check;
   const std::lock_guard<std::mutex> lock(building);
-  return std::make_unique<lockstep::LockstepRig>(plan.scenario, config);
+  return std::make_unique<lockstep::LockstepRig>(plan.scenario, config, sim::Sdh2ServerConfig{}, plan.sim);
 }
 
 class Episode {
@@ -30,7 +31,16 @@ class Episode {
 
   EpisodeResult run() {
     if (!grasp()) return finish(rig_->dropped() ? Ending::dropped_closing : Ending::not_grasped);
+    if (plan_.wait_for_release && !rig_->simulator.truth().released) {
+      // An operator sees the person let go before turning; the patience bounds the wait.
+      rig_->run_until(plan_.sim.release_patience_s + 1.0, [&] { return rig_->simulator.truth().released; });
+      if (rig_->dropped()) return finish(Ending::fell_at_release);
+      // Settled for a moment in the pads: a slip when let go shows before the first press.
+      rig_->run_for(0.2);
+      if (rig_->dropped()) return finish(Ending::fell_at_release);
+    }
     for (const Verb verb : plan_.presses) {
+      before_press();
       if (!press(verb)) return finish(Ending::stuck);
       ++result_.presses_made;
       if (rig_->dropped()) return finish(Ending::fell);
@@ -67,17 +77,43 @@ class Episode {
     });
   }
 
+  void before_press() {
+    press_events_ = 0;
+    before_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
+    before_estimate_deg_ = rig_->telemetry().orientation_deg;
+  }
+
   void judge() {
     if (rig_->state() != State::grasp) return;
-    const double rotation_deg = rad_to_deg(rig_->simulator.truth().object_angle_rad) - grasped_truth_deg_;
-    result_.error_deg.push_back(std::abs(rig_->telemetry().orientation_deg - rotation_deg));
+    const double truth_deg = rad_to_deg(rig_->simulator.truth().object_angle_rad);
+    const double rotation_deg = truth_deg - grasped_truth_deg_;
+    const double estimate_deg = rig_->telemetry().orientation_deg;
+    result_.error_deg.push_back(std::abs(estimate_deg - rotation_deg));
+    result_.press_records.push_back(PressRecord{result_.presses_made - 1, estimate_deg - before_estimate_deg_,
+                                                truth_deg - before_truth_deg_, press_events_});
     result_.min_rotation_deg = std::min(result_.min_rotation_deg, rotation_deg);
     result_.max_rotation_deg = std::max(result_.max_rotation_deg, rotation_deg);
   }
 
   void watch(const Outputs& out) {
+    const sim::GroundTruth& truth = rig_->simulator.truth();
+    if (released_at_s_ < 0.0 && truth.released) {
+      released_at_s_ = rig_->now_s;
+      if (grasped_at_s_ >= 0.0) result_.released_after_grasp_s = released_at_s_ - grasped_at_s_;
+    }
     if (out.event != Event::none) result_.last_event = out.event;
-    if (out.event == Event::grasped) grasped_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
+    press_events_ |= 1u << static_cast<unsigned>(out.event);
+    if (out.event == Event::grasped) {
+      grasped_truth_deg_ = rad_to_deg(truth.object_angle_rad);
+      grasped_at_s_ = rig_->now_s;
+      for (std::size_t f = 0; f < 2; ++f) {
+        result_.at_grasp.proximal_n[f] = truth.pads[2 * f].normal_force_n;
+        result_.at_grasp.distal_n[f] = truth.pads[2 * f + 1].normal_force_n;
+        result_.at_grasp.distal_along_mm[f] = truth.pads[2 * f + 1].along_mm;
+      }
+      result_.released_after_grasp_s =
+          released_at_s_ < 0.0 ? std::numeric_limits<double>::quiet_NaN() : released_at_s_ - grasped_at_s_;
+    }
     if (out.event == Event::turn_started) ++result_.turns_executed;
     if (out.event == Event::turn_refused) ++result_.refusals[static_cast<std::size_t>(out.refusal)];
   }
@@ -92,6 +128,11 @@ class Episode {
   std::unique_ptr<lockstep::LockstepRig> rig_;
   EpisodeResult result_;
   double grasped_truth_deg_ = 0.0;
+  double grasped_at_s_ = -1.0;
+  double released_at_s_ = -1.0;
+  double before_truth_deg_ = 0.0;
+  double before_estimate_deg_ = 0.0;
+  std::uint32_t press_events_ = 0;
 };
 
 }  // namespace
@@ -103,9 +144,12 @@ const char* to_string(Ending ending) {
     case Ending::not_grasped: return "not_grasped";
     case Ending::dropped_closing: return "dropped_closing";
     case Ending::stuck: return "stuck";
+    case Ending::fell_at_release: return "fell_at_release";
   }
   return "?";
 }
+
+double PressRecord::slip_deg() const { return std::abs(true_deg - estimated_deg); }
 
 EpisodeResult run_episode(const EpisodePlan& plan, const EpisodeOptions& options) {
   return Episode(plan, options).run();

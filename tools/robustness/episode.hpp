@@ -8,6 +8,7 @@
 #include "sdh/codes.hpp"
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace sdh::robustness {
@@ -21,8 +22,33 @@ enum class Ending {
   /// a pinch ended the hand-over. Not a fall of the turning controller, so counted apart.
   dropped_closing,
   stuck,        ///< a press was not finished within 10 simulated seconds
+  /// Grasped, but when the hand-over let go (the wide draw's operator waits for that before
+  /// the first press) the object fell: the grasp could not carry its weight.
+  fell_at_release,
 };
 const char* to_string(Ending ending);
+
+/// One press while grasped, judged by the emulator's truth: what the estimate φ said the object
+/// turned by over the press and what it really turned by. They differ when the object slipped
+/// on the pads (the estimate assumes it does not).
+struct PressRecord {
+  int index = 0;               ///< in the plan's presses, from 0
+  double estimated_deg = 0.0;  ///< φ after the press − φ before
+  double true_deg = 0.0;       ///< the true rotation over the press
+  /// Bit e set: the core emitted Event e during the press (from its request to its end), so
+  /// that a slip detector's recall can be computed from the records once the core has one.
+  std::uint32_t events = 0;
+
+  bool saw(Event e) const { return (events >> static_cast<unsigned>(e) & 1u) != 0; }
+  double slip_deg() const;
+};
+
+/// The pads' share at the moment the core grasped, by the truth: which pads the object met.
+struct GraspContact {
+  std::array<double, 2> distal_n{};    ///< fingers 0 and 2
+  std::array<double, 2> proximal_n{};
+  std::array<double, 2> distal_along_mm{};  ///< along the fingertip pad: 0–16 flat, then the arc
+};
 
 struct EpisodeResult {
   Ending ending = Ending::completed;
@@ -36,6 +62,11 @@ struct EpisodeResult {
   double simulated_s = 0.0;
   /// The core's last event: why closing ended without a grasp, or what it saw of a fall.
   Event last_event = Event::none;
+  /// Per press while grasped (those of error_deg, in the same order).
+  std::vector<PressRecord> press_records;
+  GraspContact at_grasp;
+  /// The hand-over let go this long after the core grasped (negative: before it; NaN: never).
+  double released_after_grasp_s = 0.0;
 };
 
 struct EpisodeOptions {

@@ -43,7 +43,61 @@ double percentile(std::vector<double>& values, double percent) {
   return values[index];
 }
 
+namespace {
+
+/// The band of `value` among `edges` (the last band includes its upper edge); -1 outside.
+int band_of(const std::array<double, 4>& edges, double value) {
+  for (int b = 0; b < kBands; ++b) {
+    const bool last = b == kBands - 1;
+    if (value >= edges[static_cast<std::size_t>(b)] - 1e-9 &&
+        (value < edges[static_cast<std::size_t>(b) + 1] || (last && value <= edges[static_cast<std::size_t>(b) + 1] + 1e-9))) {
+      return b;
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+void Row::add(const EpisodeResult& result, std::uint32_t slip_event_mask) {
+  ++episodes;
+  switch (result.ending) {
+    case Ending::not_grasped: ++not_grasped; return;
+    case Ending::dropped_closing: ++dropped_closing; return;
+    case Ending::fell: ++falls; break;
+    case Ending::fell_at_release: ++fell_at_release; break;
+    case Ending::completed:
+    case Ending::stuck: break;
+  }
+  ++grasped;
+  error_deg.insert(error_deg.end(), result.error_deg.begin(), result.error_deg.end());
+  const auto worst = std::max_element(result.error_deg.begin(), result.error_deg.end());
+  if (worst != result.error_deg.end() && *worst >= kEstimateBoundDeg) ++beyond_bound;
+  bool slipped = false;
+  bool fine_slipped = false;
+  for (const PressRecord& p : result.press_records) {
+    ++presses_judged;
+    if (p.slip_deg() > kFineSlipDeg) {
+      ++fine_slipped_presses;
+      fine_slipped = true;
+    }
+    if (p.slip_deg() > kSlipDeg) {
+      ++slipped_presses;
+      slipped = true;
+      if ((p.events & slip_event_mask) != 0) ++slip_events;
+    }
+  }
+  slipped_episodes += slipped ? 1 : 0;
+  fine_slipped_episodes += fine_slipped ? 1 : 0;
+}
+
 void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
+  by_family[static_cast<std::size_t>(plan.family)].add(result, slip_event_mask);
+  const int mass_band = band_of(kMassBandsG, plan.scenario.object.mass_kg * 1000.0);
+  if (mass_band >= 0) by_mass[static_cast<std::size_t>(mass_band)].add(result, slip_event_mask);
+  const int mu_band = band_of(kMuBands, plan.scenario.object.mu_true);
+  if (mu_band >= 0) by_mu[static_cast<std::size_t>(mu_band)].add(result, slip_event_mask);
+  all.add(result, slip_event_mask);
   ++episodes;
   FamilyFigures& family = families[static_cast<std::size_t>(plan.family)];
   ++family.episodes;
@@ -56,10 +110,11 @@ void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
     return;
   }
   ++grasped;
-  if (result.ending == Ending::fell) {
+  if (result.ending == Ending::fell || result.ending == Ending::fell_at_release) {
     ++falls;
     ++family.falls;
   }
+  if (result.ending == Ending::fell_at_release) ++fell_at_release;
   if (result.ending == Ending::stuck) ++stuck;
   error_deg.insert(error_deg.end(), result.error_deg.begin(), result.error_deg.end());
   const auto worst = std::max_element(result.error_deg.begin(), result.error_deg.end());
@@ -74,6 +129,44 @@ void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
   family.cw_reached_deg.push_back(result.min_rotation_deg);
 }
 
+namespace {
+
+void print_row(std::FILE* out, const std::string& name, Row row, std::uint32_t slip_event_mask) {
+  if (row.episodes == 0) return;
+  const double p95 = percentile(row.error_deg, 95.0);
+  const double max = percentile(row.error_deg, 100.0);
+  std::fprintf(out, "    %-14s %5d %6d %4d+%-4d %5d %5d %6.2f° / %5.1f° %6d %5d %8d / %-5d %7d", name.c_str(), row.episodes,
+               row.grasped, row.falls, row.fell_at_release, row.dropped_closing + row.not_grasped, row.beyond_bound, p95,
+               max, row.slipped_episodes, row.fine_slipped_episodes, row.slipped_presses, row.fine_slipped_presses,
+               row.presses_judged);
+  if (slip_event_mask != 0) std::fprintf(out, " %6d", row.slip_events);
+  std::fprintf(out, "\n");
+}
+
+std::string band_name(const std::array<double, 4>& edges, int band, const char* format) {
+  char text[48];
+  std::snprintf(text, sizeof text, format, edges[static_cast<std::size_t>(band)], edges[static_cast<std::size_t>(band) + 1]);
+  return text;
+}
+
+/// Falls, estimate error and slips by family, mass band and μ_true band.
+void print_breakdown(std::FILE* out, const Figures& f) {
+  std::fprintf(out, "  by family, mass and mu_true: falls while turning + when the hand-over let go; not held: dropped\n"
+                    "  while closing or not grasped; slips: presses while grasped whose true and estimated rotation over\n"
+                    "  the press differ by more than %.1f° (%.1f°), and the episodes with one\n",
+               kSlipDeg, kFineSlipDeg);
+  std::fprintf(out, "    %-14s %5s %6s %9s %5s %5s %16s %6s %5s %16s %7s%s\n", "", "eps", "grasp", "falls", "unheld",
+               ">2°", "err p95 / max", "slip1", "slip½", "presses >1/>½", "judged", f.slip_event_mask != 0 ? "  events" : "");
+  for (int k = 0; k < kObjectFamilies; ++k) {
+    print_row(out, to_string(static_cast<ObjectFamily>(k)), f.by_family[static_cast<std::size_t>(k)], f.slip_event_mask);
+  }
+  for (int b = 0; b < kBands; ++b) print_row(out, band_name(kMassBandsG, b, "%.0f-%.0f g"), f.by_mass[static_cast<std::size_t>(b)], f.slip_event_mask);
+  for (int b = 0; b < kBands; ++b) print_row(out, band_name(kMuBands, b, "mu %.2f-%.2f"), f.by_mu[static_cast<std::size_t>(b)], f.slip_event_mask);
+  print_row(out, "all", f.all, f.slip_event_mask);
+}
+
+}  // namespace
+
 void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs) {
   std::fprintf(out, "%s\n", title);
   std::fprintf(out, "  episodes:            %d (grasped %d; not grasped %d, dropped while closing %d; stuck %d)\n",
@@ -81,6 +174,10 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
   std::fprintf(out, "  presses:             %d (turns executed %d)\n", f.presses, f.turns_executed);
   std::fprintf(out, "  falls:               %d of %d grasped; 95%% upper bound on the fall rate %.4f\n", f.falls,
                f.grasped, upper_bound_95(f.falls, f.grasped));
+  if (f.fell_at_release > 0) {
+    std::fprintf(out, "                       (%d while turning, %d when the hand-over let go, before any press)\n",
+                 f.falls - f.fell_at_release, f.fell_at_release);
+  }
   const std::size_t samples = f.error_deg.size();
   const double p50 = percentile(f.error_deg, 50.0);
   const double p95 = percentile(f.error_deg, 95.0);
@@ -100,6 +197,7 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
   std::fprintf(out, "\n  rotation reached (true, from the grasp; median and extreme over episodes):\n");
   std::fprintf(out, "    %-12s %8s %6s %18s %18s\n", "object", "episodes", "falls", "ccw median / max", "cw median / min");
   for (int k = 0; k < kObjectFamilies; ++k) {
+    if (f.families[static_cast<std::size_t>(k)].episodes == 0) continue;  // v1 draws five families
     FamilyFigures& family = f.families[static_cast<std::size_t>(k)];
     const double ccw_median = percentile(family.ccw_reached_deg, 50.0);
     const double ccw_max = percentile(family.ccw_reached_deg, 100.0);
@@ -108,6 +206,7 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
     std::fprintf(out, "    %-12s %8d %6d %8.1f° / %5.1f° %8.1f° / %5.1f°\n", to_string(static_cast<ObjectFamily>(k)),
                  family.episodes, family.falls, ccw_median, ccw_max, cw_median, cw_min);
   }
+  print_breakdown(out, f);
   std::fprintf(out, "  rate:                %.2f episodes/s on %d jobs, %.1f× real time in all (%.0f s simulated in %.0f s)\n",
                f.episodes / wall_s, jobs, f.simulated_s / wall_s, f.simulated_s, wall_s);
 }

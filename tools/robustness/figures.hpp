@@ -5,6 +5,7 @@
 #include "episode.hpp"
 
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -28,12 +29,53 @@ struct FamilyFigures {
   std::vector<double> cw_reached_deg;   ///< and the most clockwise true rotation
 };
 
+/// A press slipped when its true and estimated rotations differ by more than this (and the
+/// finer count's threshold beside it).
+constexpr double kSlipDeg = 1.0;
+constexpr double kFineSlipDeg = 0.5;
+
+/// Mass and μ_true bands of the breakdown: [lower edge, next band's lower edge).
+constexpr std::array<double, 4> kMassBandsG{15.0, 60.0, 150.0, 300.0};
+constexpr std::array<double, 4> kMuBands{0.40, 0.50, 0.60, 0.90};
+constexpr int kBands = 3;
+
+/// One row of the breakdown by family, mass band or μ_true band.
+struct Row {
+  int episodes = 0;
+  int grasped = 0;
+  int falls = 0;             ///< fell while turning (Ending::fell)
+  int fell_at_release = 0;   ///< fell when the hand-over let go, before any press
+  int dropped_closing = 0;
+  int not_grasped = 0;
+  int beyond_bound = 0;      ///< grasped episodes whose estimate left kEstimateBoundDeg
+  std::vector<double> error_deg;
+  int presses_judged = 0;    ///< presses while grasped
+  int slipped_presses = 0;   ///< by more than kSlipDeg
+  int fine_slipped_presses = 0;  ///< by more than kFineSlipDeg
+  int slipped_episodes = 0;  ///< with a press slipped by more than kSlipDeg
+  int fine_slipped_episodes = 0;
+  /// Slipped presses (kSlipDeg) during which the core emitted an event in slip_event_mask.
+  int slip_events = 0;
+
+  void add(const EpisodeResult& result, std::uint32_t slip_event_mask);
+};
+
 struct Figures {
+  /// The events that count as the core reporting a slip, as a bitmask of Event codes. The core
+  /// has no slip event yet, so none: once it has, its bit here makes slip_events the detector's
+  /// recall over the slipped presses.
+  std::uint32_t slip_event_mask = 0;
+  std::array<Row, kObjectFamilies> by_family{};
+  std::array<Row, kBands> by_mass{};
+  std::array<Row, kBands> by_mu{};
+  Row all;
+
   int episodes = 0;
   int grasped = 0;  ///< episodes that reached a grasp: the trials of the fall rate
   int falls = 0;
   int not_grasped = 0;
   int dropped_closing = 0;
+  int fell_at_release = 0;
   int stuck = 0;
   int presses = 0;
   int turns_executed = 0;

@@ -2,7 +2,8 @@
 // run in parallel, summarised; then the control experiment, the same episodes with the friction
 // check off. Exits 1 when an object fell with the check on.
 //
-//   sdh-robustness [--episodes N] [--first I] [--seed S] [--jobs J] [--control-episodes M] [--verbose]
+//   sdh-robustness [--draw v1|wide] [--episodes N] [--first I] [--seed S] [--jobs J] [--control-episodes M]
+//                  [--verbose]
 
 #include "figures.hpp"
 
@@ -11,6 +12,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <map>
+#include <string>
 #include <cstdio>
 #include <thread>
 #include <vector>
@@ -52,9 +55,24 @@ Figures figures_of(const Run& run, bool verbose) {
     figures.add(run.plans[i], r);
     const double max_error_deg = r.error_deg.empty() ? 0.0 : *std::max_element(r.error_deg.begin(), r.error_deg.end());
     if (verbose || r.ending != Ending::completed || max_error_deg >= kEstimateBoundDeg) {
-      std::printf("  episode %d: %s after %d presses (%d turned, last event %s, estimate error max %.2f°) — %s\n",
+      std::printf("  episode %d: %s after %d presses (%d turned, last event %s, estimate error max %.2f°",
                   run.plans[i].index, to_string(r.ending), r.presses_made, r.turns_executed,
-                  sdh::to_string(r.last_event), max_error_deg, describe(run.plans[i]).c_str());
+                  sdh::to_string(r.last_event), max_error_deg);
+      if (run.plans[i].draw != Draw::v1) {
+        // Where the pads held it at the grasp, when the hand-over let go, and the slips.
+        const GraspContact& g = r.at_grasp;
+        int slipped = 0;
+        double worst_slip_deg = 0.0;
+        for (const PressRecord& p : r.press_records) {
+          slipped += p.slip_deg() > kSlipDeg ? 1 : 0;
+          worst_slip_deg = std::max(worst_slip_deg, p.slip_deg());
+        }
+        std::printf("; at the grasp distal %.2f/%.2f N at %.1f/%.1f mm, proximal %.2f/%.2f N, let go %+.2f s; "
+                    "%d presses slipped > %.0f°, worst %.2f°",
+                    g.distal_n[0], g.distal_n[1], g.distal_along_mm[0], g.distal_along_mm[1], g.proximal_n[0],
+                    g.proximal_n[1], r.released_after_grasp_s, slipped, kSlipDeg, worst_slip_deg);
+      }
+      std::printf(") — %s\n", describe(run.plans[i]).c_str());
     }
   }
   return figures;
@@ -69,6 +87,7 @@ int main(int argc, char** argv) {
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int control_episodes = 100;
   bool verbose = false;
+  Draw draw = Draw::wide;
   CLI::App app{"Seeded randomized grasp-and-turn episodes on the emulated hand, and the robustness figures"};
   app.add_option("--episodes", episodes, "episodes with the friction check on")->check(CLI::Range(1, 1000000));
   app.add_option("--first", first, "the first episode's index, to look at one again")->check(CLI::NonNegativeNumber);
@@ -78,14 +97,20 @@ int main(int argc, char** argv) {
                  "the first episodes run again with the friction check off (0: none)")
       ->check(CLI::Range(0, 1000000));
   app.add_flag("--verbose", verbose, "one line per episode");
+  const std::map<std::string, Draw> draws{{"v1", Draw::v1}, {"wide", Draw::wide}};
+  app.add_option("--draw", draw,
+                 "the episode set: wide (default; nine families, 12–56 mm, 15–300 g, mu 0.40–0.9, the "
+                 "hand-over that waits for the weight) or v1 (the first draw, as its figures were measured)")
+      ->transform(CLI::CheckedTransformer(draws, CLI::ignore_case));
   CLI11_PARSE(app, argc, argv);
 
   std::vector<EpisodePlan> plans;
-  for (int i = 0; i < std::max(episodes, control_episodes); ++i) plans.push_back(plan_episode(seed, first + i));
+  for (int i = 0; i < std::max(episodes, control_episodes); ++i) plans.push_back(plan_episode(seed, first + i, draw));
   const std::vector<EpisodePlan> checked(plans.begin(), plans.begin() + episodes);
   const std::vector<EpisodePlan> control(plans.begin(), plans.begin() + control_episodes);
 
-  std::printf("seed %llu, %d episodes, %d jobs\n", static_cast<unsigned long long>(seed), episodes, jobs);
+  std::printf("seed %llu, %d episodes, %d jobs, draw %s\n", static_cast<unsigned long long>(seed), episodes, jobs,
+              to_string(draw));
   const Run run = run_all(checked, EpisodeOptions{}, jobs);
   Figures figures = figures_of(run, verbose);
   print(stdout, "with the friction check (the controller as it ships)", figures, run.wall_s, jobs);
