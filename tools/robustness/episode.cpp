@@ -106,13 +106,21 @@ class Episode {
     if (out.event == Event::grasped) {
       grasped_truth_deg_ = rad_to_deg(truth.object_angle_rad);
       grasped_at_s_ = rig_->now_s;
-      for (std::size_t f = 0; f < 2; ++f) {
-        result_.at_grasp.proximal_n[f] = truth.pads[2 * f].normal_force_n;
-        result_.at_grasp.distal_n[f] = truth.pads[2 * f + 1].normal_force_n;
-        result_.at_grasp.distal_along_mm[f] = truth.pads[2 * f + 1].along_mm;
-      }
+
       result_.released_after_grasp_s =
           released_at_s_ < 0.0 ? std::numeric_limits<double>::quiet_NaN() : released_at_s_ - grasped_at_s_;
+    }
+    // A pad's contact comes and goes from one physics step to the next: over the first 0.1 s
+    // of the grasp, each pad's largest force and where the distal pads had it.
+    if (grasped_at_s_ >= 0.0 && rig_->now_s <= grasped_at_s_ + 0.1) {
+      GraspContact& g = result_.at_grasp;
+      for (std::size_t f = 0; f < 2; ++f) {
+        g.proximal_n[f] = std::max(g.proximal_n[f], truth.pads[2 * f].normal_force_n);
+        if (truth.pads[2 * f + 1].normal_force_n > g.distal_n[f]) {
+          g.distal_n[f] = truth.pads[2 * f + 1].normal_force_n;
+          g.distal_along_mm[f] = truth.pads[2 * f + 1].along_mm;
+        }
+      }
     }
     if (out.event == Event::turn_started) ++result_.turns_executed;
     if (out.event == Event::turn_refused) ++result_.refusals[static_cast<std::size_t>(out.refusal)];

@@ -43,7 +43,8 @@ struct PressRecord {
   double slip_deg() const;
 };
 
-/// The pads' share at the moment the core grasped, by the truth: which pads the object met.
+/// The pads' share over the first 0.1 s of the grasp, by the truth (each pad's largest normal
+/// force, and where along the distal pads it was): which pads the object met.
 struct GraspContact {
   std::array<double, 2> distal_n{};    ///< fingers 0 and 2
   std::array<double, 2> proximal_n{};

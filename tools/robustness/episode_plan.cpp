@@ -333,8 +333,9 @@ Shape draw_shape(Random& random, ObjectFamily family) {
       const double ratio = uniform(random, 2.0, 4.0);
       const double widest = std::min(kMaxWidth_mm, 100.0 / ratio);
       const double w = kMinWidth_mm + (width_mm - kMinWidth_mm) * (widest - kMinWidth_mm) / (kMaxWidth_mm - kMinWidth_mm);
-      shape.outline = box_outline(w, ratio * w);
-      s << "kind = \"box\"\nwidth_mm = " << w << "\nheight_mm = " << ratio * w << "\n";
+      const double h = std::min(100.0, ratio * w);  // rounding must not reach past the loader's range
+      shape.outline = box_outline(w, h);
+      s << "kind = \"box\"\nwidth_mm = " << w << "\nheight_mm = " << h << "\n";
       break;
     }
     case ObjectFamily::cylinder:
