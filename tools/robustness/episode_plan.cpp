@@ -302,8 +302,8 @@ std::vector<sim::Vertex2> centred(std::vector<sim::Vertex2> v, sim::Vertex2& poi
 // wide, the fingers' open pose (θp = −15°) leaves its pads' innermost points 0.9 mm outside
 // x = 0 and 66 mm, so with the ±3 mm of the hand-over's x a 56 mm object still clears them by
 // 2 mm at the start; narrow, the closed pose (θp = 12°) reaches past the centre line, so
-// closing meets any object, but below about 12 mm the two pads' contacts sit within a texel or
-// two of each other's rows and the tactile frames barely resolve the object.
+// closing meets any object; 12 mm is the narrowest tried (a 12 mm cylinder, a 12.3 mm box and a
+// 13 mm rounded box were grasped on the distal pads and turned), narrower was not.
 constexpr double kMinWidth_mm = 12.0;
 constexpr double kMaxWidth_mm = 56.0;
 /// The pads' contacts keep this far from a face's ends (a texel is 3.4 mm): the distal pads,
