@@ -1,7 +1,8 @@
 // The robustness figures' CI share: fixed sets of the seeded randomized episodes (scripts/robustness
-// runs a thousand), judged by the emulator's ground truth. With the friction check every grasped
-// object stays held, whatever the operator presses; the control experiment turns the protections off
-// (the friction check, the pad-edge bound, slip handling),
+// runs a thousand), judged by the emulator's ground truth, on the v1 draw these sets were chosen
+// from (the wide draw's objects are meant to find the controller's limits). With the protections
+// every grasped object stays held, whatever the operator presses; the control experiment turns
+// them off (the friction check, the pad-edge bound, slip handling),
 // and then objects drop from the same kind of episodes.
 #include "episode.hpp"
 
@@ -19,7 +20,7 @@ TEST_CASE("seeded randomized episodes: every grasped object held to the end, the
   int turns = 0;
   int friction_refusals = 0;
   for (int i = 0; i < kEpisodes; ++i) {
-    const EpisodePlan plan = plan_episode(kSeed, i);
+    const EpisodePlan plan = plan_episode(kSeed, i, Draw::v1);
     INFO("episode " << i << ": " << describe(plan));
     const EpisodeResult r = run_episode(plan);
     // The hand-over can fail before the controller holds anything; the figures count it apart.
@@ -48,7 +49,7 @@ TEST_CASE("control experiment: with the friction check, the pad-edge bound and s
   const EpisodeOptions off{.enforce_friction_check = false, .enforce_pad_edge = false, .enforce_slip_handling = false};
   int falls = 0;
   for (int i = kFirst; i < kFirst + kEpisodes; ++i) {
-    const EpisodePlan plan = plan_episode(kSeed, i);
+    const EpisodePlan plan = plan_episode(kSeed, i, Draw::v1);
     const EpisodeResult r = run_episode(plan, off);
     if (r.ending == Ending::fell) ++falls;
     // Nothing the protections guard refuses a turn now.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 
@@ -21,7 +22,7 @@ std::unique_ptr<lockstep::LockstepRig> make_rig(const EpisodePlan& plan, const E
   config.core.params.enforce_pad_edge = options.enforce_pad_edge;
   config.core.params.enforce_slip_handling = options.enforce_slip_handling;
   const std::lock_guard<std::mutex> lock(building);
-  return std::make_unique<lockstep::LockstepRig>(plan.scenario, config);
+  return std::make_unique<lockstep::LockstepRig>(plan.scenario, config, sim::Sdh2ServerConfig{}, plan.sim);
 }
 
 class Episode {
@@ -32,7 +33,16 @@ class Episode {
 
   EpisodeResult run() {
     if (!grasp()) return finish(rig_->dropped() ? Ending::dropped_closing : Ending::not_grasped);
+    if (plan_.wait_for_release && !rig_->simulator.truth().released) {
+      // An operator sees the person let go before turning; the patience bounds the wait.
+      rig_->run_until(plan_.sim.release_patience_s + 1.0, [&] { return rig_->simulator.truth().released; });
+      if (rig_->dropped()) return finish(Ending::fell_at_release);
+      // Settled for a moment in the pads: a slip when let go shows before the first press.
+      rig_->run_for(0.2);
+      if (rig_->dropped()) return finish(Ending::fell_at_release);
+    }
     for (const Verb verb : plan_.presses) {
+      before_press();
       if (!press(verb)) return finish(Ending::stuck);
       ++result_.presses_made;
       if (rig_->dropped()) return finish(Ending::fell);
@@ -69,17 +79,51 @@ class Episode {
     });
   }
 
+  void before_press() {
+    press_events_ = 0;
+    before_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
+    before_estimate_deg_ = rig_->telemetry().orientation_deg;
+  }
+
   void judge() {
     if (rig_->state() != State::grasp) return;
-    const double rotation_deg = rad_to_deg(rig_->simulator.truth().object_angle_rad) - grasped_truth_deg_;
-    result_.error_deg.push_back(std::abs(rig_->telemetry().orientation_deg - rotation_deg));
+    const double truth_deg = rad_to_deg(rig_->simulator.truth().object_angle_rad);
+    const double rotation_deg = truth_deg - grasped_truth_deg_;
+    const double estimate_deg = rig_->telemetry().orientation_deg;
+    result_.error_deg.push_back(std::abs(estimate_deg - rotation_deg));
+    result_.press_records.push_back(PressRecord{result_.presses_made - 1, estimate_deg - before_estimate_deg_,
+                                                truth_deg - before_truth_deg_, press_events_});
     result_.min_rotation_deg = std::min(result_.min_rotation_deg, rotation_deg);
     result_.max_rotation_deg = std::max(result_.max_rotation_deg, rotation_deg);
   }
 
   void watch(const Outputs& out) {
+    const sim::GroundTruth& truth = rig_->simulator.truth();
+    if (released_at_s_ < 0.0 && truth.released) {
+      released_at_s_ = rig_->now_s;
+      if (grasped_at_s_ >= 0.0) result_.released_after_grasp_s = released_at_s_ - grasped_at_s_;
+    }
     if (out.event != Event::none) result_.last_event = out.event;
-    if (out.event == Event::grasped) grasped_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
+    press_events_ |= 1u << static_cast<unsigned>(out.event);
+    if (out.event == Event::grasped) {
+      grasped_truth_deg_ = rad_to_deg(truth.object_angle_rad);
+      grasped_at_s_ = rig_->now_s;
+
+      result_.released_after_grasp_s =
+          released_at_s_ < 0.0 ? std::numeric_limits<double>::quiet_NaN() : released_at_s_ - grasped_at_s_;
+    }
+    // A pad's contact comes and goes from one physics step to the next: over the first 0.1 s
+    // of the grasp, each pad's largest force and where the distal pads had it.
+    if (grasped_at_s_ >= 0.0 && rig_->now_s <= grasped_at_s_ + 0.1) {
+      GraspContact& g = result_.at_grasp;
+      for (std::size_t f = 0; f < 2; ++f) {
+        g.proximal_n[f] = std::max(g.proximal_n[f], truth.pads[2 * f].normal_force_n);
+        if (truth.pads[2 * f + 1].normal_force_n > g.distal_n[f]) {
+          g.distal_n[f] = truth.pads[2 * f + 1].normal_force_n;
+          g.distal_along_mm[f] = truth.pads[2 * f + 1].along_mm;
+        }
+      }
+    }
     if (out.event == Event::turn_started) ++result_.turns_executed;
     if (out.event == Event::turn_refused) ++result_.refusals[static_cast<std::size_t>(out.refusal)];
   }
@@ -94,6 +138,11 @@ class Episode {
   std::unique_ptr<lockstep::LockstepRig> rig_;
   EpisodeResult result_;
   double grasped_truth_deg_ = 0.0;
+  double grasped_at_s_ = -1.0;
+  double released_at_s_ = -1.0;
+  double before_truth_deg_ = 0.0;
+  double before_estimate_deg_ = 0.0;
+  std::uint32_t press_events_ = 0;
 };
 
 }  // namespace
@@ -105,9 +154,12 @@ const char* to_string(Ending ending) {
     case Ending::not_grasped: return "not_grasped";
     case Ending::dropped_closing: return "dropped_closing";
     case Ending::stuck: return "stuck";
+    case Ending::fell_at_release: return "fell_at_release";
   }
   return "?";
 }
+
+double PressRecord::slip_deg() const { return std::abs(true_deg - estimated_deg); }
 
 EpisodeResult run_episode(const EpisodePlan& plan, const EpisodeOptions& options) {
   return Episode(plan, options).run();
