@@ -99,7 +99,7 @@ class Core {
   void run_move(const Inputs& in, const Measurement& m, Outputs& out);
 
   /// The force band of this grasp: the configured one raised by the slips seen.
-  ForceBand band() const;
+  ForceBand band(const Inputs& in) const;
   /// Feeds a new tactile frame to the slip detector; returns what it saw.
   SlipReport watch_for_slip(const Inputs& in, const Measurement& m);
   /// Acts on a slip: the band rises, the grip squeezes at once, turns wait (in `sense`, or both
@@ -148,6 +148,7 @@ class Core {
   OpposedJoints slip_joints_{};    ///< the joints the contacts are watched at; moved, they start afresh
   bool have_rolling_ = false;      ///< rolling_mm_per_step_ was measured on a step of this grasp
   double grip_raise_n_ = 0.0;
+  double grasped_at_s_ = 0.0;
   bool squeeze_now_ = false;       ///< a slip asks for the force regulation without waiting
   double slip_quiet_until_s_ = -1e300;
   double slip_sense_ = 0.0;        ///< the sense turns are refused in after a slip; 0 both

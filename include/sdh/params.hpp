@@ -84,6 +84,9 @@ struct ManipulationParams {
   /// is unknown. The band never rises above `max_grip_force_n` (its F_max).
   double grip_step_n = 0.5;
   double max_grip_force_n = 6.0;
+  /// For this long after the grasp the force is not released, only squeezed: the object is still
+  /// being handed over, and a person lets go within about a second of feeling the hand grip.
+  double handover_hold_s = 1.5;
   /// The estimate's uncertainty: a fraction of each executed step's turn (the estimate over a
   /// session stays within a few per cent of the truth when nothing slips), and per millimetre a
   /// detected slip moved a contact. The estimate is not trusted beyond `trusted_uncertainty_rad`.

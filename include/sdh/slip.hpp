@@ -47,6 +47,9 @@ struct SlipParams {
   /// the reference, which is the mean of the first `reference_frames` still frames.
   double smoothing = 0.25;
   int reference_frames = 6;
+  /// The joints may move this far from where the watch began (force adjustments of λ move the
+  /// proximal joints about 0.4°); farther, the fingers were moved and the watch starts afresh.
+  double rest_joint_rad = deg_to_rad(1.0);
 };
 
 /// One detection, with its evidence.

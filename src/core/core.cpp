@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace sdh {
 
@@ -89,10 +90,13 @@ struct Core::Measurement {
 Core::Core(const CoreConfig& config)
     : config_(config), orientation_(config.hand), slip_detector_(config.params.slip) {}
 
-ForceBand Core::band() const {
+ForceBand Core::band(const Inputs& in) const {
   ForceBand b = config_.params.force_band;
   b.min_n += grip_raise_n_;
   b.max_n += grip_raise_n_;
+  // While the object is being handed over, the grip closing reached is kept: releasing an
+  // overshoot just as the person lets go drops a heavy object before anything could see it slide.
+  if (in.time_s < grasped_at_s_ + config_.params.handover_hold_s) b.max_n = std::numeric_limits<double>::infinity();
   return b;
 }
 
@@ -272,6 +276,7 @@ void Core::enter_grasp(const Inputs& in, const Measurement& m) {
   rolling_mm_per_step_ = {};
   have_rolling_ = false;
   grip_raise_n_ = 0.0;
+  grasped_at_s_ = in.time_s;
   squeeze_now_ = false;
   slip_quiet_until_s_ = -1e300;
   uncertainty_rad_ = 0.0;
@@ -382,7 +387,7 @@ bool Core::regulate_force(const Inputs& in, const Measurement& m, Outputs& out) 
   if (in.time_s - in.tactile_age_s < tactile_current_from_s_) return false;
   // A slip squeezes by λ at once, as far as F_max allows: the grip it slipped in was too weak,
   // whatever the band said of it.
-  const ForceBand b = band();
+  const ForceBand b = band(in);
   const double change = squeeze_now_ && m.force_n < b.max_n ? -b.step_mm : distance_change(b, m.force_n);
   squeeze_now_ = false;
   const double squeeze = std::clamp(squeeze_mm_ - change, 0.0, p.max_squeeze_mm);
@@ -427,7 +432,7 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     if (near_pad_edge(in.contacts[i].along_mm, in.contacts[i].across_mm)) return refuse(Refusal::pad_edge);
   }
 
-  const double squeeze = std::clamp(squeeze_mm_ - distance_change(band(), m.force_n), 0.0, p.max_squeeze_mm);
+  const double squeeze = std::clamp(squeeze_mm_ - distance_change(band(in), m.force_n), 0.0, p.max_squeeze_mm);
   const double next_distance = m.distance_mm - squeeze;
   if (next_distance <= 0.0) return refuse(Refusal::unreachable);
   const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
@@ -526,14 +531,20 @@ SlipReport Core::watch_for_slip(const Inputs& in, const Measurement& m) {
   const double frame_s = in.time_s - in.tactile_age_s;
   if (frame_s <= last_frame_s_) return {};  // the detector has seen this frame
   last_frame_s_ = frame_s;
-  // Still: holding, with nothing on its way to the hand, on a frame taken since the last move or
-  // force adjustment had its effect, and the joints where they were (right after the grasp the
-  // closing fingers still converge on the object, and their contacts move with them).
-  const bool joints_still = max_joint_difference(in.joints, slip_joints_) <= config_.params.settle_tolerance_rad;
-  if (!joints_still) slip_joints_ = in.joints;
-  const bool still =
-      state_ == State::grasp && !in.targets_pending && frame_s >= tactile_current_from_s_ && joints_still;
-  return slip_detector_.observe(frame_s, in.contacts, still);
+  // The contacts are watched while the object is held and no turn moves the fingers; a turn step
+  // rolls them, and so the watch starts afresh after one. Force adjustments keep it: they move the
+  // fingers along the segment, which hardly moves the contacts on the pads, and an object let go
+  // of by a releasing grip (the hand-over ends while the regulator releases an overshoot) slides
+  // just then. Their frames are skipped until they show the adjustment's effect. Joints that moved
+  // more than a force adjustment can move them start the watch afresh too.
+  const bool joints_near = max_joint_difference(in.joints, slip_joints_) <= config_.params.slip.rest_joint_rad;
+  if (state_ != State::grasp || !joints_near) {
+    slip_joints_ = in.joints;
+    slip_detector_.reset();
+    return {};
+  }
+  if (in.targets_pending || frame_s < tactile_current_from_s_) return {};
+  return slip_detector_.observe(frame_s, in.contacts, true);
 }
 
 void Core::react_to_slip(const Inputs& in, const SlipReport& slip, double sense, Outputs& out) {

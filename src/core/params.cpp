@@ -79,10 +79,12 @@ const char* first_config_error(const CoreConfig& config) {
   if (!positive(p.slip.rolling_mm)) return "params.slip_rolling_mm must be > 0";
   if (!(p.slip.smoothing > 0.0 && p.slip.smoothing <= 1.0)) return "params.slip_smoothing must be in (0, 1]";
   if (p.slip.reference_frames < 1 || p.slip.reference_frames > 30) return "params.slip_reference_frames must be in [1, 30]";
+  if (!positive(p.slip.rest_joint_rad)) return "params.slip_rest_joint_deg must be > 0";
   if (!(p.slip_quiet_s >= 0.0 && std::isfinite(p.slip_quiet_s))) return "params.slip_quiet_s must be >= 0";
   if (!(p.grip_step_n >= 0.0 && std::isfinite(p.grip_step_n))) return "params.grip_step_n must be >= 0";
   if (!(p.max_grip_force_n >= p.force_band.max_n && std::isfinite(p.max_grip_force_n)))
     return "params.max_grip_force_n must be at least params.max_force_n";
+  if (!(p.handover_hold_s >= 0.0 && std::isfinite(p.handover_hold_s))) return "params.handover_hold_s must be >= 0";
   if (!(p.uncertainty_per_turn >= 0.0 && std::isfinite(p.uncertainty_per_turn)))
     return "params.uncertainty_per_turn must be >= 0";
   if (!(p.uncertainty_per_slip_mm_rad >= 0.0 && std::isfinite(p.uncertainty_per_slip_mm_rad)))

@@ -199,3 +199,37 @@ TEST_CASE("the estimate's uncertainty grows with each step and each slip, and sa
   CHECK(rig.last.orientation_uncertainty_rad == 0.0);
   CHECK(rig.last.orientation_trusted);
 }
+
+TEST_CASE("while the object is handed over the grip closing reached is kept, not released", "[slip]") {
+  Rig rig;
+  rig.grasp(2.2);
+  rig.touch(1.2);
+  rig.run_for(0.6);  // too weak: the grip squeezes, which the hand-over allows
+  const double squeeze = rig.last.squeeze_mm;
+  REQUIRE(squeeze > 0.0);
+  rig.touch(3.5);  // and overshoots F_max
+  rig.run_for(rig.config.params.handover_hold_s - 0.65);
+  CHECK(rig.last.squeeze_mm == squeeze);
+  rig.run_for(0.5);
+  CHECK(rig.last.squeeze_mm < squeeze);  // then the overshoot is released, a quarter λ at a time
+}
+
+TEST_CASE("a slide while the regulator releases is seen: force adjustments do not blind the watch", "[slip]") {
+  Rig rig;
+  rig.grasp(2.2);
+  rig.touch(1.2);
+  rig.run_for(0.6);
+  rig.touch(3.5);
+  rig.run_for(rig.config.params.handover_hold_s);
+  // The regulator releases every regulation interval, and the object slides at 2 mm/s meanwhile.
+  int adjustments = 0;
+  SlipReport slip{};
+  for (int i = 0; i < 200 && !slip.detected(); ++i) {
+    for (Contact& c : rig.in.contacts) c.along_mm -= 0.02;
+    const Outputs out = rig.step();
+    adjustments += out.event == Event::force_adjusted;
+    slip = out.slip;
+  }
+  CHECK(adjustments >= 1);
+  CHECK(slip.kind == SlipKind::slide);
+}

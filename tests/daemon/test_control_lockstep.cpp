@@ -333,7 +333,9 @@ TEST_CASE("every shipped object grasped by the daemon and held 10 s stays put: t
     CAPTURE(name);
     ControlRig rig(name);
     grasp(rig);
-    rig.run_for(1.0);
+    // Past the hand-over's hold, when the regulator may release what closing overshot, and a
+    // second for that to settle.
+    rig.run_for(rig.config.core.params.handover_hold_s + 1.0);
     const sim::GroundTruth held = rig.simulator.truth();
     rig.run_for(10.0);
     const sim::GroundTruth later = rig.simulator.truth();

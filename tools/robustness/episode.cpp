@@ -81,6 +81,7 @@ class Episode {
 
   void before_press() {
     press_events_ = 0;
+    press_slip_mm_ = {};
     before_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
     before_estimate_deg_ = rig_->telemetry().orientation_deg;
   }
@@ -92,7 +93,8 @@ class Episode {
     const double estimate_deg = rig_->telemetry().orientation_deg;
     result_.error_deg.push_back(std::abs(estimate_deg - rotation_deg));
     result_.press_records.push_back(PressRecord{result_.presses_made - 1, estimate_deg - before_estimate_deg_,
-                                                truth_deg - before_truth_deg_, press_events_});
+                                                truth_deg - before_truth_deg_, press_events_,
+                                                std::max(press_slip_mm_[0], press_slip_mm_[1])});
     result_.min_rotation_deg = std::min(result_.min_rotation_deg, rotation_deg);
     result_.max_rotation_deg = std::max(result_.max_rotation_deg, rotation_deg);
   }
@@ -105,6 +107,11 @@ class Episode {
     }
     if (out.event != Event::none) result_.last_event = out.event;
     press_events_ |= 1u << static_cast<unsigned>(out.event);
+    if (out.slip.detected()) press_events_ |= 1u << static_cast<unsigned>(Event::slip);
+    // The truth's slip speed sampled each control tick: what the pads would feel as shear.
+    const double tick_s = 1.0 / rig_->config.loop_rate_hz;
+    press_slip_mm_[0] += truth.pads[1].slip_mm_s * tick_s;
+    press_slip_mm_[1] += truth.pads[3].slip_mm_s * tick_s;
     if (out.event == Event::grasped) {
       grasped_truth_deg_ = rad_to_deg(truth.object_angle_rad);
       grasped_at_s_ = rig_->now_s;
@@ -143,6 +150,7 @@ class Episode {
   double before_truth_deg_ = 0.0;
   double before_estimate_deg_ = 0.0;
   std::uint32_t press_events_ = 0;
+  std::array<double, 2> press_slip_mm_{};  ///< each distal pad's true slip over the press
 };
 
 }  // namespace

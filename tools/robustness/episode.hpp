@@ -35,9 +35,11 @@ struct PressRecord {
   int index = 0;               ///< in the plan's presses, from 0
   double estimated_deg = 0.0;  ///< φ after the press − φ before
   double true_deg = 0.0;       ///< the true rotation over the press
-  /// Bit e set: the core emitted Event e during the press (from its request to its end), so
-  /// that a slip detector's recall can be computed from the records once the core has one.
+  /// Bit e set: the core emitted Event e during the press (from its request to its end); the
+  /// bit of Event::slip also when a weightier event took the tick of a slip it saw.
   std::uint32_t events = 0;
+  /// How far the object slid on the distal pad that slid more, by the truth, over the press.
+  double true_slip_mm = 0.0;
 
   bool saw(Event e) const { return (events >> static_cast<unsigned>(e) & 1u) != 0; }
   double slip_deg() const;

@@ -59,7 +59,7 @@ int band_of(const std::array<double, 4>& edges, double value) {
 
 }  // namespace
 
-void Row::add(const EpisodeResult& result, std::uint32_t slip_event_mask) {
+void Row::add(const EpisodeResult& result) {
   ++episodes;
   switch (result.ending) {
     case Ending::not_grasped: ++not_grasped; return;
@@ -84,7 +84,13 @@ void Row::add(const EpisodeResult& result, std::uint32_t slip_event_mask) {
     if (p.slip_deg() > kSlipDeg) {
       ++slipped_presses;
       slipped = true;
-      if ((p.events & slip_event_mask) != 0) ++slip_events;
+    }
+    const bool seen = p.saw(Event::slip);
+    if (p.slip_deg() > kSlipDeg || p.true_slip_mm > kSlidMm) {
+      ++slips_to_find;
+      slips_found += seen ? 1 : 0;
+    } else if (seen && p.slip_deg() <= kFineSlipDeg && p.true_slip_mm <= kStillMm) {
+      ++false_alarms;
     }
   }
   slipped_episodes += slipped ? 1 : 0;
@@ -92,12 +98,12 @@ void Row::add(const EpisodeResult& result, std::uint32_t slip_event_mask) {
 }
 
 void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
-  by_family[static_cast<std::size_t>(plan.family)].add(result, slip_event_mask);
+  by_family[static_cast<std::size_t>(plan.family)].add(result);
   const int mass_band = band_of(kMassBandsG, plan.scenario.object.mass_kg * 1000.0);
-  if (mass_band >= 0) by_mass[static_cast<std::size_t>(mass_band)].add(result, slip_event_mask);
+  if (mass_band >= 0) by_mass[static_cast<std::size_t>(mass_band)].add(result);
   const int mu_band = band_of(kMuBands, plan.scenario.object.mu_true);
-  if (mu_band >= 0) by_mu[static_cast<std::size_t>(mu_band)].add(result, slip_event_mask);
-  all.add(result, slip_event_mask);
+  if (mu_band >= 0) by_mu[static_cast<std::size_t>(mu_band)].add(result);
+  all.add(result);
   ++episodes;
   FamilyFigures& family = families[static_cast<std::size_t>(plan.family)];
   ++family.episodes;
@@ -131,7 +137,7 @@ void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
 
 namespace {
 
-void print_row(std::FILE* out, const std::string& name, Row row, std::uint32_t slip_event_mask) {
+void print_row(std::FILE* out, const std::string& name, Row row) {
   if (row.episodes == 0) return;
   const double p95 = percentile(row.error_deg, 95.0);
   const double max = percentile(row.error_deg, 100.0);
@@ -139,8 +145,8 @@ void print_row(std::FILE* out, const std::string& name, Row row, std::uint32_t s
                row.grasped, row.falls, row.fell_at_release, row.dropped_closing + row.not_grasped, row.beyond_bound, p95,
                max, row.slipped_episodes, row.fine_slipped_episodes, row.slipped_presses, row.fine_slipped_presses,
                row.presses_judged);
-  if (slip_event_mask != 0) std::fprintf(out, " %6d", row.slip_events);
-  std::fprintf(out, "\n");
+  std::fprintf(out, " %6d / %-6d %6.2f\n", row.slips_found, row.slips_to_find,
+               row.presses_judged > 0 ? 1000.0 * row.false_alarms / row.presses_judged : 0.0);
 }
 
 std::string band_name(const std::array<double, 4>& edges, int band, const char* format) {
@@ -153,16 +159,18 @@ std::string band_name(const std::array<double, 4>& edges, int band, const char* 
 void print_breakdown(std::FILE* out, const Figures& f) {
   std::fprintf(out, "  by family, mass and mu_true: falls while turning + when the hand-over let go; not held: dropped\n"
                     "  while closing or not grasped; slips: presses while grasped whose true and estimated rotation over\n"
-                    "  the press differ by more than %.1f° (%.1f°), and the episodes with one\n",
-               kSlipDeg, kFineSlipDeg);
-  std::fprintf(out, "    %-14s %5s %6s %9s %5s %5s %16s %6s %5s %16s %7s%s\n", "", "eps", "grasp", "falls", "unheld",
-               ">2°", "err p95 / max", "slip1", "slip½", "presses >1/>½", "judged", f.slip_event_mask != 0 ? "  events" : "");
+                    "  the press differ by more than %.1f° (%.1f°), and the episodes with one; the slip detector: presses\n"
+                    "  that slipped (%.1f°, or %.1f mm along a pad by the truth) in which the core saw a slip, and slips\n"
+                    "  it saw per 1,000 presses in which nothing slipped (under %.1f° and %.2f mm)\n",
+               kSlipDeg, kFineSlipDeg, kSlipDeg, kSlidMm, kFineSlipDeg, kStillMm);
+  std::fprintf(out, "    %-14s %5s %6s %9s %5s %5s %16s %6s %5s %16s %7s %15s %10s\n", "", "eps", "grasp", "falls", "unheld",
+               ">2°", "err p95 / max", "slip1", "slip½", "presses >1/>½", "judged", " seen / slipped", "false/1000");
   for (int k = 0; k < kObjectFamilies; ++k) {
-    print_row(out, to_string(static_cast<ObjectFamily>(k)), f.by_family[static_cast<std::size_t>(k)], f.slip_event_mask);
+    print_row(out, to_string(static_cast<ObjectFamily>(k)), f.by_family[static_cast<std::size_t>(k)]);
   }
-  for (int b = 0; b < kBands; ++b) print_row(out, band_name(kMassBandsG, b, "%.0f-%.0f g"), f.by_mass[static_cast<std::size_t>(b)], f.slip_event_mask);
-  for (int b = 0; b < kBands; ++b) print_row(out, band_name(kMuBands, b, "mu %.2f-%.2f"), f.by_mu[static_cast<std::size_t>(b)], f.slip_event_mask);
-  print_row(out, "all", f.all, f.slip_event_mask);
+  for (int b = 0; b < kBands; ++b) print_row(out, band_name(kMassBandsG, b, "%.0f-%.0f g"), f.by_mass[static_cast<std::size_t>(b)]);
+  for (int b = 0; b < kBands; ++b) print_row(out, band_name(kMuBands, b, "mu %.2f-%.2f"), f.by_mu[static_cast<std::size_t>(b)]);
+  print_row(out, "all", f.all);
 }
 
 }  // namespace

@@ -33,6 +33,10 @@ struct FamilyFigures {
 /// finer count's threshold beside it).
 constexpr double kSlipDeg = 1.0;
 constexpr double kFineSlipDeg = 0.5;
+/// A press slid when the object slid this far along a distal pad by the truth's slip speed, and
+/// stood still under kStillMm (the emulator's soft contacts creep a little while they roll).
+constexpr double kSlidMm = 1.0;
+constexpr double kStillMm = 0.25;
 
 /// Mass and μ_true bands of the breakdown: [lower edge, next band's lower edge).
 constexpr std::array<double, 4> kMassBandsG{15.0, 60.0, 150.0, 300.0};
@@ -54,17 +58,17 @@ struct Row {
   int fine_slipped_presses = 0;  ///< by more than kFineSlipDeg
   int slipped_episodes = 0;  ///< with a press slipped by more than kSlipDeg
   int fine_slipped_episodes = 0;
-  /// Slipped presses (kSlipDeg) during which the core emitted an event in slip_event_mask.
-  int slip_events = 0;
+  /// The slip detector judged by the truth: presses that slipped (by kSlipDeg of rotation, or
+  /// kSlidMm along a pad), those of them during which the core saw a slip, and its false alarms:
+  /// slips seen in presses where nothing slipped (under kFineSlipDeg and kStillMm).
+  int slips_to_find = 0;
+  int slips_found = 0;
+  int false_alarms = 0;
 
-  void add(const EpisodeResult& result, std::uint32_t slip_event_mask);
+  void add(const EpisodeResult& result);
 };
 
 struct Figures {
-  /// The events that count as the core reporting a slip, as a bitmask of Event codes. The core
-  /// has no slip event yet, so none: once it has, its bit here makes slip_events the detector's
-  /// recall over the slipped presses.
-  std::uint32_t slip_event_mask = 0;
   std::array<Row, kObjectFamilies> by_family{};
   std::array<Row, kBands> by_mass{};
   std::array<Row, kBands> by_mu{};
