@@ -105,7 +105,10 @@ class Core {
   /// Acts on a slip: the band rises, the grip squeezes at once, turns wait (in `sense`, or both
   /// when 0), and the estimate's uncertainty grows.
   void react_to_slip(const Inputs& in, const SlipReport& slip, double sense, Outputs& out);
-  bool near_pad_edge(double along_mm, double across_mm) const;
+  /// How far a contact at `along_mm` is inside the pad's end margins; negative within one.
+  double pad_edge_room_mm(double along_mm) const;
+  /// Whether a contact is within a texel of its pad's side edge.
+  bool near_side_edge(double along_mm, double across_mm) const;
 
   void enter(State next, const Inputs& in);
   void enter_open(const Inputs& in, Outputs& out);

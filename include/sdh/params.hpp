@@ -14,8 +14,11 @@ struct ManipulationParams {
   /// more than F_min (this project's addition: a pinch on both sides).
   double desired_force_n = 2.0;
   /// F_min, F_max and λ of eq (17). The paper gives only λ = 1 mm; the band around F_d is
-  /// this project's choice: wide enough that one λ step does not jump across it.
-  ForceBand force_band{1.5, 3.0, 1.0};
+  /// this project's choice: wide enough that one λ step does not jump across it, and an F_max
+  /// well above F_d because releasing is the direction that drops the object. Closing lands at
+  /// 3–6 N as a rule (the tactile frames lag the touch), and releasing that to 3 N dropped heavy
+  /// objects in the wide robustness draw (6 of 298 while turning, against 3 with 4.5 N).
+  ForceBand force_band{1.5, 4.5, 1.0};
   /// Δφ per manipulation step. Paper: 0.25°.
   double turn_step_rad = deg_to_rad(0.25);
   /// μ used by the friction check: the paper's worst case for rubber on wood, cardboard, plastic.
@@ -83,7 +86,7 @@ struct ManipulationParams {
   /// needs is learnt from the slips themselves: the pads measure no shear, and an object's weight
   /// is unknown. The band never rises above `max_grip_force_n` (its F_max).
   double grip_step_n = 0.5;
-  double max_grip_force_n = 6.0;
+  double max_grip_force_n = 8.0;
   /// For this long after the grasp the force is not released, only squeezed: the object is still
   /// being handed over, and a person lets go within about a second of feeling the hand grip.
   double handover_hold_s = 1.5;

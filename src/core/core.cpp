@@ -100,15 +100,16 @@ ForceBand Core::band(const Inputs& in) const {
   return b;
 }
 
-bool Core::near_pad_edge(double along_mm, double across_mm) const {
-  const HandGeometry& h = config_.hand;
+double Core::pad_edge_room_mm(double along_mm) const {
   const ManipulationParams& p = config_.params;
-  if (!p.enforce_pad_edge) return false;
-  const double length = h.tip_pad.surface_length_mm();
-  if (along_mm < p.pad_joint_margin_mm || along_mm > length - p.pad_tip_margin_mm) return true;
+  const double length = config_.hand.tip_pad.surface_length_mm();
+  return std::min(along_mm - p.pad_joint_margin_mm, length - p.pad_tip_margin_mm - along_mm);
+}
+
+bool Core::near_side_edge(double along_mm, double across_mm) const {
   // The distal pad is narrower in its rows at the tip end (the controller's mask).
-  const PadLayout& pad = h.distal_pad;
-  const double narrow_from_mm = length - pad.narrow_rows * pad.pitch_mm;
+  const PadLayout& pad = config_.hand.distal_pad;
+  const double narrow_from_mm = config_.hand.tip_pad.surface_length_mm() - pad.narrow_rows * pad.pitch_mm;
   const int cols = along_mm > narrow_from_mm ? pad.narrow_cols : pad.cols;
   return std::abs(across_mm) > 0.5 * cols * pad.pitch_mm - pad.pitch_mm;
 }
@@ -429,7 +430,8 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
   if (in.time_s - in.tactile_age_s < tactile_current_from_s_) return;
   if (!m.both) return refuse(Refusal::no_contact);
   for (int i = 0; i < kFingers; ++i) {
-    if (near_pad_edge(in.contacts[i].along_mm, in.contacts[i].across_mm)) return refuse(Refusal::pad_edge);
+    if (p.enforce_pad_edge && near_side_edge(in.contacts[i].along_mm, in.contacts[i].across_mm))
+      return refuse(Refusal::pad_edge);
   }
 
   const double squeeze = std::clamp(squeeze_mm_ - distance_change(band(in), m.force_n), 0.0, p.max_squeeze_mm);
@@ -457,7 +459,12 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     const double along = in.contacts[i].along_mm + sense * rolling_mm_per_step_[i];
     // The pads' extent bounds a turn as much as friction does: on a round object the segment
     // always passes through the centre, so the cone check alone never stops the contact rolling off.
-    if (near_pad_edge(along, in.contacts[i].across_mm)) return refuse(Refusal::pad_edge);
+    // A step that would leave a contact within a margin of its pad's end is refused, unless it
+    // takes the contact away from that end (the way back from the limit); one that is expected
+    // not to move a contact already there is refused too (a contact on the pad's very end).
+    const double room_mm = pad_edge_room_mm(along);
+    if (p.enforce_pad_edge && room_mm < 0.0 && room_mm <= pad_edge_room_mm(in.contacts[i].along_mm))
+      return refuse(Refusal::pad_edge);
     const PadPoint rolled = pad_point(config_.hand.tip_pad, along);
     planned.point[i] = tip_point_to_world(then, rolled.position_mm);
     planned.normal[i] = tip_direction_to_world(then, rolled.normal);

@@ -105,6 +105,10 @@ SlipReport SlipDetector::check_rolling(const std::array<double, 2>& moved_mm, co
     off[i] = std::abs(moved_mm[i] - expected_mm[i]);
     r.along_mm[i] = moved_mm[i] - expected_mm[i];
   }
+  // Either contact: both off the same way is the object sliding along the pads; one alone is, by
+  // the emulator's truth, mostly a flat side rocking where it meets the pad's flat part (its
+  // barycenter jumps 2–3 mm with a fraction of a degree of tilt). That is no slip yet, but it makes
+  // the next step's rolling, and so its friction check, a guess: grip harder and wait all the same.
   r.pad = off[1] > off[0] ? 1 : 0;
   r.distance_mm = off[static_cast<std::size_t>(r.pad)];
   if (r.distance_mm <= params_.rolling_mm) return {};

@@ -70,7 +70,10 @@ TEST_CASE("a turn that would roll a contact to within the margin of its pad's en
   CHECK(executed >= 3);
   CHECK(rig.in.contacts[0].along_mm <= limit_mm);
   CHECK(rig.in.contacts[0].along_mm + 2.0 > limit_mm);
-  // The other way rolls them back from the end: allowed.
+  // The other way rolls them back from the end: allowed, even from within the margin (a contact
+  // that crept there while the operator pushed on at the limit must not lock the object in).
+  for (Contact& c : rig.in.contacts) c.along_mm = limit_mm + 0.5;
+  CHECK(press(rig, Command::turn_ccw, 2.0).refusal == Refusal::pad_edge);
   CHECK(press(rig, Command::turn_cw, -2.0).event == Event::turn_started);
 }
 
@@ -207,7 +210,7 @@ TEST_CASE("while the object is handed over the grip closing reached is kept, not
   rig.run_for(0.6);  // too weak: the grip squeezes, which the hand-over allows
   const double squeeze = rig.last.squeeze_mm;
   REQUIRE(squeeze > 0.0);
-  rig.touch(3.5);  // and overshoots F_max
+  rig.touch(rig.config.params.force_band.max_n + 0.5);  // and overshoots F_max
   rig.run_for(rig.config.params.handover_hold_s - 0.65);
   CHECK(rig.last.squeeze_mm == squeeze);
   rig.run_for(0.5);
@@ -219,7 +222,7 @@ TEST_CASE("a slide while the regulator releases is seen: force adjustments do no
   rig.grasp(2.2);
   rig.touch(1.2);
   rig.run_for(0.6);
-  rig.touch(3.5);
+  rig.touch(rig.config.params.force_band.max_n + 0.5);
   rig.run_for(rig.config.params.handover_hold_s);
   // The regulator releases every regulation interval, and the object slides at 2 mm/s meanwhile.
   int adjustments = 0;

@@ -15,7 +15,7 @@ using namespace sdh;
 using Catch::Detail::Approx;
 
 namespace {
-const ForceBand kBand{1.5, 3.0, 1.0};  // the defaults around the paper's F_d = 2 N, λ = 1 mm
+const ForceBand kBand{1.5, 3.0, 1.0};  // a band around the paper's F_d = 2 N, λ = 1 mm
 }
 
 TEST_CASE("eq (15): the grasp force is the mean of the pads", "[strategy]") {

@@ -155,8 +155,8 @@ class CheckExamples(unittest.TestCase):
 
     def test_the_grasp_force_out_of_band_too_often(self):
         for s in self.recording.steps[:4]:
-            s["grasp_force_n"] = 3.0  # F_max itself is out of (F_min, F_max)
-        self.assert_fails("the grasp force in (1.5, 3.0) N at 81.8% of the presses")
+            s["grasp_force_n"] = 4.5  # F_max itself is out of (F_min, F_max)
+        self.assert_fails("the grasp force in (1.5, 4.5) N at 81.8% of the presses")
 
 
 if __name__ == "__main__":
