@@ -1,9 +1,9 @@
 // The robustness figures: seeded randomized episodes on the daemon and the emulator in lockstep,
 // run in parallel, summarised; then the control experiment, the same episodes with the friction
-// check, the pad-edge bound and slip handling off. Exits 1 when an object fell with the check on.
+// check, the pad-edge bound and slip handling off. Exits 1 when an object fell in the main run.
 //
 //   sdh-robustness [--draw v1|wide] [--episodes N] [--first I] [--seed S] [--jobs J] [--control-episodes M]
-//                  [--verbose]
+//                  [--no-friction-check] [--no-pad-edge] [--no-slip-handling] [--verbose]
 
 #include "figures.hpp"
 
@@ -94,9 +94,16 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "the episode set: the same seed draws the same episodes");
   app.add_option("--jobs", jobs, "episodes run at once (default: the number of cores)")->check(CLI::Range(1, 256));
   app.add_option("--control-episodes", control_episodes,
-                 "the first episodes run again with the friction check off (0: none)")
+                 "the first episodes run again with the friction check, the pad-edge bound and slip handling off "
+                 "(0: none)")
       ->check(CLI::Range(0, 1000000));
   app.add_flag("--verbose", verbose, "one line per episode");
+  // One protection off in the main run shows what it buys (the control turns all of them off).
+  EpisodeOptions protections;
+  app.add_flag("!--no-friction-check", protections.enforce_friction_check, "the main run without the friction check");
+  app.add_flag("!--no-pad-edge", protections.enforce_pad_edge, "the main run without the pad-edge bound");
+  app.add_flag("!--no-slip-handling", protections.enforce_slip_handling,
+               "the main run without acting on slips (they are still seen and counted)");
   const std::map<std::string, Draw> draws{{"v1", Draw::v1}, {"wide", Draw::wide}};
   app.add_option("--draw", draw,
                  "the episode set: wide (default; nine families, 12–56 mm, 15–300 g, mu 0.40–0.9, the "
@@ -111,9 +118,16 @@ int main(int argc, char** argv) {
 
   std::printf("seed %llu, %d episodes, %d jobs, draw %s\n", static_cast<unsigned long long>(seed), episodes, jobs,
               to_string(draw));
-  const Run run = run_all(checked, EpisodeOptions{}, jobs);
+  if (!protections.enforce_friction_check || !protections.enforce_pad_edge || !protections.enforce_slip_handling) {
+    std::printf("the main run without:%s%s%s\n", protections.enforce_friction_check ? "" : " the friction check",
+                protections.enforce_pad_edge ? "" : " the pad-edge bound",
+                protections.enforce_slip_handling ? "" : " slip handling");
+  }
+  const Run run = run_all(checked, protections, jobs);
   Figures figures = figures_of(run, verbose);
-  print(stdout, "with the friction check (the controller as it ships)", figures, run.wall_s, jobs);
+  const bool all_on = protections.enforce_friction_check && protections.enforce_pad_edge && protections.enforce_slip_handling;
+  print(stdout, all_on ? "with every protection (the controller as it ships)" : "with the protections named above off",
+        figures, run.wall_s, jobs);
   std::fflush(stdout);  // the main figures stand on their own while the control runs
 
   if (control_episodes > 0) {
