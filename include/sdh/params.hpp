@@ -90,10 +90,12 @@ struct ManipulationParams {
   /// For this long after the grasp the force is not released, only squeezed: the object is still
   /// being handed over, and a person lets go within about a second of feeling the hand grip.
   double handover_hold_s = 1.5;
-  /// The estimate's uncertainty: a fraction of each executed step's turn (the estimate over a
-  /// session stays within a few per cent of the truth when nothing slips), and per millimetre a
-  /// detected slip moved a contact. The estimate is not trusted beyond `trusted_uncertainty_rad`.
-  double uncertainty_per_turn = 0.03;
+  /// The estimate's uncertainty: a fraction of each executed step's turn, growing with how near
+  /// the friction cone's edge the step was planned (the larger contact angle over α: 0 on the
+  /// normal, 1 at the edge), and per millimetre a detected slip moved a contact. The estimate is
+  /// not trusted beyond `trusted_uncertainty_rad`.
+  double uncertainty_per_turn = 0.05;
+  double uncertainty_per_turn_at_cone_edge = 0.6;
   double uncertainty_per_slip_mm_rad = deg_to_rad(0.5);
   double trusted_uncertainty_rad = deg_to_rad(2.0);
 };

@@ -475,7 +475,11 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
   squeeze_mm_ = squeeze;
   set_targets(next, out);
   out.event = Event::turn_started;
-  uncertainty_rad_ += p.uncertainty_per_turn * std::abs(turn_rad);
+  // Steps slip more the nearer the cone's edge they are planned (on the emulator's wide draw the
+  // per-step error grew from 5% of the step well inside the cone to some 40% at its edge).
+  const FrictionCheck& cone = *out.planned_friction;
+  const double cone_use = std::max(cone.normal_angle_rad[0], cone.normal_angle_rad[1]) / cone.cone_half_angle_rad;
+  uncertainty_rad_ += (p.uncertainty_per_turn + p.uncertainty_per_turn_at_cone_edge * cone_use) * std::abs(turn_rad);
   turn_sense_ = sense;
   for (int i = 0; i < kFingers; ++i) along_at_turn_mm_[i] = in.contacts[i].along_mm;
   enter(State::move, in);

@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 using namespace sdh;
 using namespace sdh::test;
 
@@ -182,13 +184,17 @@ TEST_CASE("the estimate's uncertainty grows with each step and each slip, and sa
   const ManipulationParams& p = rig.config.params;
   CHECK(rig.last.orientation_uncertainty_rad == 0.0);
   CHECK(rig.last.orientation_trusted);
-  REQUIRE(press(rig, Command::turn_ccw).event == Event::turn_started);
-  CHECK(rig.last.orientation_uncertainty_rad == Approx(p.uncertainty_per_turn * p.turn_step_rad));
+  const Outputs turned = press(rig, Command::turn_ccw);
+  REQUIRE(turned.event == Event::turn_started);
+  // A step planned nearer the cone's edge adds more.
+  const FrictionCheck& cone = *turned.planned_friction;
+  const double cone_use = std::max(cone.normal_angle_rad[0], cone.normal_angle_rad[1]) / cone.cone_half_angle_rad;
+  const double per_step = (p.uncertainty_per_turn + p.uncertainty_per_turn_at_cone_edge * cone_use) * p.turn_step_rad;
+  CHECK(rig.last.orientation_uncertainty_rad == Approx(per_step));
   rig.run_for(1.0);
   const SlipReport slip = creep(rig, -0.05, 100);
   REQUIRE(slip.detected());
-  CHECK(rig.last.orientation_uncertainty_rad ==
-        Approx(p.uncertainty_per_turn * p.turn_step_rad + p.uncertainty_per_slip_mm_rad * slip.distance_mm));
+  CHECK(rig.last.orientation_uncertainty_rad == Approx(per_step + p.uncertainty_per_slip_mm_rad * slip.distance_mm));
   // Slip after slip, the estimate stops being trustworthy; a new grasp starts afresh.
   for (int n = 0; n < 10; ++n) {
     rig.run_for(0.5);

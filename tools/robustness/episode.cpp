@@ -82,6 +82,7 @@ class Episode {
   void before_press() {
     press_events_ = 0;
     press_slip_mm_ = {};
+    press_cone_use_ = 0.0;
     before_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
     before_estimate_deg_ = rig_->telemetry().orientation_deg;
   }
@@ -94,7 +95,10 @@ class Episode {
     result_.error_deg.push_back(std::abs(estimate_deg - rotation_deg));
     result_.press_records.push_back(PressRecord{result_.presses_made - 1, estimate_deg - before_estimate_deg_,
                                                 truth_deg - before_truth_deg_, press_events_,
-                                                std::max(press_slip_mm_[0], press_slip_mm_[1])});
+                                                std::max(press_slip_mm_[0], press_slip_mm_[1]),
+                                                std::abs(estimate_deg - rotation_deg),
+                                                rig_->telemetry().orientation_uncertainty_deg,
+                                                rig_->telemetry().orientation_trusted, press_cone_use_});
     result_.min_rotation_deg = std::min(result_.min_rotation_deg, rotation_deg);
     result_.max_rotation_deg = std::max(result_.max_rotation_deg, rotation_deg);
   }
@@ -131,7 +135,13 @@ class Episode {
         }
       }
     }
-    if (out.event == Event::turn_started) ++result_.turns_executed;
+    if (out.event == Event::turn_started) {
+      ++result_.turns_executed;
+      if (out.planned_friction) {
+        const FrictionCheck& f = *out.planned_friction;
+        press_cone_use_ = std::max(f.normal_angle_rad[0], f.normal_angle_rad[1]) / f.cone_half_angle_rad;
+      }
+    }
     if (out.event == Event::turn_refused) ++result_.refusals[static_cast<std::size_t>(out.refusal)];
   }
 
@@ -151,6 +161,7 @@ class Episode {
   double before_estimate_deg_ = 0.0;
   std::uint32_t press_events_ = 0;
   std::array<double, 2> press_slip_mm_{};  ///< each distal pad's true slip over the press
+  double press_cone_use_ = 0.0;
 };
 
 }  // namespace

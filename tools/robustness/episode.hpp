@@ -40,6 +40,13 @@ struct PressRecord {
   std::uint32_t events = 0;
   /// How far the object slid on the distal pad that slid more, by the truth, over the press.
   double true_slip_mm = 0.0;
+  /// After the press: |φ − the true rotation since the grasp|, and what the core said of φ.
+  double error_deg = 0.0;
+  double uncertainty_deg = 0.0;
+  bool trusted = true;
+  /// Of the turn executed in the press: the larger contact's angle to its normal over the cone's
+  /// half-angle (S_G holds below 1); 0 when none was executed.
+  double cone_use = 0.0;
 
   bool saw(Event e) const { return (events >> static_cast<unsigned>(e) & 1u) != 0; }
   double slip_deg() const;

@@ -85,6 +85,8 @@ void Row::add(const EpisodeResult& result) {
       ++slipped_presses;
       slipped = true;
     }
+    if (p.error_deg > p.uncertainty_deg + kEstimateResolutionDeg) ++error_beyond_uncertainty;
+    if (p.error_deg >= kEstimateBoundDeg && p.trusted) ++trusted_beyond_bound;
     const bool seen = p.saw(Event::slip);
     if (p.slip_deg() > kSlipDeg || p.true_slip_mm > kSlidMm) {
       ++slips_to_find;
@@ -194,6 +196,16 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
                max, samples);
   std::fprintf(out, "  beyond %.0f°:           %d of %d grasped episodes, after some press\n", kEstimateBoundDeg,
                f.episodes_beyond_bound, f.grasped);
+  const Row& all = f.all;
+  std::fprintf(out, "  estimate honesty:    error beyond its reported uncertainty (+%.2f°) after %d presses (%.2f%%); "
+                    "%.0f° or more off while trusted after %d\n",
+               kEstimateResolutionDeg, all.error_beyond_uncertainty,
+               all.presses_judged > 0 ? 100.0 * all.error_beyond_uncertainty / all.presses_judged : 0.0,
+               kEstimateBoundDeg, all.trusted_beyond_bound);
+  std::fprintf(out, "  slip detector:       saw %d of the %d presses that slipped (%.0f° or %.1f mm by the truth); "
+                    "%.2f false alarms per 1,000 presses\n",
+               all.slips_found, all.slips_to_find, kSlipDeg, kSlidMm,
+               all.presses_judged > 0 ? 1000.0 * all.false_alarms / all.presses_judged : 0.0);
   if (f.worst_error_episode >= 0) {
     std::fprintf(out, "  largest error:       episode %d, after press %d while grasped: %s\n", f.worst_error_episode,
                  f.worst_error_press, f.worst_error_plan.c_str());

@@ -21,6 +21,9 @@ double percentile(std::vector<double>& values, double percent);
 
 /// The estimate's error the experiments hold to (the texel pitch bounds what is achievable).
 constexpr double kEstimateBoundDeg = 2.0;
+/// What the estimate resolves without any slip (its error over a whole session on the shipped
+/// objects stays within a few tenths of a degree).
+constexpr double kEstimateResolutionDeg = 0.25;
 
 struct FamilyFigures {
   int episodes = 0;
@@ -64,6 +67,11 @@ struct Row {
   int slips_to_find = 0;
   int slips_found = 0;
   int false_alarms = 0;
+  /// Whether the estimate's reported uncertainty tells the truth: presses after which the error
+  /// exceeded the uncertainty (by more than kEstimateResolutionDeg), and after which it was
+  /// kEstimateBoundDeg or more while the core still called the estimate trusted.
+  int error_beyond_uncertainty = 0;
+  int trusted_beyond_bound = 0;
 
   void add(const EpisodeResult& result);
 };
