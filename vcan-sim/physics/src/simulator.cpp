@@ -126,13 +126,13 @@ void Simulator::step(double dt_s) {
   }
 }
 
-void Simulator::apply_servo() {
-  mjData* d = h_->data;
+void Simulator::apply_servo(mjData* d, bool frozen) const {
   for (int f = 0; f < 2; ++f) {
     for (int p = 0; p < 2; ++p) {
       const int axis = kAxisOf[f][p];
       const double error = controller_.reference_rad(axis) - d->qpos[h_->joint_qpos[f][p]];
-      const double rate_error = controller_.reference_velocity_rad_s(axis) - d->qvel[h_->joint_dof[f][p]];
+      const double reference_rate = frozen ? 0.0 : controller_.reference_velocity_rad_s(axis);
+      const double rate_error = reference_rate - d->qvel[h_->joint_dof[f][p]];
       const double limit = config_.servo.torque_at_full_current_nm[p] * std::clamp(current_limit_a_[axis], 0.0, 1.0);
       const double torque = config_.servo.stiffness_nm_per_rad[p] * error +
                             config_.servo.damping_nm_s_per_rad[p] * rate_error;
@@ -144,7 +144,7 @@ void Simulator::apply_servo() {
 void Simulator::physics_step() {
   const double ts = h_->model->opt.timestep;
   controller_.advance(ts);
-  apply_servo();
+  apply_servo(h_->data, false);
   mj_step(h_->model, h_->data);
   if (!truth_.released) {
     // The hand-over: someone holds the object still until both fingers have it.

@@ -25,6 +25,8 @@
 #include <random>
 #include <vector>
 
+struct mjData_;  // MuJoCo's mjData
+
 namespace sdh::sim {
 
 /// The joint servo: a PD loop on the pose controller's reference, its torque limited by the
@@ -120,7 +122,9 @@ class Simulator {
  private:
   struct Handles;
   void physics_step();
-  void apply_servo();
+  /// Drives the fingers of `d` towards the pose controller's reference; `frozen`: towards
+  /// where the reference is now, at rest.
+  void apply_servo(mjData_* d, bool frozen) const;
   void read_contacts();
   void update_drop(double dt_s);
 
