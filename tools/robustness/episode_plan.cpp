@@ -612,7 +612,7 @@ EpisodePlan plan_episode(std::uint64_t seed, int index, Draw draw) {
   if (draw == Draw::v1) {
     object = object_toml_v1(random, plan.family);
     // The hand-over before the weight counted: let go at a 0.3 N touch, never out of patience.
-    plan.sim.weight_factor = 0.0;
+    plan.sim.trial_release = false;
     plan.sim.release_patience_s = std::numeric_limits<double>::infinity();
     plan.pinch_above_centre_mm = std::numeric_limits<double>::quiet_NaN();
   } else {

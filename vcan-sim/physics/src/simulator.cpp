@@ -27,6 +27,7 @@ struct PadGeomInfo {
 struct Simulator::Handles {
   mjModel* model = nullptr;
   mjData* data = nullptr;
+  mjData* trial = nullptr;  ///< the trial release's scratch copy of data
   int object_geom = -1;
   int object_body = -1;
   std::array<int, 3> object_qpos{};
@@ -36,6 +37,7 @@ struct Simulator::Handles {
   std::array<std::array<int, 2>, 2> actuator{};
   std::vector<PadGeomInfo> pad_of_geom;
   ~Handles() {
+    if (trial != nullptr) mj_deleteData(trial);
     if (data != nullptr) mj_deleteData(data);
     if (model != nullptr) mj_deleteModel(model);
   }
@@ -79,6 +81,7 @@ Simulator::Simulator(const Scenario& scenario, const SimConfig& config)
   current_limit_a_.fill(config.current_limit_a);
   h_->model = load_model(mjcf_);
   h_->data = mj_makeData(h_->model);
+  if (config.trial_release) h_->trial = mj_makeData(h_->model);
   const mjModel* m = h_->model;
   h_->object_geom = id_of(m, mjOBJ_GEOM, "object");
   h_->object_body = id_of(m, mjOBJ_BODY, kObjectBody);
@@ -104,9 +107,6 @@ Simulator::Simulator(const Scenario& scenario, const SimConfig& config)
     }
   }
   const ObjectSpec& o = scenario.object;
-  constexpr double kGravity_m_s2 = 9.81;  // the model's, make_mjcf
-  hold_force_n_ = std::max(config.release_force_n,
-                           config.weight_factor * o.mass_kg * kGravity_m_s2 / (2.0 * o.mu_true));
   fixture_pose_ = {o.x_mm / kMm, o.z_mm / kMm, o.angle_rad};
   for (int k = 0; k < 3; ++k) h_->data->qpos[h_->object_qpos[k]] = fixture_pose_[k];
   mj_forward(h_->model, h_->data);
@@ -231,15 +231,22 @@ void Simulator::update_drop(double dt_s) {
     for (int f = 0; f < 2; ++f) grip_force_n_[f] += follow * (finger_force(f) - grip_force_n_[f]);
     const auto both_at = [&](double force_n) { return grip_force_n_[0] >= force_n && grip_force_n_[1] >= force_n; };
     const bool touched = both_at(config_.release_force_n);
-    gripped_s_ = both_at(hold_force_n_) ? gripped_s_ + dt_s : 0.0;
     touched_s_ = touched ? touched_s_ + dt_s : 0.0;
+    const bool gripped = touched_s_ >= config_.release_average_s;
     if (patience_s_ >= 0.0) {
       patience_s_ += dt_s;
-    } else if (touched_s_ >= config_.release_average_s) {
+    } else if (gripped) {
       patience_s_ = 0.0;
     }
-    const bool out_of_patience = patience_s_ >= config_.release_patience_s && touched;
-    if (gripped_s_ >= config_.release_average_s || out_of_patience) {
+    since_trial_s_ += dt_s;
+    bool let_go = patience_s_ >= config_.release_patience_s && touched;
+    if (!config_.trial_release) {
+      let_go = let_go || gripped;
+    } else if (!let_go && gripped && since_trial_s_ >= config_.trial_interval_s - 1e-9) {
+      since_trial_s_ = 0.0;
+      let_go = trial_holds();
+    }
+    if (let_go) {
       truth_.released = true;
       release_z_mm_ = truth_.object_z_mm;
     }
@@ -255,6 +262,34 @@ void Simulator::update_drop(double dt_s) {
     truth_.dropped = true;
     truth_.dropped_at_s = truth_.time_s;
   }
+}
+
+bool Simulator::trial_holds() {
+  ++release_trials_;
+  const mjModel* m = h_->model;
+  mjData* t = h_->trial;
+  mj_copyData(t, m, h_->data);
+  const auto pose = [&] {
+    return std::array<double, 3>{t->qpos[h_->object_qpos[0]], t->qpos[h_->object_qpos[1]], t->qpos[h_->object_qpos[2]]};
+  };
+  const long steps = std::max(2L, std::lround(config_.trial_duration_s / m->opt.timestep));
+  const long half = steps / 2;
+  std::array<double, 3> settled{};
+  for (long i = 1; i <= steps; ++i) {
+    apply_servo(t, true);
+    mj_step(m, t);
+    if (i < half) continue;  // the first half: the object settles into the grip
+    const std::array<double, 3> now = pose();
+    if (i == half) {
+      settled = now;
+      continue;
+    }
+    const double moved_mm = std::hypot(now[0] - settled[0], now[1] - settled[1]) * kMm;
+    if (moved_mm >= config_.trial_tolerance_mm || std::abs(now[2] - settled[2]) >= config_.trial_tolerance_rad) {
+      return false;
+    }
+  }
+  return true;
 }
 
 JointReadings Simulator::joint_readings() {

@@ -177,10 +177,11 @@ double until_released(Simulator& sim, double limit_s) {
 
 }  // namespace
 
-TEST_CASE("The hand-over holds a heavy object until the grip could carry its weight") {
+TEST_CASE("The hand-over holds a heavy object gripped too weakly until the grip carries it") {
   const Scenario s = heavy_block();
   SimConfig config;
-  config.release_patience_s = 1e9;  // only the grip decides here
+  REQUIRE(config.trial_release);
+  config.release_patience_s = 1e9;  // only the trials decide here
   Simulator sim(s, config);
   // About 1 N per finger: a firm touch, half of what the weight wants.
   sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.4));
@@ -189,6 +190,7 @@ TEST_CASE("The hand-over holds a heavy object until the grip could carry its wei
   REQUIRE(grasp_force_n(sim.truth()) > config.release_force_n);
   REQUIRE(grasp_force_n(sim.truth()) < carrying_force_n(s.object));
   CHECK_FALSE(sim.truth().released);
+  CHECK(sim.release_trials() > 40);  // one each 0.05 s: they saw it slide every time
   CHECK(sim.truth().object_z_mm == Approx(s.object.z_mm).margin(0.01));
   // Squeezed harder, past the weight's share: let go, and the grip holds it.
   sim.set_targets(flat_pinch(HandGeometry{}, s.object, 1.6));
@@ -204,7 +206,7 @@ TEST_CASE("The hand-over holds a heavy object until the grip could carry its wei
 TEST_CASE("The hand-over lets go after its patience, and a grip too weak for the weight lets the object slide") {
   const Scenario s = heavy_block();
   const SimConfig config;
-  REQUIRE(config.weight_factor == 1.0);
+  REQUIRE(config.trial_release);
   Simulator sim(s, config);
   sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.4));
   sim.start_move();
@@ -224,13 +226,14 @@ TEST_CASE("The hand-over lets go after its patience, and a grip too weak for the
   CHECK(sim.truth().object_z_mm < s.object.z_mm - 2.0);
 }
 
-TEST_CASE("Without the weight's share the hand-over lets go of a heavy object at a touch, as before") {
+TEST_CASE("Without the trial the hand-over lets go of a heavy object at a touch, as before") {
   const Scenario s = heavy_block();
   SimConfig config;
-  config.weight_factor = 0.0;
+  config.trial_release = false;
   Simulator sim(s, config);
   sim.set_targets(flat_pinch(HandGeometry{}, s.object, 0.4));
   sim.start_move();
   CHECK(until_released(sim, 1.5) < 0.9);
   CHECK(sim.truth().released);
+  CHECK(sim.release_trials() == 0);
 }

@@ -21,6 +21,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <random>
 #include <vector>
@@ -56,24 +57,43 @@ struct SimConfig {
   double current_limit_a = 0.5;  ///< the library's moving current
   double encoder_resolution_rad = deg_to_rad(0.01);
   double encoder_noise_rad = deg_to_rad(0.005);
-  /// The hand-over fixture lets go once each finger's normal force on the object (both its
-  /// pads), averaged over release_average_s (first order), has stayed for release_average_s at
-  /// or above the larger of release_force_n and weight_factor · m·g / (2·μ_true): a person
-  /// handing an object over lets go of a grip they feel, not of a finger that knocks against it
-  /// and bounces off, and of a heavy object only once the grip feels firm enough to carry it.
-  /// Averaged, because against the held object a pad's contact comes and goes from one step to
-  /// the next.
+  /// The hand-over fixture holds the object still until both fingers grip it: each finger's
+  /// normal force on the object (both its pads), averaged over release_average_s (first order),
+  /// has stayed at or above release_force_n for release_average_s. Averaged, because against
+  /// the held object a pad's contact comes and goes from one step to the next: a person handing
+  /// an object over lets go of a grip they feel, not of a finger that knocks against it and
+  /// bounces off.
   double release_force_n = 0.3;
   double release_average_s = 0.05;
-  /// m·g / (2·μ_true) is the normal force per finger at which friction on both sides carries
-  /// the weight exactly. 1.0 lets go at that point and no later: the grip could hold the object,
-  /// with no margin, so a controller that then loosens it lets it slide. 0 is the hand-over
-  /// before the weight counted (a 0.3 N touch let go of objects up to 60 g; a 250 g one then
-  /// dropped before the controller held it). For the shipped objects (20–30 g, μ 0.5–0.65)
-  /// the weight's share is below release_force_n, so they are let go of as before.
-  double weight_factor = 1.0;
-  /// A person does not hold on forever: once both fingers have gripped at release_force_n for
-  /// release_average_s (where the fixture let go before the weight counted), it lets go after
+  /// What the person then does. false: lets go at once (the hand-over before the weight
+  /// counted, kept for the v1 draw: a 0.3 N touch let go of objects up to 60 g, a 250 g one
+  /// dropped). true: lets go when they feel the hand carry the object. Every trial_interval_s
+  /// while the fingers grip, a copy of the state is stepped for trial_duration_s with the
+  /// object free and the fingers' servo holding their references where they are now (at rest).
+  /// In the trial's first half the object settles into the grip; the fixture lets go only if
+  /// in its second half the object then moved less than trial_tolerance_mm and turned less
+  /// than trial_tolerance_rad: the hand carries it. The trial sees what the contacts do (pads
+  /// above the object's equator push it down, a taper squeezes it out), which a force
+  /// threshold such as m·g / (2·μ) does not. It draws no random numbers and leaves the real
+  /// state alone, so episodes stay what they were drawn to be.
+  bool trial_release = true;
+  /// As often as the grip's average settles (release_average_s): a grip that has firmed up is
+  /// let go of within 0.05 s. While they run, the trials add up to twice the physics
+  /// (duration / interval; a trial that sees a slide stops there), only during the hand-over.
+  double trial_interval_s = 0.05;
+  /// Two halves of 0.05 s. Settling: the fixture holds the object where the closing fingers
+  /// met it, not where their forces balance, so a carried object shifts by 0.5–2 mm and turns
+  /// by up to several degrees once free (measured on the wide draw), done within about 0.05 s.
+  /// Resting: in the second half, an object that friction lets down at 0.5% of g (0.05 m/s²)
+  /// already moves 0.2 mm.
+  double trial_duration_s = 0.1;
+  /// Over the trial's second half. Measured on the wide draw (about 700 trials, each judged by
+  /// whether the object had come to rest after 0.4 s): the carried moved up to 0.1 mm and
+  /// 0.3° (a few up to 0.5 mm, still settling: their next trial decides), the sliding more
+  /// than 0.5 mm and 0.5°; two slow creeps pass either way.
+  double trial_tolerance_mm = 0.2;
+  double trial_tolerance_rad = deg_to_rad(0.5);
+  /// A person does not hold on forever: once both fingers grip (as above), they let go after
   /// release_patience_s anyway, as soon as both still grip at release_force_n. An object the
   /// hand grips too weakly for its weight then slides, and the controller has to cope. 1 s is
   /// several times what the core's closing takes from the first touch to F_d (0.1–0.3 s on the
@@ -118,13 +138,17 @@ class Simulator {
   double time_s() const { return truth_.time_s; }
   const PoseController& controller() const { return controller_; }
   const std::string& mjcf() const { return mjcf_; }
+  /// How many trial releases the hand-over has made (SimConfig::trial_release).
+  int release_trials() const { return release_trials_; }
 
  private:
   struct Handles;
   void physics_step();
   /// Drives the fingers of `d` towards the pose controller's reference; `frozen`: towards
-  /// where the reference is now, at rest.
+  /// where the reference is now, at rest (the trial release).
   void apply_servo(mjData_* d, bool frozen) const;
+  /// The trial release: whether the hand carries the object if the fixture lets go now.
+  bool trial_holds();
   void read_contacts();
   void update_drop(double dt_s);
 
@@ -140,10 +164,10 @@ class Simulator {
   double carry_s_ = 0.0;
   double release_z_mm_ = 0.0;
   std::array<double, 2> grip_force_n_{};  ///< each finger's averaged force on the held object
-  double hold_force_n_ = 0.0;  ///< the averaged force per finger at which the fixture lets go
-  double gripped_s_ = 0.0;  ///< how long both averages have been at hold_force_n_ or above
   double touched_s_ = 0.0;  ///< how long both averages have been at release_force_n or above
   double patience_s_ = -1.0;  ///< time since both gripped at release_force_n; negative before
+  double since_trial_s_ = std::numeric_limits<double>::infinity();
+  int release_trials_ = 0;
   std::array<double, 2> no_contact_s_{};
   std::array<double, 3> fixture_pose_{};
   std::vector<double> jac_a_, jac_b_;
