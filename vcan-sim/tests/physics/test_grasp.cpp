@@ -203,6 +203,53 @@ TEST_CASE("The hand-over holds a heavy object gripped too weakly until the grip 
   CHECK(sim.truth().object_z_mm > s.object.z_mm - 1.0);
 }
 
+TEST_CASE("The hand-over lets go of an object gripped firmly at its first trial") {
+  for (const Scenario& s : {for_flat_pinch("wood_block"), heavy_block()}) {
+    CAPTURE(s.object.mass_kg);
+    const SimConfig config;
+    Simulator sim(s, config);
+    sim.set_targets(flat_pinch(HandGeometry{}, s.object, 1.6));
+    sim.start_move();
+    CHECK(until_released(sim, 2.0) < 2.0);
+    REQUIRE(sim.truth().released);
+    CHECK(sim.release_trials() == 1);
+    run(sim, 1.0);
+    CHECK_FALSE(sim.truth().dropped);
+    CHECK(sim.truth().object_z_mm > s.object.z_mm - 1.0);
+  }
+}
+
+TEST_CASE("The hand-over's trials leave the real state alone") {
+  // The same weak grip of the heavy block twice: once with trials that see it slide, once with
+  // a fixture that never lets go and makes none. The held object, the fingers and the sensors
+  // must not tell the two apart.
+  const Scenario s = heavy_block();
+  SimConfig trying;
+  trying.release_patience_s = 1e9;
+  SimConfig never = trying;
+  never.trial_release = false;
+  never.release_force_n = 1e9;
+  Simulator a(s, trying);
+  Simulator b(s, never);
+  for (Simulator* sim : {&a, &b}) {
+    sim->set_targets(flat_pinch(HandGeometry{}, s.object, 0.4));
+    sim->start_move();
+  }
+  for (int i = 0; i < 2000; ++i) {
+    a.step(0.001);
+    b.step(0.001);
+    if (i % 10 != 0) continue;
+    INFO("t " << a.time_s());
+    REQUIRE(truth_json_line(a.truth()) == truth_json_line(b.truth()));
+    REQUIRE(a.joint_readings().angle_rad == b.joint_readings().angle_rad);
+    REQUIRE(a.tactile_frame() == b.tactile_frame());
+  }
+  CHECK(a.release_trials() > 20);
+  CHECK(b.release_trials() == 0);
+  CHECK_FALSE(a.truth().released);
+  CHECK(a.truth().object_z_mm == s.object.z_mm);
+}
+
 TEST_CASE("The hand-over lets go after its patience, and a grip too weak for the weight lets the object slide") {
   const Scenario s = heavy_block();
   const SimConfig config;
