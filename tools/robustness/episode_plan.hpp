@@ -18,10 +18,11 @@ namespace sdh::robustness {
 ///
 /// - v1: the first draw, kept so that its figures stay reproducible: the same random stream
 ///   gives the same episodes for a seed and an index, with the hand-over that let go at a touch
-///   (SimConfig::weight_factor 0). Five families, 27–40 mm across, 15–60 g, μ_true 0.45–0.9.
+///   (SimConfig::trial_release false). Five families, 27–40 mm across, 15–60 g, μ_true 0.45–0.9.
 /// - wide: objects nobody tuned the controller to: nine families, 12–56 mm across, 15–300 g
 ///   (log-uniform), μ_true 0.40–0.9, pinched above and below the centre of mass, and the
-///   hand-over that waits for a grip that could carry the weight (SimConfig's defaults).
+///   hand-over that lets go once a trial release shows the hand carrying the object, or after
+///   its patience anyway (SimConfig's defaults).
 enum class Draw { v1, wide };
 const char* to_string(Draw draw);
 
