@@ -57,7 +57,8 @@ std::string csv_header() {
     for (int i = 1; i <= 4; ++i) h.cell(std::string(array) + "_" + std::to_string(i));
   }
   for (const char* name : {"squeeze_mm", "queued_steps", "faults", "joint_link", "tactile_link",
-                           "joints_age_s", "tactile_age_s"}) {
+                           "joints_age_s", "tactile_age_s", "contact_along_mm_1", "contact_along_mm_2", "slip",
+                           "slip_distance_mm", "grip_raise_n", "orientation_uncertainty_deg", "orientation_trusted"}) {
     h.cell(name);
   }
   return h.finish();
@@ -88,6 +89,12 @@ std::string csv_row(const TelemetryRecord& r) {
   row.text(r.tactile_link);
   row.number(r.joints_age_s);
   row.number(r.tactile_age_s);
+  row.numbers(r.contact_along_mm);
+  row.text(r.slip);
+  row.number(r.slip_distance_mm);
+  row.number(r.grip_raise_n);
+  row.number(r.orientation_uncertainty_deg);
+  row.flag(r.orientation_trusted);
   return row.finish();
 }
 

@@ -60,6 +60,17 @@ class FieldReader {
     }
     out = values;
   }
+  /// An object of the daemon's own (the slip's evidence), or null: its kind and distance.
+  void slip(const char* name, std::optional<std::string>& kind, std::optional<double>& distance_mm) {
+    const json* v = find(name);
+    if (!v || v->is_null()) return;
+    if (!v->is_object()) return fail(name, "expected an object or null");
+    FieldReader inner(*v);
+    inner.text("kind", kind);
+    inner.number("distance_mm", distance_mm);
+    if (!inner.error().empty()) return fail(name, inner.error());
+    if (!kind) return fail(name, "expected a kind");
+  }
   void names(const char* name, std::optional<std::vector<std::string>>& out) {
     const json* v = find(name);
     if (!v) return;
@@ -128,6 +139,11 @@ TelemetryParse parse_telemetry_line(std::string_view line) {
   f.text("tactile_link", r.tactile_link);
   f.number("joints_age_s", r.joints_age_s);
   f.number("tactile_age_s", r.tactile_age_s);
+  f.numbers("contact_along_mm", r.contact_along_mm);
+  f.slip("slip", r.slip, r.slip_distance_mm);
+  f.number("grip_raise_n", r.grip_raise_n);
+  f.number("orientation_uncertainty_deg", r.orientation_uncertainty_deg);
+  f.flag("orientation_trusted", r.orientation_trusted);
   if (!f.error().empty()) return {std::nullopt, f.error()};
   return {std::move(r), ""};
 }

@@ -37,6 +37,12 @@ struct TelemetryRecord {
   std::optional<std::string> tactile_link;
   std::optional<double> joints_age_s;  ///< age of the newest joint reading
   std::optional<double> tactile_age_s;
+  std::optional<std::array<double, 2>> contact_along_mm;  ///< each pad's contact from its joint end
+  std::optional<std::string> slip;            ///< the kind of a slip seen that tick; absent (null) when none
+  std::optional<double> slip_distance_mm;     ///< how far its contact moved
+  std::optional<double> grip_raise_n;         ///< how far slips have raised the force band
+  std::optional<double> orientation_uncertainty_deg;
+  std::optional<bool> orientation_trusted;
 };
 
 struct TelemetryParse {

@@ -180,7 +180,13 @@ std::vector<ViewRow> UiModel::rows() const {
                       ? "waiting for telemetry"
                       : text(t.state) + "   grasped " + yes_no(t.grasped) + "   command " + text(t.command),
                   Tone::normal});
-  rows.push_back({"orientation φ", fixed(t.orientation_deg, 2, "°"), Tone::normal});
+  // The estimate with how far it may be off; one the core no longer trusts is worth the eye.
+  const bool untrusted = t.grasped.value_or(false) && !t.orientation_trusted.value_or(true);
+  std::string orientation = fixed(t.orientation_deg, 2, "°");
+  if (t.orientation_uncertainty_deg && t.grasped.value_or(false)) {
+    orientation += " ± " + fixed(t.orientation_uncertainty_deg, 1, "°") + (untrusted ? "  not trusted" : "");
+  }
+  rows.push_back({"orientation φ", orientation, untrusted ? Tone::warning : Tone::normal});
   const auto pad = [&](std::size_t i) {
     return t.pad_force_n ? std::optional<double>((*t.pad_force_n)[i]) : std::nullopt;
   };

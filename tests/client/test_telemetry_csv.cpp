@@ -30,7 +30,8 @@ TEST_CASE("the header names every column, arrays one column per element", "[clie
       "tick,time_s,state,command,event,refusal,grasped,orientation_deg,contact_segment_deg,pad_force_n_1,pad_force_n_2,"
       "grasp_force_n,s_f,s_g,s_g_turn,joints_deg_1,joints_deg_2,joints_deg_3,joints_deg_4,targets_deg_1,targets_deg_2,"
       "targets_deg_3,targets_deg_4,squeeze_mm,queued_steps,faults,joint_link,tactile_link,joints_age_s,"
-      "tactile_age_s\n");
+      "tactile_age_s,contact_along_mm_1,contact_along_mm_2,slip,slip_distance_mm,grip_raise_n,"
+      "orientation_uncertainty_deg,orientation_trusted\n");
 }
 
 TEST_CASE("a full record's row", "[client][csv]") {
@@ -58,10 +59,16 @@ TEST_CASE("a full record's row", "[client][csv]") {
   r.tactile_link = "bringup";
   r.joints_age_s = 0.002;
   r.tactile_age_s = 0.25;
+  r.contact_along_mm = {{12.5, 30.25}};
+  r.slip = "slide";
+  r.slip_distance_mm = 0.9;
+  r.grip_raise_n = 0.5;
+  r.orientation_uncertainty_deg = 0.75;
+  r.orientation_trusted = true;
   const std::string row = csv_row(r);
   CHECK(row ==
         "42,12.5,grasp,cw,turn_refused,friction,1,-14.88,-9.5,2.25,0,1.125,0,1,0,-10,20,5,-2.5,-9,21,6,-1.5,1,3,"
-        "tactile_stale bus_off,up,bringup,0.002,0.25\n");
+        "tactile_stale bus_off,up,bringup,0.002,0.25,12.5,30.25,slide,0.9,0.5,0.75,1\n");
   CHECK(cells(row) == cells(csv_header()));
 }
 
@@ -72,7 +79,7 @@ TEST_CASE("absent fields are empty cells, NaN is nan, no faults an empty cell", 
   r.faults = std::vector<std::string>{};
   const std::string row = csv_row(r);
   CHECK(cells(row) == cells(csv_header()));
-  CHECK(row == "1,,,,,,,nan,,,,,,,,,,,,,,,,,,,,,,\n");
+  CHECK(row == "1,,,,,,,nan,,,,,,,,,,,,,,,,,,,,,,,,,,,,,\n");
 }
 
 TEST_CASE("cells with separators or quotes are quoted", "[client][csv]") {

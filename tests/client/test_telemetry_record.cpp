@@ -18,7 +18,10 @@ const std::string kFullLine =
     "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":true,\"s_g_turn\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
     "\"targets_deg\":[-9.000,21.000,6.000,-1.500],\"squeeze_mm\":1.000,\"queued_steps\":3,"
     "\"faults\":[\"tactile_stale\",\"bus_off\"],\"joint_link\":\"up\",\"tactile_link\":\"bringup\","
-    "\"joints_age_s\":0.002,\"tactile_age_s\":0.250}";
+    "\"joints_age_s\":0.002,\"tactile_age_s\":0.250,\"contact_along_mm\":[12.500,30.250],"
+    "\"slip\":{\"kind\":\"slide\",\"pad\":1,\"distance_mm\":0.900,\"speed_mm_s\":4.500,\"force_drop_n\":0.100,"
+    "\"along_mm\":[-0.800,-0.900]},\"grip_raise_n\":0.500,\"orientation_uncertainty_deg\":0.750,"
+    "\"orientation_trusted\":true}";
 
 }  // namespace
 
@@ -54,6 +57,25 @@ TEST_CASE("every field of a watch line", "[client][telemetry]") {
   CHECK(r.tactile_link == "bringup");
   CHECK(*r.joints_age_s == Approx(0.002));
   CHECK(*r.tactile_age_s == Approx(0.25));
+  REQUIRE(r.contact_along_mm);
+  CHECK((*r.contact_along_mm)[1] == Approx(30.25));
+  CHECK(r.slip == "slide");
+  CHECK(*r.slip_distance_mm == Approx(0.9));
+  CHECK(*r.grip_raise_n == Approx(0.5));
+  CHECK(*r.orientation_uncertainty_deg == Approx(0.75));
+  CHECK(r.orientation_trusted == true);
+}
+
+TEST_CASE("a tick without a slip has slip null: no kind, no distance", "[client][telemetry]") {
+  const TelemetryParse p = parse_telemetry_line("{\"tick\":7,\"slip\":null}");
+  REQUIRE(p.record);
+  CHECK_FALSE(p.record->slip);
+  CHECK_FALSE(p.record->slip_distance_mm);
+  const TelemetryParse bad = parse_telemetry_line("{\"tick\":7,\"slip\":{\"distance_mm\":1.0}}");
+  CHECK_FALSE(bad.record);
+  CHECK(bad.error == "field 'slip': expected a kind");
+  const TelemetryParse wrong = parse_telemetry_line("{\"tick\":7,\"slip\":{\"kind\":3}}");
+  CHECK(wrong.error == "field 'slip': field 'kind': expected a string");
 }
 
 TEST_CASE("absent fields stay absent, unknown fields are ignored", "[client][telemetry]") {

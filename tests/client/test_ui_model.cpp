@@ -42,6 +42,20 @@ UiModel watching() {
 
 }  // namespace
 
+TEST_CASE("the estimate shows its uncertainty, and says when it is no longer trusted", "[client][ui]") {
+  UiModel m = watching();
+  std::string line = telemetry();
+  line.insert(line.size() - 1, ",\"orientation_uncertainty_deg\":0.420,\"orientation_trusted\":true");
+  m.on_line(line);
+  CHECK(value(m, "orientation φ") == "-14.88° ± 0.4°");
+  CHECK(tone(m, "orientation φ") == Tone::normal);
+  line = telemetry();
+  line.insert(line.size() - 1, ",\"orientation_uncertainty_deg\":2.600,\"orientation_trusted\":false");
+  m.on_line(line);
+  CHECK(value(m, "orientation φ") == "-14.88° ± 2.6°  not trusted");
+  CHECK(tone(m, "orientation φ") == Tone::warning);
+}
+
 TEST_CASE("a telemetry line fills the view", "[client][ui]") {
   UiModel m = watching();
   CHECK(value(m, "daemon") == "connected to /run/test.sock");
