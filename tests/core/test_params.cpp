@@ -42,6 +42,17 @@ TEST_CASE("each inconsistency is rejected with the field it concerns", "[params]
       {"lost_force_n", [](CoreConfig& c) { c.params.lost_force_n = 1.6; }},
       {"open_pose", [](CoreConfig& c) { c.params.open_pose.distal_rad = deg_to_rad(95.0); }},
       {"move_timeout_s", [](CoreConfig& c) { c.params.move_timeout_s = 0.1; }},
+      {"pad_tip_margin_mm", [](CoreConfig& c) { c.params.pad_tip_margin_mm = 30.0; }},
+      {"pad_joint_margin_mm", [](CoreConfig& c) { c.params.pad_joint_margin_mm = -1.0; }},
+      {"slip_creep_mm", [](CoreConfig& c) { c.params.slip.creep_mm = 0.0; }},
+      {"slip_force_drop_fraction", [](CoreConfig& c) { c.params.slip.force_drop_fraction = 1.0; }},
+      {"slip_rolling_mm", [](CoreConfig& c) { c.params.slip.rolling_mm = std::nan(""); }},
+      {"slip_quiet_s", [](CoreConfig& c) { c.params.slip_quiet_s = -1.0; }},
+      {"grip_step_n", [](CoreConfig& c) { c.params.grip_step_n = -0.5; }},
+      {"max_grip_force_n", [](CoreConfig& c) { c.params.max_grip_force_n = 4.0; }},  // below F_max
+      {"handover_hold_s", [](CoreConfig& c) { c.params.handover_hold_s = -1.0; }},
+      {"uncertainty_per_turn", [](CoreConfig& c) { c.params.uncertainty_per_turn = -0.1; }},
+      {"trusted_uncertainty_deg", [](CoreConfig& c) { c.params.trusted_uncertainty_rad = 0.0; }},
   };
   for (const Case& c : cases) {
     CoreConfig config{};
