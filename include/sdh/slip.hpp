@@ -70,10 +70,9 @@ class SlipDetector {
  public:
   explicit SlipDetector(const SlipParams& params) : params_(params) {}
 
-  /// A new frame taken at `frame_time_s` with both pads in contact; `still` when nothing moved
-  /// the fingers since the last call (no new targets, the last move settled). A frame while not
-  /// still, or the first still one, only takes the reference.
-  SlipReport observe(double frame_time_s, const std::array<Contact, 2>& contacts, bool still);
+  /// A new frame taken at `frame_time_s`, both pads in contact, the fingers still since the
+  /// reference was taken. The first frames after a reset only take the reference.
+  SlipReport observe(double frame_time_s, const std::array<Contact, 2>& contacts);
   /// Forget the reference: contacts lost, grasp ended, or the fingers were moved.
   void reset() { have_reference_ = false; }
 

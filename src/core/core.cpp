@@ -465,7 +465,8 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     const double room_mm = pad_edge_room_mm(along);
     if (p.enforce_pad_edge && room_mm < 0.0 && room_mm <= pad_edge_room_mm(in.contacts[i].along_mm))
       return refuse(Refusal::pad_edge);
-    const PadPoint rolled = pad_point(config_.hand.tip_pad, along);
+    const PadPoint rolled =
+        pad_point(config_.hand.tip_pad, std::clamp(along, 0.0, config_.hand.tip_pad.surface_length_mm()));
     planned.point[i] = tip_point_to_world(then, rolled.position_mm);
     planned.normal[i] = tip_direction_to_world(then, rolled.normal);
   }
@@ -555,7 +556,7 @@ SlipReport Core::watch_for_slip(const Inputs& in, const Measurement& m) {
     return {};
   }
   if (in.targets_pending || frame_s < tactile_current_from_s_) return {};
-  return slip_detector_.observe(frame_s, in.contacts, true);
+  return slip_detector_.observe(frame_s, in.contacts);
 }
 
 void Core::react_to_slip(const Inputs& in, const SlipReport& slip, double sense, Outputs& out) {

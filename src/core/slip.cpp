@@ -30,11 +30,7 @@ const char* to_string(SlipKind kind) {
   return "?";
 }
 
-SlipReport SlipDetector::observe(double frame_time_s, const std::array<Contact, 2>& contacts, bool still) {
-  if (!still) {
-    have_reference_ = false;
-    return {};
-  }
+SlipReport SlipDetector::observe(double frame_time_s, const std::array<Contact, 2>& contacts) {
   Smoothed frame;
   for (int i = 0; i < 2; ++i) {
     frame.along_mm[i] = contacts[i].along_mm;

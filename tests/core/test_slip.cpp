@@ -48,7 +48,7 @@ SlipReport run_still(std::uint32_t seed, int frames, Change change) {
   Pads pads;
   for (int k = 0; k < frames; ++k) {
     change(pads, k);
-    const SlipReport r = detector.observe(k * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n), true);
+    const SlipReport r = detector.observe(k * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n));
     if (r.detected()) return r;
   }
   return {};
@@ -133,7 +133,7 @@ TEST_CASE("slip detector: a slow creep is found once it has gone the threshold, 
     for (int k = 0; k < 150 && found_at < 0; ++k) {
       pads.along_mm[0] += 0.5 * kFrame_s;
       pads.along_mm[1] += 0.5 * kFrame_s;
-      if (detector.observe(k * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n), true).detected()) found_at = k;
+      if (detector.observe(k * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n)).detected()) found_at = k;
     }
     if (found_at < 0) ++missed;
     else if (found_at * kFrame_s < 0.8) ++early;  // under half the threshold's distance
@@ -150,22 +150,19 @@ TEST_CASE("slip detector: a grasp force falling by a third at rest is a force dr
   CHECK(r.force_drop_n > 0.3 * 2.2);
 }
 
-TEST_CASE("slip detector: contacts that roll while the fingers move are not a slip at rest") {
+TEST_CASE("slip detector: contacts that rolled in a step are not a slip once the watch starts afresh") {
   SlipDetector detector{SlipParams{}};
   std::mt19937 random(5);
   Pads pads;
   int alarms = 0;
   for (int step = 0; step < 100; ++step) {
     // A step: the contacts roll 1.2 mm in 0.2 s, the fingers moving; then 0.3 s still.
-    for (int k = 0; k < 6; ++k) {
-      pads.along_mm[0] += 0.2;
-      pads.along_mm[1] -= 0.2;
-      alarms += detector.observe((step * 15 + k) * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n), false)
-                    .detected();
-    }
+    // The core starts the watch afresh after each step (Core::watch_for_slip).
+    pads.along_mm[0] += 1.2;
+    pads.along_mm[1] -= 1.2;
+    detector.reset();
     for (int k = 6; k < 15; ++k) {
-      alarms += detector.observe((step * 15 + k) * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n), true)
-                    .detected();
+      alarms += detector.observe((step * 15 + k) * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n)).detected();
     }
     if (pads.along_mm[0] > 35.0) pads = Pads{};
   }
