@@ -23,8 +23,8 @@ enum class SlipKind : std::uint8_t {
   creep = 3,
   /// Fingers still, the grasp force fell by more than the detector's fraction.
   force_drop = 4,
-  /// After a turn step, a contact moved along its pad unlike the rolling the previous step in the
-  /// same sense showed: the object did not roll with the fingertips.
+  /// After a turn step, a contact moved along its pad unlike the rolling the previous step showed
+  /// (reversed when the sense is): the object did not roll with the fingertips as it did.
   rolling = 5,
 };
 const char* to_string(SlipKind kind);
@@ -38,8 +38,8 @@ struct SlipParams {
   /// With the fingers still, a grasp force this fraction below what it was when they came to rest
   /// is a slip: the object left part of the pads.
   double force_drop_fraction = 0.3;
-  /// After a step, a contact's motion along its pad this far from the previous step's (in the
-  /// same sense) is a slip. A flat side at the friction cone's edge rolls irregularly: on the
+  /// After a step, a contact's motion along its pad this far from the previous step's (reversed
+  /// when the sense is) is a slip. A flat side at the friction cone's edge rolls irregularly: on the
   /// emulator the contacts of a prism held in place (its estimate within 0.05° of the truth)
   /// jumped 1.2–1.5 mm from one step's rolling to the next, as the truth's contacts did.
   double rolling_mm = 2.0;
@@ -78,7 +78,8 @@ class SlipDetector {
 
   /// The rolling test after a step: `moved_mm` is how far each contact moved along its pad over
   /// the step, `expected_mm` the motion a non-slipping object would have given (the previous
-  /// step's, in the same sense). Not fed when there is no previous step to compare with.
+  /// step's, reversed when the sense is: both per counter-clockwise step). Not fed when there is
+  /// no previous step to compare with.
   SlipReport check_rolling(const std::array<double, 2>& moved_mm, const std::array<double, 2>& expected_mm,
                            double duration_s) const;
 
