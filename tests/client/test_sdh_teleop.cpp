@@ -237,7 +237,8 @@ TEST_CASE("record writes a header and one row per line for --seconds of daemon t
   CHECK(rows[0].find("joints_deg_1,joints_deg_2,joints_deg_3,joints_deg_4") != std::string::npos);
   CHECK(
       rows[1] ==
-      "1,10,grasp,none,none,none,1,-1.25,-0.75,2,2.1,2.05,1,1,,-10,20,5,-2.5,-10,20,5,-2.5,0.1,0,,up,up,0.001,0.02");
+      "1,10,grasp,none,none,none,1,-1.25,-0.75,2,2.1,2.05,1,1,,-10,20,5,-2.5,-10,20,5,-2.5,0.1,0,,up,up,0.001,0.02"
+      ",,,,,,,");  // the fake daemon's lines carry no contacts along the pads, slip, grip raise or uncertainty
   CHECK(rows[3].starts_with("3,10.2,"));
   remove_temporary_directory(directory);
 }
