@@ -74,7 +74,7 @@ class SlipDetector {
   /// reference was taken. The first frames after a reset only take the reference.
   SlipReport observe(double frame_time_s, const std::array<Contact, 2>& contacts);
   /// Forget the reference: contacts lost, grasp ended, or the fingers were moved.
-  void reset() { have_reference_ = false; }
+  void reset() { reference_count_ = 0; }
 
   /// The rolling test after a step: `moved_mm` is how far each contact moved along its pad over
   /// the step, `expected_mm` the motion a non-slipping object would have given (the previous
@@ -82,8 +82,6 @@ class SlipDetector {
   /// no previous step to compare with.
   SlipReport check_rolling(const std::array<double, 2>& moved_mm, const std::array<double, 2>& expected_mm,
                            double duration_s) const;
-
-  const SlipParams& params() const { return params_; }
 
  private:
   struct Smoothed {
@@ -101,8 +99,7 @@ class SlipDetector {
   /// The last frame whose contacts were within a quarter of creep_mm of the reference: the speed
   /// is reckoned from there, when the slip began, not from when the fingers came to rest.
   double unmoved_time_s_ = 0.0;
-  bool have_reference_ = false;  ///< still frames are being taken in
-  int reference_count_ = 0;      ///< of them in `reference_`; the reference is whole at reference_frames
+  int reference_count_ = 0;  ///< still frames in `reference_` since the reset; whole at reference_frames
 };
 
 }  // namespace sdh

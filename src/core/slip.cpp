@@ -37,11 +37,6 @@ SlipReport SlipDetector::observe(double frame_time_s, const std::array<Contact, 
     frame.across_mm[i] = contacts[i].across_mm;
   }
   frame.force_n = 0.5 * (contacts[0].force_n + contacts[1].force_n);
-  if (!have_reference_) {
-    have_reference_ = true;
-    reference_count_ = 0;
-    reference_ = {};
-  }
   if (reference_count_ < params_.reference_frames) {
     // The reference is the mean of the first still frames: one frame alone carries its noise
     // into every comparison after it.
