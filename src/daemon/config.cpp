@@ -110,6 +110,26 @@ class Section {
     out = {deg_to_rad(p), deg_to_rad(d)};
   }
 
+  /// N numbers in an array, each `valid`; `shape` says what the array holds.
+  template <std::size_t N>
+  void numbers(std::string_view key, std::array<double, N>& out, const std::function<bool(double)>& valid,
+               const char* requirement, const char* shape) {
+    const toml::node* node = get(key);
+    if (!node) return;
+    const toml::array* a = node->as_array();
+    if (!a || a->size() != N) return fail(node, key, std::string("must be ") + shape);
+    std::array<double, N> values{};
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::optional<double> v = (*a)[i].value<double>();
+      if (!v || !std::isfinite(*v)) return fail(node, key, std::string("must be ") + shape);
+      if (!valid(*v)) {
+        return fail(&(*a)[i], key, std::string("each must be ") + requirement + " (got " + format(*v) + ")");
+      }
+      values[i] = *v;
+    }
+    out = values;
+  }
+
   /// Refuses every key of this table that was not read: a misspelt key must not be ignored.
   void refuse_unknown() {
     if (!table_) return;
@@ -246,8 +266,15 @@ void read_params(Section s, CoreConfig& core) {
   s.refuse_unknown();
 }
 
-void read_tactile(Section s, TactileCalibration& t) {
+/// A pad scale beyond these is no calibration but a fault: a pad reading a quarter or four times
+/// what it carries is damaged, loose, or set to another sensitivity than the others.
+constexpr double kMinPadScale = 0.25;
+constexpr double kMaxPadScale = 4.0;
+
+void read_tactile(Section s, TactileCalibration& t, std::array<double, kFingers>& pad_scale) {
   s.number("pressure_n_per_mm2_per_count", t.pressure_n_per_mm2_per_count, positive, "> 0");
+  s.numbers("pad_scale", pad_scale, [](double v) { return v >= kMinPadScale && v <= kMaxPadScale; },
+            "from 0.25 to 4", "[finger_0, finger_2], two numbers");
   s.integer("contact_threshold", t.contact_threshold, 0, 4095);
   s.integer("saturation_value", t.saturation_value, 1, 4095);
   s.number("min_contact_force_n", t.min_contact_force_n, non_negative, ">= 0");
@@ -311,7 +338,7 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
     realtime.refuse_unknown();
   }
   read_params(top.section("params"), c.core);
-  read_tactile(top.section("tactile"), c.core.tactile);
+  read_tactile(top.section("tactile"), c.core.tactile, c.pad_scale);
   {
     Section faults = top.section("faults");
     faults.number("joint_link_timeout_s", c.joint_link_timeout_s, positive, "> 0");

@@ -9,6 +9,7 @@
 #include "sdh/params.hpp"
 #include "sdh/rt/realtime_setup.hpp"
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -52,6 +53,10 @@ struct DaemonConfig {
   double loop_rate_hz = 100.0;
   rt::RealtimeSettings realtime{};
   CoreConfig core{};
+  /// Each fingertip pad's force scale, [finger 0's, finger 2's]: a pad's force is what its
+  /// texels read through core.tactile, times this. 1 is the nominal calibration; `sdh-teleop
+  /// calibrate` measures it from a known weight (README "Pad calibration").
+  std::array<double, kFingers> pad_scale{1.0, 1.0};
   /// No joint reply for this long: fault. Above what one lost reply costs the link (0.1 s for
   /// the reply, 0.5 s of drain): a single lost frame is ridden through; the core acts on no
   /// reading older than max_input_age_s meanwhile.

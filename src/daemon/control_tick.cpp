@@ -21,6 +21,7 @@ TactileLinkConfig tactile_config(const DaemonConfig& config) {
   TactileLinkConfig t;
   t.distal_pad = config.core.hand.distal_pad;
   t.calibration = config.core.tactile;
+  t.pad_scale = config.pad_scale;
   return t;
 }
 
@@ -316,6 +317,7 @@ void ControlTick::cancel_turns() { counters_.steps_cancelled += static_cast<std:
 void ControlTick::publish(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile) {
   telemetry_ = make_telemetry(counters_.ticks, in, last_out_, turns_.steps());
   telemetry_.time_s = now_s;
+  telemetry_.pad_scale = config_.pad_scale;
   telemetry_.faults = faults_;
   telemetry_.joint_link = joint_link_.phase();
   telemetry_.axes = joint_link_.axes();

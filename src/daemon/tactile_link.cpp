@@ -11,7 +11,14 @@ constexpr std::size_t sdh2_finger(int i) { return static_cast<std::size_t>((kFin
 
 }  // namespace
 
-TactileLink::TactileLink(const TactileLinkConfig& config) : config_(config), client_(config.client) {}
+TactileLink::TactileLink(const TactileLinkConfig& config) : config_(config), client_(config.client) {
+  // The scale multiplies the force per count, so the contact threshold (in counts) and the
+  // saturation stay the pad's own, and a contact's force, barycenter and area follow as one.
+  for (int i = 0; i < kFingers; ++i) {
+    pad_calibration_[i] = config.calibration;
+    pad_calibration_[i].pressure_n_per_mm2_per_count *= config.pad_scale[i];
+  }
+}
 
 LinkPhase TactileLink::phase() const {
   if (!was_connected_) return LinkPhase::down;
@@ -71,7 +78,7 @@ bool TactileLink::layout_matches() const {
 void TactileLink::reduce_frame(const dsacon::TactileFrame& frame) {
   for (int i = 0; i < kFingers; ++i) {
     const std::size_t matrix = dsacon::matrix_index(sdh2_finger(i), dsacon::Part::distal);
-    contacts_[i] = process_pad(config_.distal_pad, config_.calibration,
+    contacts_[i] = process_pad(config_.distal_pad, pad_calibration_[i],
                                dsacon::matrix_texels(frame, client_.layout(), matrix));
     counters_.invalid_texels += static_cast<std::uint64_t>(contacts_[i].invalid);
   }

@@ -21,6 +21,9 @@ struct TactileLinkConfig {
   dsacon::ClientConfig client{};
   PadLayout distal_pad{};
   TactileCalibration calibration{};
+  /// Each fingertip pad's force scale (paper fingers 0 and 1: SDH2 fingers 0 and 2), applied on
+  /// top of `calibration` (DaemonConfig::pad_scale).
+  std::array<double, kFingers> pad_scale{1.0, 1.0};
   /// After the client fails, its bring-up starts again after this.
   double restart_after_s = 1.0;
   /// A stream with no frame for this long starts the bring-up again: over CAN a controller that
@@ -60,6 +63,8 @@ class TactileLink {
   void reduce_frame(const dsacon::TactileFrame& frame);
 
   TactileLinkConfig config_;
+  /// `calibration` with each pad's scale applied, made once.
+  std::array<TactileCalibration, kFingers> pad_calibration_{};
   dsacon::Client client_;
   bool was_connected_ = false;
   bool ever_connected_ = false;

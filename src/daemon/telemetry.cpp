@@ -80,7 +80,10 @@ Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& ou
   t.grasp_established = out.grasp_established;
   t.orientation_deg = rad_to_deg(out.orientation_rad);
   t.contact_segment_deg = rad_to_deg(out.contact_segment_rad);
-  for (int i = 0; i < kFingers; ++i) t.pad_force_n[i] = in.contacts[i].present ? in.contacts[i].force_n : 0.0;
+  for (int i = 0; i < kFingers; ++i) {
+    t.pad_force_n[i] = in.contacts[i].present ? in.contacts[i].force_n : 0.0;
+    t.pad_saturated[i] = in.contacts[i].present ? in.contacts[i].saturated : 0;
+  }
   t.grasp_force_n = out.grasp_force_n;
   t.force_signal = out.force_signal;
   t.friction_signal = out.current_friction.holds;
@@ -114,6 +117,13 @@ std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
   w.key("orientation_deg"), w.number(t.orientation_deg);
   w.key("contact_segment_deg"), w.number(t.contact_segment_deg);
   w.key("pad_force_n"), w.numbers(t.pad_force_n);
+  w.key("pad_scale"), w.numbers(t.pad_scale);
+  w.key("pad_saturated"), w.raw("[");
+  for (int i = 0; i < kFingers; ++i) {
+    if (i) w.raw(",");
+    w.integer(static_cast<std::uint64_t>(t.pad_saturated[i] < 0 ? 0 : t.pad_saturated[i]));
+  }
+  w.raw("]");
   w.key("grasp_force_n"), w.number(t.grasp_force_n);
   w.key("s_f"), w.boolean(t.force_signal);
   w.key("s_g"), w.boolean(t.friction_signal);

@@ -28,6 +28,11 @@ struct Telemetry {
   double orientation_deg = 0.0;
   double contact_segment_deg = 0.0;  ///< the paper's φ: the contact segment's turn, for comparison
   std::array<double, kFingers> pad_force_n{};
+  /// The force scale each pad's force was read with (the configuration's tactile.pad_scale), so
+  /// that a calibration, or a recording, can tell what the pad itself read.
+  std::array<double, kFingers> pad_scale{1.0, 1.0};
+  /// Each pad's contacted texels at or above the saturation value: its force reads low.
+  std::array<int, kFingers> pad_saturated{};
   double grasp_force_n = 0.0;
   bool force_signal = false;     ///< S_F
   bool friction_signal = false;  ///< S_G of the current configuration

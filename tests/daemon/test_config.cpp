@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <string>
 
 using namespace sdh;
@@ -63,6 +64,8 @@ TEST_CASE("the shipped configuration file is the built-in defaults", "[config]")
   CHECK(p.trusted_uncertainty_rad == Approx(q.trusted_uncertainty_rad));
   CHECK(c.core.tactile.pressure_n_per_mm2_per_count == Approx(d.core.tactile.pressure_n_per_mm2_per_count).epsilon(1e-5));
   CHECK(c.core.tactile.contact_threshold == d.core.tactile.contact_threshold);
+  CHECK(c.pad_scale == d.pad_scale);
+  CHECK(d.pad_scale == std::array<double, 2>{1.0, 1.0});
   CHECK(c.socket_path == d.socket_path);
   CHECK(c.max_queued_steps == d.max_queued_steps);
 }
@@ -159,6 +162,14 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
        "bad.toml: faults.joint_link_timeout_s must be above 0.6 s, what the joint link takes to recover from one lost reply"},
       {"[faults]\ntactile_stale_s = 0.05\n",
        "bad.toml: faults.tactile_stale_s must be above 0.0666667 s, two of the tactile controller's frame intervals"},
+      {"[tactile]\npad_scale = 1.2\n", "bad.toml:2:13: tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
+      {"[tactile]\npad_scale = [1.2]\n", "tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
+      {"[tactile]\npad_scale = [1.2, 1.0, 1.0]\n", "tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
+      {"[tactile]\npad_scale = [1.2, \"one\"]\n", "tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
+      {"[tactile]\npad_scale = [1.2, 0.2]\n", "bad.toml:2:19: tactile.pad_scale: each must be from 0.25 to 4 (got 0.2)"},
+      {"[tactile]\npad_scale = [4.5, 1.0]\n", "tactile.pad_scale: each must be from 0.25 to 4 (got 4.5)"},
+      {"[tactile]\npad_scale = [-1, 1.0]\n", "tactile.pad_scale: each must be from 0.25 to 4 (got -1)"},
+      {"[tactile]\npad_scales = [1.0, 1.0]\n", "tactile.pad_scales: is not a known setting"},
       {"[params\n", "bad.toml:1:"},
   };
   for (const auto& c : cases) {
@@ -183,6 +194,19 @@ TEST_CASE("the joint link's bitrate and its check are read", "[config]") {
   const ConfigResult off = parse_config("[links.joints]\nbitrate_check = \"off\"\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "some.toml");
   REQUIRE(off.config);
   CHECK(off.config->joints.bitrate_check == BitrateCheck::off);
+}
+
+TEST_CASE("each pad's force scale is read, integers too, the bounds included", "[config]") {
+  const ConfigResult r = parse_config(
+      "[tactile]\npad_scale = [1.4286, 0.8]\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "some.toml");
+  INFO(r.error);
+  REQUIRE(r.config);
+  CHECK(r.config->pad_scale == std::array<double, 2>{1.4286, 0.8});
+  const ConfigResult bounds =
+      parse_config("[tactile]\npad_scale = [4, 0.25]\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "some.toml");
+  INFO(bounds.error);
+  REQUIRE(bounds.config);
+  CHECK(bounds.config->pad_scale == std::array<double, 2>{4.0, 0.25});
 }
 
 TEST_CASE("a file that cannot be read is named", "[config]") {

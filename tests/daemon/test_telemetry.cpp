@@ -17,7 +17,8 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
   Inputs in;
   in.time_s = 12.5;
   in.joints = {FingerJoints{deg_to_rad(-10.0), deg_to_rad(20.0)}, FingerJoints{deg_to_rad(5.0), deg_to_rad(-2.5)}};
-  in.contacts[0] = Contact{.present = true, .force_n = 2.25};
+  in.contacts[0] = Contact{.present = true, .force_n = 2.25, .saturated = 2};
+  in.contacts[1] = Contact{.present = false, .saturated = 5};  // no contact: nothing saturated
   Outputs out;
   out.state = State::grasp;
   out.command = Command::turn_cw;
@@ -37,13 +38,15 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
   out.force_band_n = {6.0, 8.0};
   out.orientation_uncertainty_rad = deg_to_rad(0.75);
   out.orientation_trusted = true;
-  const Telemetry t = make_telemetry(42, in, out, 3);
+  Telemetry t = make_telemetry(42, in, out, 3);
+  t.pad_scale = {1.4286, 1.0};
   std::array<char, kMaxJsonBytes> buffer{};
   const std::size_t n = write_json_line(t, buffer);
   REQUIRE(n > 0);
   CHECK(std::string(buffer.data(), n) ==
         "{\"tick\":42,\"time_s\":12.500,\"state\":\"grasp\",\"command\":\"cw\",\"event\":\"turn_refused\","
         "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"contact_segment_deg\":-9.000,\"pad_force_n\":[2.250,0.000],"
+        "\"pad_scale\":[1.429,1.000],\"pad_saturated\":[2,0],"
         "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":false,\"s_g_turn\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
         "\"targets_deg\":[-10.000,20.000,5.000,-2.500],\"squeeze_mm\":1.000,\"contact_along_mm\":[12.500,30.250],"
         "\"slip\":{\"kind\":\"slide\",\"pad\":1,\"distance_mm\":0.900,\"speed_mm_s\":4.500,\"force_drop_n\":0.100,"
@@ -81,6 +84,8 @@ TEST_CASE("the longest record fits kMaxJsonBytes", "[telemetry]") {
   for (const Fault fault : kAllFaults) t.faults.add(fault);
   t.time_s = t.orientation_deg = t.grasp_force_n = t.squeeze_mm = -1e15;  // wider ones print as null
   t.pad_force_n.fill(-1e15);
+  t.pad_scale.fill(-1e15);
+  t.pad_saturated.fill(std::numeric_limits<int>::max());
   t.joints_deg.fill(-1e15);
   t.targets_deg.fill(-1e15);
   t.joints_age_s = t.tactile_age_s = -1e15;
