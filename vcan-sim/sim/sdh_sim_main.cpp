@@ -202,6 +202,10 @@ int run(const SimOptions& options) {
   const Scenario scenario = load_scenario(options.scenario_path);
   SimConfig config{};
   config.start_rad[sdh::kBaseRotationAxis] = sdh::deg_to_rad(options.base_deg);
+  for (int f = 0; f < 2; ++f) {
+    config.tactile.gain[(f == 0 ? 0 : 2) * 2 + 1] = options.pad_scale[f];  // SDH2 finger 0 or 2, distal
+    config.pad_load_n[f] = options.pad_load_n[f];
+  }
   Simulator simulator(scenario, config);
   SimulatorJointPlant joints(simulator);
   SimulatorTactilePlant tactile(simulator, config.tactile.frame_rate_hz);
@@ -259,6 +263,12 @@ int run(const SimOptions& options) {
   install_stop_handlers();
   std::printf("sdh-sim: %s on %s\n", scenario.name.c_str(),
               streams_description(options, sdh2_stream, tactile_stream).c_str());
+  for (int f = 0; f < 2; ++f) {
+    if (options.pad_scale[f] != 1.0 || options.pad_load_n[f] > 0.0) {
+      std::printf("sdh-sim: finger %d's fingertip pad reads %g times what it carries, a weight of %g N on it\n",
+                  f == 0 ? 0 : 2, options.pad_scale[f], options.pad_load_n[f]);
+    }
+  }
   std::fflush(stdout);
 
   const auto truth_every_ticks = static_cast<long long>(std::lround(1000.0 / options.truth_rate_hz));

@@ -113,6 +113,7 @@ Simulator::Simulator(const Scenario& scenario, const SimConfig& config)
   jac_a_.resize(static_cast<std::size_t>(3 * m->nv));
   jac_b_.resize(static_cast<std::size_t>(3 * m->nv));
   read_contacts();
+  add_pad_loads_to_truth();
 }
 
 Simulator::~Simulator() = default;
@@ -156,8 +157,41 @@ void Simulator::physics_step() {
   }
   truth_.time_s += ts;
   read_contacts();
-  update_drop(ts);
+  update_drop(ts);  // on the object's contacts: a weight on a pad is no grip on the object
+  add_pad_loads_to_truth();
   tactile_.advance(ts);
+}
+
+double Simulator::pad_load_centre_mm() const {
+  // The texel row in the middle of the flat part, where a pad facing up is level.
+  const double pitch_mm = config_.hand.distal_pad.pitch_mm;
+  return (std::floor(0.5 * config_.hand.tip_pad.flat_length_mm / pitch_mm) + 0.5) * pitch_mm;
+}
+
+void Simulator::add_pad_loads_to_sensor() {
+  const double centre_mm = pad_load_centre_mm();
+  // Line loads 0.5 mm apart: with the elastomer's blur (0.7 mm) an even pressure.
+  const int lines = std::max(1, static_cast<int>(std::lround(config_.pad_load_footprint_mm / 0.5)));
+  for (int f = 0; f < 2; ++f) {
+    const double load_n = config_.pad_load_n[f];
+    if (load_n <= 0.0) continue;
+    for (int k = 0; k < lines; ++k) {
+      const double along_mm = centre_mm + config_.pad_load_footprint_mm * ((k + 0.5) / lines - 0.5);
+      tactile_.add_load(matrix_of(f, 1), along_mm, load_n / lines);
+    }
+  }
+}
+
+void Simulator::add_pad_loads_to_truth() {
+  const double centre_mm = pad_load_centre_mm();
+  for (int f = 0; f < 2; ++f) {
+    const double load_n = config_.pad_load_n[f];
+    if (load_n <= 0.0) continue;
+    PadTruth& t = truth_.pads[f * 2 + 1];
+    t.along_mm = (t.along_mm * t.normal_force_n + centre_mm * load_n) / (t.normal_force_n + load_n);
+    t.normal_force_n += load_n;
+    t.contact = true;
+  }
 }
 
 void Simulator::read_contacts() {
@@ -217,6 +251,7 @@ void Simulator::read_contacts() {
     t.tangential_force_n = std::hypot(tangential[k][0], tangential[k][2]);
   }
   truth_.pads = pads;
+  add_pad_loads_to_sensor();
   truth_.object_x_mm = d->qpos[h_->object_qpos[0]] * kMm;
   truth_.object_z_mm = d->qpos[h_->object_qpos[1]] * kMm;
   truth_.object_angle_rad = d->qpos[h_->object_qpos[2]];

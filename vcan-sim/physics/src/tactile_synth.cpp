@@ -51,7 +51,7 @@ void TactileSynth::add_load(int matrix, double along_mm, double force_n) {
   const PadLayout& layout = matrix_layout(hand_, matrix);
   const int offset = matrix_offset(hand_, matrix);
   const double counts_per_n =
-      1.0 / (calibration_.pressure_n_per_mm2_per_count * layout.pitch_mm * layout.pitch_mm);
+      config_.gain[matrix] / (calibration_.pressure_n_per_mm2_per_count * layout.pitch_mm * layout.pitch_mm);
   const double length_mm = layout.rows * layout.pitch_mm;
   // The elastomer spreads the load within the pad only: renormalise over its length, so a
   // contact at the pad's end is not partly lost off its edge.

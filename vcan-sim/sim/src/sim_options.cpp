@@ -15,6 +15,7 @@ const char* const kSimUsage =
     "               [--delay-ms MS] [--rates-paused] [--silence START,END] [--fault-seed N]\n"
     "               [--tactile-boot-s S] [--tactile-dropout START,END] [--tactile-drop-rate P]\n"
     "               [--error-frames warning|passive|bus-off,START,END] [--unpowered] [--base-deg DEG]\n"
+    "               [--pad-scale FINGER=FACTOR] [--pad-load FINGER=NEWTONS]\n"
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
     "  or with --tcp on 127.0.0.1 ports 2323 and 13000 (port 0: a free one, printed at start-up).\n"
@@ -32,6 +33,9 @@ const char* const kSimUsage =
     "  the states on the way) and recovering at END; the links themselves keep working.\n"
     "  --unpowered starts with every axis unpowered and --base-deg with the base rotation at DEG\n"
     "  (0-90, default 90: fingers opposed), as a hand just switched on may be.\n"
+    "  --pad-scale makes finger FINGER's fingertip pad (0 or 2) read FACTOR (0.1-10) times what it\n"
+    "  carries, a pad off its nominal scale; --pad-load lays a known weight of NEWTONS (0-30) on\n"
+    "  it, as a lab calibrating the pad does (both may be given once for each pad).\n"
     "  While it runs, SIGUSR1 silences both links until the next SIGUSR1 (the hand stops\n"
     "  answering), SIGUSR2 stops the tactile frames until the next SIGUSR2 (a dropout), and\n"
     "  SIGRTMIN switches the per-byte faults of the rates off or on (on at first, off with\n"
@@ -74,6 +78,18 @@ template <class Unsigned>
 bool parse_unsigned(std::string_view text, Unsigned& out) {
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
   return ec == std::errc{} && end == text.data() + text.size();
+}
+
+/// FINGER=VALUE for a fingertip pad the daemon reads: SDH2 finger 0 or 2 (index 0 or 1), VALUE
+/// within [min, max].
+bool parse_pad_value(std::string_view text, double min, double max, std::array<double, 2>& out) {
+  const auto equals = text.find('=');
+  if (equals == std::string_view::npos) return false;
+  const std::string_view finger = text.substr(0, equals);
+  double value = 0.0;
+  if ((finger != "0" && finger != "2") || !parse_double_in(text.substr(equals + 1), min, max, value)) return false;
+  out[finger == "0" ? 0 : 1] = value;
+  return true;
 }
 
 ParsedOptions failure(std::string message) { return {std::nullopt, std::move(message)}; }
@@ -152,6 +168,10 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
       }
     } else if (flag == "--base-deg") {
       if (!parse_double_in(value, 0.0, 90.0, o.base_deg)) return bad();  // the SDH2's base range
+    } else if (flag == "--pad-scale") {
+      if (!parse_pad_value(value, 0.1, 10.0, o.pad_scale)) return bad();
+    } else if (flag == "--pad-load") {
+      if (!parse_pad_value(value, 0.0, 30.0, o.pad_load_n)) return bad();
     } else if (flag == "--fault-seed") {
       if (!parse_unsigned(value, o.fault_seed)) return bad();
     } else {

@@ -183,3 +183,62 @@ TEST_CASE("In a simulated proximal pinch the proximal pads read the true contact
     }
   }
 }
+
+TEST_CASE("A matrix's gain scales what it reads, and saturation still comes at 3500") {
+  TactileConfig config;
+  config.gain[1] = 0.7;
+  TactileSynth synth(HandGeometry{}, TactileCalibration{}, config, 7);
+  for (int i = 0; i < 500; ++i) {
+    synth.clear_loads();
+    synth.add_load(1, 9.3, 3.0);
+    synth.add_load(5, 9.3, 3.0);
+    synth.advance(0.001);
+  }
+  const Contact scaled = read_pad(synth.frame(), 1);
+  const Contact nominal = read_pad(synth.frame(), 5);
+  REQUIRE(scaled.present);
+  REQUIRE(nominal.present);
+  CHECK(scaled.force_n == Approx(0.7 * nominal.force_n).epsilon(0.02));
+
+  config.gain[1] = 4.0;
+  TactileSynth hot(HandGeometry{}, TactileCalibration{}, config, 7);
+  for (int i = 0; i < 500; ++i) {
+    hot.clear_loads();
+    hot.add_load(1, 9.3, 10.0);
+    hot.advance(0.001);
+  }
+  CHECK(read_pad(hot.frame(), 1).saturated > 0);
+}
+
+TEST_CASE("A weight on a fingertip pad reads back through the pad's own scale, and is in the truth") {
+  // As sdh-sim --pad-scale 0=0.7 --pad-load 0=1.962 --pad-load 2=2.943: 200 g and 300 g on
+  // pads facing up, the fingers open and nothing grasped.
+  SimConfig config;
+  config.tactile.gain[1] = 0.7;
+  config.pad_load_n = {1.962, 2.943};
+  Simulator sim(shipped("wood_block"), config);
+  run(sim, 0.5);
+  const GroundTruth& truth = sim.truth();
+  for (int finger = 0; finger < 2; ++finger) {
+    CAPTURE(finger);
+    const PadTruth& pad = truth.pads[finger * 2 + 1];
+    CHECK(pad.contact);
+    CHECK(pad.normal_force_n == Approx(config.pad_load_n[finger]));
+    CHECK(pad.along_mm == Approx(8.5));
+    CHECK_FALSE(truth.pads[finger * 2].contact);  // the proximal pads carry nothing
+  }
+  const Contact c0 = read_pad(sim.tactile_frame(), 1);
+  const Contact c2 = read_pad(sim.tactile_frame(), 5);
+  REQUIRE(c0.present);
+  REQUIRE(c2.present);
+  // Spread over three rows, the weight's texels stay clear of the threshold and of saturation.
+  CHECK(c0.force_n == Approx(0.7 * 1.962).epsilon(0.03));
+  CHECK(c2.force_n == Approx(2.943).epsilon(0.03));
+  CHECK(c0.saturated == 0);
+  CHECK(c2.saturated == 0);
+  CHECK(c0.along_mm == Approx(8.5).margin(0.5));
+  CHECK(c0.texels >= 6);
+  // A weight on a pad is no grip: the hand-over fixture keeps the object, which nothing touches.
+  CHECK_FALSE(truth.released);
+  CHECK_FALSE(truth.dropped);
+}

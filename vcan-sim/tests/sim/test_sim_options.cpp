@@ -3,6 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <string>
+
 using namespace sdh::sim;
 
 TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
@@ -22,6 +25,26 @@ TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
   CHECK(parsed.options->bus_fault == BusFault::none);
   CHECK_FALSE(parsed.options->unpowered);
   CHECK(parsed.options->base_deg == 90.0);
+  CHECK(parsed.options->pad_scale == std::array<double, 2>{1.0, 1.0});
+  CHECK(parsed.options->pad_load_n == std::array<double, 2>{0.0, 0.0});
+}
+
+TEST_CASE("sdh-sim options take a fingertip pad's scale and a weight on it, by SDH2 finger") {
+  const ParsedOptions parsed = parse_sim_options(
+      {"--scenario", "a", "--pad-scale", "0=0.7", "--pad-load", "0=1.962", "--pad-scale", "2=1.25"});
+  REQUIRE(parsed.options);
+  CHECK(parsed.options->pad_scale == std::array<double, 2>{0.7, 1.25});
+  CHECK(parsed.options->pad_load_n == std::array<double, 2>{1.962, 0.0});
+  for (const char* bad : {"1=0.7", "0=0", "0=11", "0.7", "0=", "=0.7", "0=x", "00=0.7"}) {
+    CAPTURE(bad);
+    CHECK(parse_sim_options({"--scenario", "a", "--pad-scale", bad}).error ==
+          std::string("bad value for --pad-scale: '") + bad + "'");
+  }
+  for (const char* bad : {"1=2", "2=-1", "2=31", "2"}) {
+    CAPTURE(bad);
+    CHECK(parse_sim_options({"--scenario", "a", "--pad-load", bad}).error ==
+          std::string("bad value for --pad-load: '") + bad + "'");
+  }
 }
 
 TEST_CASE("sdh-sim options take every flag") {

@@ -103,6 +103,19 @@ struct SimConfig {
   /// the wide robustness draw's person does not: there a hand that never carries the object has
   /// failed to take it, which is counted, and not a fall.
   double release_patience_s = 1.0;
+  /// A known weight resting on each fingertip pad (planar finger 0: SDH2 finger 0, 1: SDH2
+  /// finger 2), as a lab lays the hand with a pad facing up and puts a mass on it to calibrate
+  /// the pad (sdh-sim --pad-load). Its force reaches the pad's sensor spread evenly over
+  /// pad_load_footprint_mm along the pad, centred on the texel row in the middle of the flat
+  /// part (8.5 mm from the joint end), and across it as an object's (TactileConfig); and the
+  /// truth (the pad's contact, normal force and place along it). Not the physics: the planar
+  /// model has gravity in the fingers' plane, not onto a pad facing up, and the finger's servo
+  /// holds its pose under the weight either way.
+  std::array<double, 2> pad_load_n{};
+  /// The weight's flat base along the pad: 8 mm spreads it over three texel rows, so that no
+  /// texel saturates under a few hundred grams, and ends 0.85 mm inside the outer rows, so that
+  /// little of what the elastomer spreads beyond them is lost under the contact threshold.
+  double pad_load_footprint_mm = 8.0;
   /// Dropped: fallen this far below where it was released, or a finger without contact this long.
   double drop_distance_mm = 15.0;
   double drop_no_contact_s = 0.1;
@@ -156,6 +169,10 @@ class Simulator {
   /// Whether no finger axis's reference is moving: the hand has stopped closing or adjusting.
   bool fingers_still() const;
   void read_contacts();
+  /// The pads' known weights (SimConfig::pad_load_n) on their sensors, and in the truth.
+  void add_pad_loads_to_sensor();
+  void add_pad_loads_to_truth();
+  double pad_load_centre_mm() const;
   void update_drop(double dt_s);
 
   SimConfig config_;

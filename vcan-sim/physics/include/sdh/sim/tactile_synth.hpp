@@ -33,6 +33,11 @@ struct TactileConfig {
   double noise_counts = 4.0;     ///< σ of additive noise on every texel
   std::uint16_t saturation_counts = 3500;
   double frame_rate_hz = 30.0;
+  /// Each matrix's sensitivity against the calibration (index finger·2 + part): its texels read
+  /// what the calibration would give for their force, times this. 1 reads true; another value
+  /// plays a pad whose true scale differs from the configured one (sdh-sim --pad-scale), which
+  /// the pad calibration is to find. Saturation still comes at saturation_counts.
+  std::array<double, kMatrices> gain{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 };
 
 /// Offset of matrix m's first texel in a frame, and the layout of that matrix.

@@ -7,6 +7,8 @@
 namespace sdh::sim {
 
 /// One pad of the two opposed fingers; index planar finger·2 + part (0 proximal, 1 distal).
+/// A known weight on a fingertip pad (SimConfig::pad_load_n) counts in contact, normal_force_n
+/// and along_mm; the point, the tangential force and the slip are the object's contacts' alone.
 struct PadTruth {
   bool contact = false;
   double normal_force_n = 0.0;      ///< sum over the pad's contacts

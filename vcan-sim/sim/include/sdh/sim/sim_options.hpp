@@ -5,6 +5,7 @@
 // DSACON32m is reached on RS-232; the SDH2 stream stays on CAN or TCP (on RS-232 the SDH2 adds a
 // CRC16 to its binary messages, which neither this emulator nor the daemon writes).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -60,6 +61,13 @@ struct SimOptions {
   /// base rotation at base_deg (90: the opposed posture, as after a daemon that worked with it).
   bool unpowered = false;
   double base_deg = 90.0;
+  /// The fingertip pads the daemon reads, [SDH2 finger 0, finger 2]. pad_scale: each pad's
+  /// true sensitivity against the nominal calibration (--pad-scale FINGER=FACTOR): the pad reads
+  /// FACTOR times what it carries, as a real pad off its nominal scale, which the pad
+  /// calibration is to find. pad_load_n: a known weight's force on the pad, newtons
+  /// (--pad-load FINGER=NEWTONS), as a lab lays a mass on a pad facing up to calibrate it.
+  std::array<double, 2> pad_scale{1.0, 1.0};
+  std::array<double, 2> pad_load_n{};
 };
 
 struct ParsedOptions {
