@@ -10,6 +10,7 @@ add_library(sdh_client STATIC
   client_options.cpp
   line_splitter.cpp
   one_shot.cpp
+  pad_calibration.cpp
   receive_lines.cpp
   reconnect_backoff.cpp
   reply.cpp

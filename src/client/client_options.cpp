@@ -22,7 +22,8 @@ Exit statuses:
   3  cannot connect to the socket (missing, refused, no permission)
   4  the connection was lost before the reply, or while watching or recording
   5  no reply within --timeout, or a reply the protocol does not have
-  6  record: the CSV file cannot be written)";
+  6  record: the CSV file cannot be written
+  7  calibrate: the readings give no scale (the reason is on stderr))";
 
 }  // namespace
 
@@ -75,6 +76,18 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
       record->add_option("--seconds", seconds, "stop after this many seconds of the daemon's time")
           ->check(CLI::PositiveNumber);
   app.add_subcommand("ui", "the full-screen view (the default)");
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate",
+      "a fingertip pad's force scale from a known weight resting on it: the hand laid with the pad facing up, "
+      "nothing grasped; prints the pad_scale line for the configuration");
+  calibrate->add_option("--pad", o.calibration.finger, "the SDH2 finger whose fingertip pad carries the weight: 0 or 2")
+      ->required()
+      ->check(CLI::IsMember({0, 2}));
+  calibrate->add_option("--mass-g", o.calibration.mass_g, "the weight's mass in grams (10-2000)")
+      ->required()
+      ->check(CLI::Range(10.0, 2000.0));
+  calibrate->add_option("--seconds", o.calibration.seconds, "seconds of readings to average (1-60, default 5)")
+      ->check(CLI::Range(1.0, 60.0));
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
   try {
@@ -91,6 +104,9 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
   const std::string name = chosen.empty() ? "ui" : chosen.front()->get_name();
   if (name == "ui") {
     o.mode = Mode::interactive;
+  } else if (name == "calibrate") {
+    o.mode = Mode::calibrate;
+    o.request = {Verb::watch};
   } else if (name == "watch" || name == "record") {
     o.mode = name == "watch" ? Mode::watch : Mode::record;
     o.request = {Verb::watch};

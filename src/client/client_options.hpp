@@ -2,6 +2,7 @@
 // The sdh-teleop command line: which socket, and what to do — one command for a script, watch,
 // record, or the interactive view. Parsing only; nothing is connected here.
 
+#include "pad_calibration.hpp"
 #include "request.hpp"
 
 #include <optional>
@@ -15,6 +16,7 @@ enum class Mode : unsigned char {
   watch,        ///< print the telemetry lines
   record,       ///< telemetry to a CSV file
   interactive,  ///< the full-screen view and keys
+  calibrate,    ///< a fingertip pad's force scale from a known weight on it, from the telemetry
 };
 
 struct ClientOptions {
@@ -25,6 +27,7 @@ struct ClientOptions {
   Request request;  ///< command mode; watch and record send `watch`
   std::string record_path;
   std::optional<double> record_seconds;  ///< of daemon time; none: until stopped
+  PadCalibrationRequest calibration;      ///< calibrate mode
 };
 
 struct ParsedOptions {

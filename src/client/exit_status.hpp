@@ -12,6 +12,7 @@ enum ExitStatus : int {
   kExitConnectionLost = 4,  ///< the daemon went away before replying, or during watch/record
   kExitBadReply = 5,        ///< no reply within --timeout, or a reply that does not fit the protocol
   kExitCannotWrite = 6,     ///< record: the CSV file cannot be created or written
+  kExitNoCalibration = 7,   ///< calibrate: the readings give no scale; why is on stderr
 };
 
 }  // namespace sdh::client

@@ -76,7 +76,7 @@ class OneShot {
       // A plain command waits in slices of at most a second; the deadline is checked above.
       const int ready = stop ? stop->wait(&p, 1, wait_s)
                              : ::poll(&p, 1, static_cast<int>(std::min(wait_s, 1.0) * 1000.0) + 1);
-      if (stop && stop->requested()) return finish(kExitOk);
+      if (stop && stop->requested()) return finish(options_.mode == Mode::calibrate ? interrupted() : kExitOk);
       if (ready < 0 && errno != EINTR) {
         err_ << "sdh-teleop: waiting for the daemon failed: " << std::strerror(errno) << '\n';
         return finish(kExitConnectionLost);
@@ -151,6 +151,7 @@ class OneShot {
       }
       return;
     }
+    if (options_.mode == Mode::calibrate) return on_calibration_reading(*parsed.record);
     if (!window_.keeps(*parsed.record)) {
       status_ = kExitOk;
       return;
@@ -159,6 +160,18 @@ class OneShot {
     csv_ << csv_row(*parsed.record) << std::flush;
     if (!csv_) return write_failed();
     ++rows_;
+  }
+
+  void on_calibration_reading(const TelemetryRecord& record) {
+    if (calibration_.add(record)) return;
+    const PadCalibrationResult result = calibration_.result();
+    if (!result.ok()) {
+      err_ << "sdh-teleop: calibrate: " << result.error << '\n';
+      status_ = kExitNoCalibration;
+      return;
+    }
+    out_ << describe(options_.calibration, result) << std::flush;
+    status_ = kExitOk;
   }
 
   void open_recording() {
@@ -171,6 +184,12 @@ class OneShot {
   void write_failed() {
     err_ << "sdh-teleop: cannot write " << options_.record_path << ": " << std::strerror(errno) << '\n';
     status_ = kExitCannotWrite;
+  }
+
+  /// A calibration stopped before its readings were complete gives no scale.
+  int interrupted() {
+    err_ << "sdh-teleop: calibrate: interrupted after " << calibration_.result().readings << " reading(s); no scale\n";
+    return kExitNoCalibration;
   }
 
   int finish(int status) {
@@ -188,6 +207,7 @@ class OneShot {
   ReplyMatcher matcher_;
   std::optional<int> status_;  ///< set when the run is over
   RecordWindow window_{options_.record_seconds};
+  PadCalibration calibration_{options_.calibration};
   std::ofstream csv_;
   bool recording_ = false;
   long rows_ = 0;

@@ -126,6 +126,8 @@ TelemetryParse parse_telemetry_line(std::string_view line) {
   f.number("orientation_deg", r.orientation_deg);
   f.number("contact_segment_deg", r.contact_segment_deg);
   f.numbers("pad_force_n", r.pad_force_n);
+  f.numbers("pad_scale", r.pad_scale);
+  f.numbers("pad_saturated", r.pad_saturated);
   f.number("grasp_force_n", r.grasp_force_n);
   f.flag("s_f", r.s_f);
   f.flag("s_g", r.s_g);

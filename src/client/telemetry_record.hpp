@@ -24,6 +24,8 @@ struct TelemetryRecord {
   std::optional<double> orientation_deg;             ///< φ, clockwise negative
   std::optional<double> contact_segment_deg;         ///< the paper's φ, for comparison
   std::optional<std::array<double, 2>> pad_force_n;  ///< finger 0, finger 2
+  std::optional<std::array<double, 2>> pad_scale;    ///< the force scale each pad was read with
+  std::optional<std::array<double, 2>> pad_saturated;  ///< each pad's saturated texels
   std::optional<double> grasp_force_n;
   std::optional<bool> s_f;
   std::optional<bool> s_g;

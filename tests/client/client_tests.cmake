@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)  # the fake daemon plays its script on a thread
 add_executable(client_tests
   ${SDH_CLIENT_TEST_DIR}/test_client_options.cpp
   ${SDH_CLIENT_TEST_DIR}/test_line_splitter.cpp
+  ${SDH_CLIENT_TEST_DIR}/test_pad_calibration.cpp
   ${SDH_CLIENT_TEST_DIR}/test_reconnect_backoff.cpp
   ${SDH_CLIENT_TEST_DIR}/test_reply.cpp
   ${SDH_CLIENT_TEST_DIR}/test_telemetry_csv.cpp

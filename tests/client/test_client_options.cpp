@@ -50,6 +50,16 @@ TEST_CASE("record takes a file and optional seconds", "[client][options]") {
   CHECK_FALSE(ok({"record", "out.csv"}).record_seconds);
 }
 
+TEST_CASE("calibrate takes the pad's finger, the mass and optional seconds, and watches", "[client][options]") {
+  const ClientOptions c = ok({"calibrate", "--pad", "2", "--mass-g", "200", "--seconds", "3"});
+  CHECK(c.mode == Mode::calibrate);
+  CHECK(c.request == Request{Verb::watch});
+  CHECK(c.calibration.finger == 2);
+  CHECK(c.calibration.mass_g == 200.0);
+  CHECK(c.calibration.seconds == 3.0);
+  CHECK(ok({"calibrate", "--pad", "0", "--mass-g", "150.5"}).calibration.seconds == 5.0);
+}
+
 TEST_CASE("no command, or ui, is the interactive view", "[client][options]") {
   CHECK(ok({}).mode == Mode::interactive);
   CHECK(ok({"ui"}).mode == Mode::interactive);
@@ -78,7 +88,14 @@ TEST_CASE("usage errors exit 2 with a message, --help exits 0 with the exit stat
                                              {"record", "f.csv", "--seconds", "x"},
                                              {"--timeout", "-1", "close"},
                                              {"--socket"},
-                                             {"close", "open"}}) {
+                                             {"close", "open"},
+                                             {"calibrate"},
+                                             {"calibrate", "--pad", "0"},
+                                             {"calibrate", "--mass-g", "200"},
+                                             {"calibrate", "--pad", "1", "--mass-g", "200"},
+                                             {"calibrate", "--pad", "0", "--mass-g", "0"},
+                                             {"calibrate", "--pad", "0", "--mass-g", "5000"},
+                                             {"calibrate", "--pad", "0", "--mass-g", "200", "--seconds", "0.5"}}) {
     const ParsedOptions p = parse(bad);
     INFO(Catch::Detail::stringify(bad) << " -> " << p.message);
     CHECK_FALSE(p.options);
@@ -91,4 +108,5 @@ TEST_CASE("usage errors exit 2 with a message, --help exits 0 with the exit stat
   CHECK(help.message.find("Exit statuses") != std::string::npos);
   CHECK(help.message.find("4  the connection was lost") != std::string::npos);
   CHECK(help.message.find("record") != std::string::npos);
+  CHECK(help.message.find("7  calibrate: the readings give no scale") != std::string::npos);
 }

@@ -300,3 +300,45 @@ TEST_CASE("record answered err exits 1 and writes no file", "[client][e2e]") {
   CHECK_FALSE(std::ifstream(csv).good());
   remove_temporary_directory(directory);
 }
+
+namespace {
+
+/// The daemon at rest with finger 0's pad under a weight, as `watch` sends it.
+std::string resting_line(int tick, double time_s, double force_n, const char* scale = "[1.000,1.000]") {
+  std::ostringstream s;
+  s << "{\"tick\":" << tick << ",\"time_s\":" << time_s
+    << ",\"state\":\"init\",\"command\":\"none\",\"event\":\"none\",\"refusal\":\"none\",\"grasped\":false,"
+       "\"pad_force_n\":["
+    << force_n << ",0.000],\"pad_scale\":" << scale
+    << ",\"pad_saturated\":[0,0],\"faults\":[],\"joint_link\":\"up\",\"tactile_link\":\"up\"}\n";
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("calibrate averages the pad over its seconds, prints the scale and the line to write", "[client][e2e]") {
+  std::string lines;
+  for (int i = 0; i <= 100; ++i) lines += resting_line(i, 20.0 + 0.01 * i, i % 2 ? 1.38 : 1.36, "[1.000,0.950]");
+  FakeDaemon daemon(Script().expect("watch").send("ok watch\n" + lines).wait_for_hang_up());
+  const auto r = run_against(daemon, {"calibrate", "--pad", "0", "--mass-g", "200", "--seconds", "1"});
+  CHECK(r.exit_status == 0);
+  CHECK(r.err.empty());
+  CHECK(r.out ==
+        "finger 0's pad: 1.370 N over 1.0 s (101 readings, spread 0.7%) read with scale 1.000; 200.0 g weighs 1.961 N\n"
+        "scale 1.432 (was 1.000)\n"
+        "in the daemon's configuration (/etc/sdh-teleop/sdh-teleopd.toml), under [tactile], then `sudo systemctl "
+        "restart sdh-teleopd`:\n"
+        "pad_scale = [1.432, 0.950]\n");
+  CHECK(daemon.requests() == std::vector<std::string>{"watch"});
+}
+
+TEST_CASE("calibrate without the weight on the pad exits 7 saying so", "[client][e2e]") {
+  std::string lines;
+  for (int i = 0; i <= 100; ++i) lines += resting_line(i, 0.01 * i, 0.0);
+  FakeDaemon daemon(Script().expect("watch").send("ok watch\n" + lines).wait_for_hang_up());
+  const auto r = run_against(daemon, {"calibrate", "--pad", "0", "--mass-g", "200", "--seconds", "1"});
+  CHECK(r.exit_status == 7);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::Matchers::StartsWith(
+                        "sdh-teleop: calibrate: finger 0's pad felt nothing in 101 of 101 readings: is the weight on it"));
+}

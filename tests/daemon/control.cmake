@@ -4,10 +4,12 @@ set(SDH_DAEMON_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(daemon_control_tests ${SDH_DAEMON_TEST_DIR}/test_control_lockstep.cpp
                ${SDH_DAEMON_TEST_DIR}/test_turn_queue.cpp ${SDH_DAEMON_TEST_DIR}/test_faults.cpp
-               ${SDH_DAEMON_TEST_DIR}/test_command_server.cpp)
+               ${SDH_DAEMON_TEST_DIR}/test_command_server.cpp
+               ${SDH_DAEMON_TEST_DIR}/test_pad_calibration_lockstep.cpp)
 target_compile_definitions(daemon_control_tests PRIVATE
                            SDH_SIM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios")
-target_link_libraries(daemon_control_tests PRIVATE sdh_lockstep catch_main)
+# sdh_client: the pad calibration takes the daemon's telemetry as `sdh-teleop calibrate` does.
+target_link_libraries(daemon_control_tests PRIVATE sdh_lockstep sdh_client catch_main)
 catch_discover_tests(daemon_control_tests TEST_PREFIX "daemon control: ")
 
 # The paper's examples in lockstep: whole sessions on every shipped object, a minute of CPU. The
