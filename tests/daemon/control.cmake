@@ -62,6 +62,12 @@ add_test(NAME "daemon: the shipped configuration without the hand's devices"
                  $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop>)
 set_tests_properties("daemon: the shipped configuration without the hand's devices"
                      PROPERTIES TIMEOUT 90 SKIP_RETURN_CODE 77)
+# The pad calibration as a lab runs it: a pad off its scale under a known weight, calibrate, the
+# daemon restarted with the line it printed.
+add_test(NAME "daemon: pad calibration with a mis-scaled emulated pad"
+         COMMAND ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-pad-calibration $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd>
+                 $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO})
+set_tests_properties("daemon: pad calibration with a mis-scaled emulated pad" PROPERTIES TIMEOUT 180)
 # Nothing moves before an operator asks, by the emulator's record of what it received.
 add_test(NAME "daemon: no motion at start, motion after close"
          COMMAND ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-no-motion-at-start $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd>
