@@ -28,3 +28,7 @@ target_link_libraries(sdh_client PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_js
 add_executable(sdh-teleop main.cpp interactive.cpp ui_screen.cpp)
 target_include_directories(sdh-teleop PRIVATE ${CURSES_INCLUDE_DIRS})
 target_link_libraries(sdh-teleop PRIVATE sdh_client ${CURSES_LIBRARIES})
+# Component "client": `cmake --install BUILD --component client`, on the hand's PC and on any
+# operator's machine that reaches the socket.
+include(GNUInstallDirs)
+install(TARGETS sdh-teleop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT client)
