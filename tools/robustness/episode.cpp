@@ -140,7 +140,9 @@ class Episode {
     }
     if (grasped_at_s_ >= 0.0) {
       result_.max_pad_force_n =
-          std::max({result_.max_pad_force_n, truth.pads[1].normal_force_n, truth.pads[3].normal_force_n});
+          std::max({result_.max_pad_force_n, truth.pads[1].sustained_force_n, truth.pads[3].sustained_force_n});
+      result_.max_pad_peak_n =
+          std::max({result_.max_pad_peak_n, truth.pads[1].normal_force_n, truth.pads[3].normal_force_n});
     }
     if (out.event == Event::turn_started) {
       ++result_.turns_executed;

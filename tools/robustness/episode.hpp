@@ -83,9 +83,12 @@ struct EpisodeResult {
   GraspContact at_grasp;
   /// The hand-over let go this long after the core grasped (negative: before it; NaN: never).
   double released_after_grasp_s = 0.0;
-  /// The largest normal force a fingertip pad put on the object from the grasp on, by the truth:
-  /// how far closing and the grip overshot.
+  /// The largest normal force a fingertip pad bore from the grasp on, sustained over 10 ms
+  /// (sim::PadTruth::sustained_force_n), by the truth: how far closing and the grip overshot.
   double max_pad_force_n = 0.0;
+  /// The same, of a single physics step: the solver's peaks, as when a finger meets the
+  /// hand-over fixture, which puts the object back where it was held each step.
+  double max_pad_peak_n = 0.0;
 };
 
 /// The core's protections, each off only for the control experiment (ManipulationParams).

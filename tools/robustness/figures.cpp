@@ -131,6 +131,7 @@ void Figures::add(const EpisodePlan& plan, const EpisodeResult& result) {
   if (result.ending == Ending::fell_at_release) ++fell_at_release;
   if (result.ending == Ending::stuck) ++stuck;
   max_pad_force_n.push_back(result.max_pad_force_n);
+  max_pad_peak_n.push_back(result.max_pad_peak_n);
   error_deg.insert(error_deg.end(), result.error_deg.begin(), result.error_deg.end());
   const auto worst = std::max_element(result.error_deg.begin(), result.error_deg.end());
   if (worst != result.error_deg.end() && *worst >= kEstimateBoundDeg) ++episodes_beyond_bound;
@@ -218,10 +219,11 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
   const double max_grip_n = ManipulationParams{}.max_grip_force_n;
   const auto above = std::count_if(f.max_pad_force_n.begin(), f.max_pad_force_n.end(),
                                    [&](double force_n) { return force_n > max_grip_n; });
-  std::fprintf(out, "  pad force, most:     p50 %.2f N, p95 %.2f N, max %.2f N over held episodes (truth); above "
-                    "max_grip_force_n (%.1f N) in %ld\n",
+  std::fprintf(out, "  pad force, most:     p50 %.2f N, p95 %.2f N, max %.2f N over held episodes, sustained over 10 ms "
+                    "(truth); above max_grip_force_n (%.1f N) in %ld; one physics step's peak p95 %.2f N, max %.2f N\n",
                percentile(f.max_pad_force_n, 50.0), percentile(f.max_pad_force_n, 95.0),
-               percentile(f.max_pad_force_n, 100.0), max_grip_n, static_cast<long>(above));
+               percentile(f.max_pad_force_n, 100.0), max_grip_n, static_cast<long>(above),
+               percentile(f.max_pad_peak_n, 95.0), percentile(f.max_pad_peak_n, 100.0));
   if (f.worst_error_episode >= 0) {
     std::fprintf(out, "  largest error:       episode %d, after press %d while grasped: %s\n", f.worst_error_episode,
                  f.worst_error_press, f.worst_error_plan.c_str());

@@ -95,6 +95,7 @@ struct Figures {
   int turns_executed = 0;
   std::vector<double> error_deg;
   std::vector<double> max_pad_force_n;  ///< per held episode (EpisodeResult::max_pad_force_n)
+  std::vector<double> max_pad_peak_n;   ///< per held episode (EpisodeResult::max_pad_peak_n)
   /// Grasped episodes whose estimate was off by kEstimateBoundDeg or more after some press.
   int episodes_beyond_bound = 0;
   /// The episode with the largest estimate error, to be looked at again (--first, --verbose).

@@ -216,6 +216,11 @@ void Simulator::read_contacts() {
     t.slip_mm_s = slip_weighted[k] / t.normal_force_n;
     t.tangential_force_n = std::hypot(tangential[k][0], tangential[k][2]);
   }
+  const double follow = std::min(1.0, m->opt.timestep / kSustainedForceS);
+  for (int k = 0; k < kTruthPads; ++k) {
+    const double before = truth_.pads[k].sustained_force_n;
+    pads[k].sustained_force_n = before + follow * (pads[k].normal_force_n - before);
+  }
   truth_.pads = pads;
   truth_.object_x_mm = d->qpos[h_->object_qpos[0]] * kMm;
   truth_.object_z_mm = d->qpos[h_->object_qpos[1]] * kMm;

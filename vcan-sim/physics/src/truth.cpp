@@ -36,6 +36,7 @@ std::string truth_json_line(const GroundTruth& t) {
     append(s, ",\"z_mm\":%.3f", p.point_z_mm);
     append(s, ",\"along_mm\":%.3f", p.along_mm);
     append(s, ",\"slip_mm_s\":%.3f", p.slip_mm_s);
+    append(s, ",\"sustained_n\":%.4f", p.sustained_force_n);
     s += "}";
   }
   s += "]}\n";
