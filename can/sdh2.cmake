@@ -3,6 +3,7 @@
 add_library(sdh_sdh2 STATIC
   src/sdh2_binary.cpp
   src/sdh2_commands.cpp
+  src/sdh2_crc.cpp
   src/sdh2_encode.cpp
   src/sdh2_exchange.cpp
   src/sdh2_framer.cpp

@@ -1,5 +1,7 @@
 #include "sdh/link/sdh2_binary.hpp"
 
+#include "sdh/link/sdh2_crc.hpp"
+
 #include <bit>
 
 namespace sdh::sdh2 {
@@ -15,16 +17,37 @@ float get_float_le(std::span<const std::uint8_t, kFloatBytes> bytes) {
   return std::bit_cast<float>(bits);
 }
 
-HeaderCheck check_header(Direction direction, std::span<const std::uint8_t> prefix) {
+std::size_t append_crc(std::span<std::uint8_t> out, std::size_t length) {
+  if (length < 3 || length > out.size() || out.size() - length < kCrcBytes || out[1] > 255 - kCrcBytes) return 0;
+  out[1] = static_cast<std::uint8_t>(out[1] + kCrcBytes);
+  const std::uint16_t crc = crc16(out.first(length));
+  out[length] = static_cast<std::uint8_t>(crc & 0xFF);
+  out[length + 1] = static_cast<std::uint8_t>(crc >> 8);
+  return length + kCrcBytes;
+}
+
+std::uint16_t carried_crc(std::span<const std::uint8_t> message) {
+  if (message.size() < kCrcBytes) return 0;
+  const std::size_t at = message.size() - kCrcBytes;
+  return static_cast<std::uint16_t>(message[at] | (message[at + 1] << 8));
+}
+
+bool crc_matches(std::span<const std::uint8_t> message) {
+  if (message.size() < kCrcBytes) return false;
+  return crc16(message.first(message.size() - kCrcBytes)) == carried_crc(message);
+}
+
+HeaderCheck check_header(Direction direction, std::span<const std::uint8_t> prefix, BinaryCrc crc) {
   using Verdict = HeaderCheck::Verdict;
   const bool response = direction == Direction::to_host;
-  // nb_data_bytes covers nb_valid_parameters (and a response's status) before the floats.
-  const std::uint8_t fixed_data_bytes = response ? 2 : 1;
+  // nb_data_bytes covers nb_valid_parameters (and a response's status) before the floats, and
+  // the CRC after them.
+  const std::size_t fixed_data_bytes = (response ? 2u : 1u) + crc_bytes(crc);
 
   if (prefix.empty()) return {};
   if (!is_command_code(prefix[0])) return {Verdict::invalid, 0};
   if (prefix.size() < 2) return {};
-  const std::uint8_t data_bytes = prefix[1];
+  const std::size_t data_bytes = prefix[1];
   if (data_bytes < fixed_data_bytes || (data_bytes - fixed_data_bytes) % kFloatBytes != 0 ||
       (data_bytes - fixed_data_bytes) / kFloatBytes > kAxisCount)
     return {Verdict::invalid, 0};

@@ -19,17 +19,17 @@ bool fits_float(double value) {
 
 }  // namespace
 
-std::size_t encode_binary_read(std::span<std::uint8_t> out, Command command) {
-  if (!valid(command) || out.size() < kReadRequestBytes) return 0;
+std::size_t encode_binary_read(std::span<std::uint8_t> out, Command command, BinaryCrc crc) {
+  if (!valid(command) || out.size() < kReadRequestBytes + crc_bytes(crc)) return 0;
   out[0] = static_cast<std::uint8_t>(command);
   out[1] = kReadRequestDataBytes;
   out[2] = 0;
-  return kReadRequestBytes;
+  return crc == BinaryCrc::crc16 ? append_crc(out, kReadRequestBytes) : kReadRequestBytes;
 }
 
 std::size_t encode_binary_write(std::span<std::uint8_t> out, Command command,
-                                std::span<const double, kAxisCount> values) {
-  if (!valid(command) || out.size() < kWriteRequestBytes) return 0;
+                                std::span<const double, kAxisCount> values, BinaryCrc crc) {
+  if (!valid(command) || out.size() < kWriteRequestBytes + crc_bytes(crc)) return 0;
   for (const double value : values)
     if (!fits_float(value)) return 0;
   out[0] = static_cast<std::uint8_t>(command);
@@ -37,7 +37,7 @@ std::size_t encode_binary_write(std::span<std::uint8_t> out, Command command,
   out[2] = static_cast<std::uint8_t>(kAxisCount);
   for (std::size_t i = 0; i < kAxisCount; ++i)
     put_float_le(out.subspan(3 + i * kFloatBytes).first<kFloatBytes>(), static_cast<float>(values[i]));
-  return kWriteRequestBytes;
+  return crc == BinaryCrc::crc16 ? append_crc(out, kWriteRequestBytes) : kWriteRequestBytes;
 }
 
 std::size_t encode_ascii_read(std::span<std::uint8_t> out, Command command) {

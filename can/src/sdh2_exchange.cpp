@@ -76,7 +76,7 @@ const char* to_string(Outcome outcome) {
   return "unknown";
 }
 
-Exchange::Exchange(const ExchangeConfig& config) : config_(config) {
+Exchange::Exchange(const ExchangeConfig& config) : config_(config), parser_(config.binary_crc) {
   config_.max_attempts = std::max<std::uint8_t>(config_.max_attempts, 1);
 }
 
@@ -85,7 +85,16 @@ bool Exchange::submit(const Request& request) {
     ++counters_.rejected;
     return false;
   }
-  queue_[(queue_head_ + queued_) % kQueueCapacity] = request;
+  Request& queued = queue_[(queue_head_ + queued_) % kQueueCapacity];
+  queued = request;
+  if (queued.encoding == Encoding::binary && config_.binary_crc == BinaryCrc::crc16) {
+    const std::size_t size = append_crc(queued.bytes, queued.size);
+    if (size == 0) {
+      ++counters_.rejected;
+      return false;
+    }
+    queued.size = static_cast<std::uint8_t>(size);
+  }
   ++queued_;
   ++counters_.submitted;
   return true;
@@ -98,7 +107,7 @@ std::optional<Result> Exchange::poll(double now_s, link::ByteChannel& channel) {
   // A requested resync starts before anything is read, so stale input is drained, not parsed.
   if (phase_ == Phase::idle && resync_requested_) start_queued_work(now_s);
   flush(channel);
-  receive(channel, result);
+  receive(now_s, channel, result);
   // A reply that arrived by now counts even when the deadline is now: replies are read first.
   if (phase_ == Phase::awaiting && now_s >= deadline_s_) {
     time_out(now_s, result);
@@ -120,7 +129,7 @@ void Exchange::start_queued_work(double now_s) {
   }
 }
 
-void Exchange::receive(link::ByteChannel& channel, std::optional<Result>& result) {
+void Exchange::receive(double now_s, link::ByteChannel& channel, std::optional<Result>& result) {
   std::array<std::uint8_t, 256> chunk{};
   std::size_t total = 0;
   while (total < kMaxReceiveBytesPerPoll) {
@@ -137,14 +146,22 @@ void Exchange::receive(link::ByteChannel& channel, std::optional<Result>& result
     }
     parser_.feed(std::span(chunk).first(n));
     Reply reply;
-    while (parser_.next(reply)) dispatch(reply, result);
+    while (parser_.next(reply)) dispatch(reply, now_s, result);
   }
 }
 
-void Exchange::dispatch(const Reply& reply, std::optional<Result>& result) {
+void Exchange::dispatch(const Reply& reply, double now_s, std::optional<Result>& result) {
   // Nothing can answer a request before all of it is on the wire.
   if (phase_ != Phase::awaiting || !outbox_empty()) {
     ++counters_.unexpected_replies;
+    return;
+  }
+  const bool crc_refusal = reply.status == ReturnCode::crc_error &&
+                           (reply.kind == ReplyKind::error || (reply.kind == ReplyKind::binary && is_reply_to_current(reply)));
+  if (crc_refusal) {
+    // The hand heard something else than was sent: a transmission error, retried as a lost reply.
+    ++counters_.crc_refusals;
+    attempt_failed(now_s, result);
     return;
   }
   if (reply.kind == ReplyKind::error) {
@@ -183,6 +200,10 @@ void Exchange::finish(Outcome outcome, ReturnCode firmware_code, const Reply& re
 
 void Exchange::time_out(double now_s, std::optional<Result>& result) {
   ++counters_.timeouts;
+  attempt_failed(now_s, result);
+}
+
+void Exchange::attempt_failed(double now_s, std::optional<Result>& result) {
   if (attempts_ < config_.max_attempts) {
     start_drain(now_s, /*retry_after=*/true);
     return;

@@ -1,5 +1,7 @@
 #include "sdh/link/sdh2_framer.hpp"
 
+#include "sdh/link/sdh2_crc.hpp"
+
 namespace sdh::sdh2 {
 
 namespace {
@@ -34,7 +36,7 @@ bool Framer::next(Frame& frame) {
       if (line_raw_bytes_ > 0) cut_line();
       std::array<std::uint8_t, kLongestHeaderBytes> header{};
       const std::size_t have = input_.peek(header);
-      const HeaderCheck check = check_header(direction_, std::span(header).first(have));
+      const HeaderCheck check = check_header(direction_, std::span(header).first(have), crc_);
       if (check.verdict == HeaderCheck::Verdict::invalid) {
         input_.drop(1);
         ++counters_.bad_binary_headers;
@@ -46,7 +48,13 @@ bool Framer::next(Frame& frame) {
       input_.pop(message);
       counters_.bytes_in_frames += check.length;
       ++counters_.binary_messages;
-      frame = {FrameKind::binary, message};
+      frame = {FrameKind::binary, message, false};
+      if (crc_ == BinaryCrc::crc16 && !crc_matches(message)) {
+        frame.bad_crc = true;
+        ++counters_.bad_crcs;
+        counters_.last_bad_crc_carried = carried_crc(message);
+        counters_.last_bad_crc_computed = crc16(message.first(message.size() - kCrcBytes));
+      }
       return true;
     }
 
@@ -54,7 +62,7 @@ bool Framer::next(Frame& frame) {
     if (byte == '\n') {
       counters_.bytes_in_frames += line_raw_bytes_ + 1;
       ++counters_.lines;
-      frame = {FrameKind::line, std::span(line_).first(line_length_)};
+      frame = {FrameKind::line, std::span(line_).first(line_length_), false};
       reset_line();
       return true;
     }

@@ -29,9 +29,9 @@ float to_float(double value) {
 }  // namespace
 
 std::size_t encode_binary_response(std::span<std::uint8_t> out, Command command, ReturnCode status,
-                                   std::span<const double> values) {
+                                   std::span<const double> values, BinaryCrc crc) {
   if (!valid(command) || !is_return_code(static_cast<std::uint8_t>(status)) || values.size() > kAxisCount ||
-      out.size() < kResponseBytes)
+      out.size() < kResponseBytes + crc_bytes(crc))
     return 0;
   out[0] = static_cast<std::uint8_t>(command);
   out[1] = kResponseDataBytes;
@@ -39,7 +39,7 @@ std::size_t encode_binary_response(std::span<std::uint8_t> out, Command command,
   out[3] = static_cast<std::uint8_t>(status);
   for (std::size_t i = 0; i < kAxisCount; ++i)
     put_float_le(out.subspan(4 + i * kFloatBytes).first<kFloatBytes>(), i < values.size() ? to_float(values[i]) : 0.0f);
-  return kResponseBytes;
+  return crc == BinaryCrc::crc16 ? append_crc(out, kResponseBytes) : kResponseBytes;
 }
 
 std::size_t encode_ascii_reply(std::span<std::uint8_t> out, Command command, std::span<const double> values) {

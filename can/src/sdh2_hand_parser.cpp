@@ -13,7 +13,7 @@ bool RequestParser::next(ReceivedRequest& request) {
   while (framer_.next(frame)) {
     request = ReceivedRequest{};
     if (frame.kind == FrameKind::binary) {
-      read_binary(frame.bytes, request);
+      read_binary(frame, request);
       return true;
     }
     if (read_line({reinterpret_cast<const char*>(frame.bytes.data()), frame.bytes.size()}, request)) return true;
@@ -62,11 +62,16 @@ bool RequestParser::read_line(std::string_view line, ReceivedRequest& request) {
   return true;
 }
 
-void RequestParser::read_binary(std::span<const std::uint8_t> message, ReceivedRequest& request) {
+void RequestParser::read_binary(const Frame& frame, ReceivedRequest& request) {
   // The framer delivers only messages whose header passed check_header, so the fields are in range.
+  const std::span<const std::uint8_t> message = frame.bytes;
   ++counters_.binary_requests;
   request.encoding = Encoding::binary;
   request.command = static_cast<Command>(message[0]);
+  if (frame.bad_crc) {
+    refuse(request, ReturnCode::crc_error);
+    return;
+  }
   request.value_count = message[2];
   for (std::size_t i = 0; i < request.value_count; ++i) {
     const float value = get_float_le(message.subspan(3 + i * kFloatBytes).first<kFloatBytes>());
@@ -85,6 +90,7 @@ void RequestParser::refuse(ReceivedRequest& request, ReturnCode error) {
   switch (error) {
     case ReturnCode::cmd_unknown: ++counters_.unknown_commands; break;
     case ReturnCode::invalid_parameter: ++counters_.non_finite_requests; break;
+    case ReturnCode::crc_error: ++counters_.crc_errors; break;
     default: ++counters_.malformed_requests; break;
   }
 }

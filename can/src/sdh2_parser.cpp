@@ -45,7 +45,7 @@ bool ReplyParser::next(Reply& reply) {
     reply = Reply{};
     const bool delivered =
         frame.kind == FrameKind::binary
-            ? read_binary(frame.bytes, reply)
+            ? read_binary(frame, reply)
             : read_line({reinterpret_cast<const char*>(frame.bytes.data()), frame.bytes.size()}, reply);
     if (delivered) return true;
   }
@@ -102,8 +102,13 @@ bool ReplyParser::read_line(std::string_view line, Reply& reply) {
   return true;
 }
 
-bool ReplyParser::read_binary(std::span<const std::uint8_t> message, Reply& reply) {
+bool ReplyParser::read_binary(const Frame& frame, Reply& reply) {
+  if (frame.bad_crc) {
+    ++counters_.crc_errors;
+    return false;
+  }
   // The framer delivers only messages whose header passed check_header, so the fields are in range.
+  const std::span<const std::uint8_t> message = frame.bytes;
   reply.kind = ReplyKind::binary;
   reply.command = static_cast<Command>(message[0]);
   reply.value_count = message[2];

@@ -1,7 +1,8 @@
 // libFuzzer target: arbitrary bytes, cut into chunks the input itself chooses, into the host's
 // reply parser, the hand's request parser and the host's exchange (as the hand's output). Every
 // reply and request returned must have possible fields, every byte and line must be accounted
-// for, and the exchange's results must agree with its counters.
+// for, and the exchange's results must agree with its counters. The first byte's low bit says
+// whether the link carries the CRC16 of RS-232 on its binary messages.
 //
 //   clang++-14 -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -I can/include \
 //     tests/fuzz/fuzz_sdh2_parser.cpp can/src/sdh2_*.cpp -o /tmp/fuzz_sdh2
@@ -88,7 +89,8 @@ void check(const ReplyParser& p, std::uint64_t fed) {
   require(c.frames.lines == c.ascii_replies + c.error_replies + c.debug_lines + c.empty_lines + c.malformed_lines +
                                 c.unknown_names + c.bad_number_lines,
           "every reply line accounted for");
-  require(c.frames.binary_messages == c.binary_replies, "every binary reply accounted for");
+  require(c.frames.binary_messages == c.binary_replies + c.crc_errors, "every binary reply accounted for");
+  require(c.crc_errors == c.frames.bad_crcs, "every bad CRC refused");
   require(c.non_finite_replies <= c.binary_replies, "non-finite replies are binary replies");
 }
 
@@ -97,8 +99,10 @@ void check(const RequestParser& p, std::uint64_t fed) {
   check(c.frames, p.pending_bytes(), fed);
   require(c.frames.lines == c.ascii_requests + c.empty_lines, "every request line accounted for");
   require(c.frames.binary_messages == c.binary_requests, "every binary request accounted for");
-  require(c.unknown_commands + c.malformed_requests + c.non_finite_requests <= c.ascii_requests + c.binary_requests,
+  require(c.unknown_commands + c.malformed_requests + c.non_finite_requests + c.crc_errors <=
+              c.ascii_requests + c.binary_requests,
           "refusals are requests");
+  require(c.crc_errors == c.frames.bad_crcs, "every bad CRC refused");
 }
 
 // Feeds all of `piece`, taking out whatever the parser completes whenever it is full.
@@ -128,12 +132,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::uint32_t state = (std::uint32_t{data[0]} | (std::uint32_t{data[1]} << 8)) * 2654435761u | 1u;
   const std::span<const std::uint8_t> stream(data + 2, size - 2);
 
-  ReplyParser replies;
-  RequestParser requests;
+  const BinaryCrc crc = (data[0] & 1u) != 0 ? BinaryCrc::crc16 : BinaryCrc::none;
+  ReplyParser replies(crc);
+  RequestParser requests(crc);
   std::uint64_t reply_bytes_fed = 0, request_bytes_fed = 0;
 
   sdh::link::MemoryPipe pipe;
-  Exchange exchange;
+  ExchangeConfig config;
+  config.binary_crc = crc;
+  Exchange exchange(config);
   std::uint64_t results = 0;
   double now_s = 0.0;
   const std::array<double, kAxisCount> targets{0, -10, 10, -10, 10, -10, 10};

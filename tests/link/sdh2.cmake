@@ -1,6 +1,7 @@
 # Tests of the SDH2 codec.
 add_executable(sdh2_tests
   link/test_sdh2_commands.cpp
+  link/test_sdh2_crc.cpp
   link/test_sdh2_encode.cpp
   link/test_sdh2_exchange.cpp
   link/test_sdh2_hand_encode.cpp

@@ -1,6 +1,7 @@
 // The host's request/response tracker against a scripted hand on the other end of a MemoryPipe.
 // The hand reads requests with the hand-side parser and answers with bytes written by hand.
 #include "sdh/link/sdh2_exchange.hpp"
+#include "sdh/link/sdh2_hand_encode.hpp"
 #include "sdh/link/sdh2_hand_parser.hpp"
 #include "sdh/link/memory_channel.hpp"
 
@@ -514,4 +515,99 @@ TEST_CASE("max_attempts 1 fails at the first timeout", "[sdh2][exchange]") {
   CHECK(results[0].result.attempts == 1);
   CHECK(results[0].time_s == Approx(0.1).margin(0.005));
   CHECK(exchange.counters().retries == 0);
+}
+
+TEST_CASE("on RS-232 binary requests go out with their CRC and replies with a good one complete",
+          "[sdh2][exchange][crc]") {
+  MemoryPipe pipe;
+  FakeHand hand(pipe.hand());
+  hand.parser = RequestParser(BinaryCrc::crc16);
+  hand.respond = [](const ReceivedRequest& r, int) {
+    std::array<std::uint8_t, 64> out{};
+    const std::size_t n = encode_binary_response(out, *r.command, ReturnCode::ok, std::span(r.values).first(7),
+                                                 BinaryCrc::crc16);
+    return Answer{Bytes(out.begin(), out.begin() + static_cast<long>(n))};
+  };
+  ExchangeConfig config;
+  config.binary_crc = BinaryCrc::crc16;
+  Exchange exchange(config);
+  REQUIRE(exchange.submit(binary_read_request(Command::pos, 1)));
+  REQUIRE(exchange.submit(binary_write_request(Command::p, kWorkedExample, 2)));
+  // ASCII is the same on every link.
+  REQUIRE(exchange.submit(ascii_read_request(Command::ver, 3)));
+  hand.respond = [inner = hand.respond](const ReceivedRequest& r, int i) {
+    return r.encoding == Encoding::ascii ? Answer{ascii("VER=0.0.3.1\r\n")} : inner(r, i);
+  };
+  const auto results = run(exchange, pipe.host(), hand, 0, 100);
+  REQUIRE(results.size() == 3);
+  for (const Timed& t : results) CHECK(t.result.outcome == Outcome::completed);
+  CHECK(results[1].result.reply.values[1] == -10.0);
+  CHECK(hand.raw == concat({hex("83 03 00 dc 1e"),
+                            hex("85 1f 07 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041 c5 00"),
+                            ascii("ver\r\n")}));
+  CHECK(hand.parser.counters().crc_errors == 0);
+}
+
+TEST_CASE("on RS-232 a reply with a bad CRC is dropped and the request sent again", "[sdh2][exchange][crc]") {
+  MemoryPipe pipe;
+  FakeHand hand(pipe.hand());
+  hand.parser = RequestParser(BinaryCrc::crc16);
+  // The first reply's angle 1 damaged on the line (the CRC no longer matches), the second whole.
+  const Bytes good = hex("83 20 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041 4e 5a");
+  Bytes bad = good;
+  bad[8] ^= 0x04;
+  hand.respond = [&](const ReceivedRequest&, int i) { return Answer{i == 0 ? bad : good}; };
+  ExchangeConfig config;
+  config.binary_crc = BinaryCrc::crc16;
+  Exchange exchange(config);
+  REQUIRE(exchange.submit(binary_read_request(Command::pos, 0)));
+  const auto results = run(exchange, pipe.host(), hand, 0, 1000);
+  REQUIRE(results.size() == 1);
+  CHECK(results[0].result.outcome == Outcome::completed);
+  CHECK(results[0].result.attempts == 2);
+  CHECK(results[0].result.reply.values[1] == -10.0);
+  CHECK(exchange.parser_counters().crc_errors == 1);
+  CHECK(exchange.counters().timeouts == 1);
+  CHECK(exchange.counters().completed == 1);
+}
+
+TEST_CASE("on RS-232 the hand's crc_error is a damaged request, sent again at once after the resync",
+          "[sdh2][exchange][crc]") {
+  MemoryPipe pipe;
+  FakeHand hand(pipe.hand());
+  hand.parser = RequestParser(BinaryCrc::crc16);
+  const Bytes good = hex("83 20 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041 4e 5a");
+  std::array<std::uint8_t, 64> out{};
+  const std::size_t n = encode_binary_response(out, Command::pos, ReturnCode::crc_error, {}, BinaryCrc::crc16);
+  const Bytes refusal(out.begin(), out.begin() + static_cast<long>(n));
+  hand.respond = [&](const ReceivedRequest&, int i) { return Answer{i == 0 ? refusal : good}; };
+  ExchangeConfig config;
+  config.binary_crc = BinaryCrc::crc16;
+  Exchange exchange(config);
+  REQUIRE(exchange.submit(binary_read_request(Command::pos, 0)));
+  const auto results = run(exchange, pipe.host(), hand, 0, 1000);
+  REQUIRE(results.size() == 1);
+  CHECK(results[0].result.outcome == Outcome::completed);
+  CHECK(results[0].result.attempts == 2);
+  // The retry came after the drain from the refusal, not after a timeout on top of it.
+  CHECK(results[0].time_s < 0.55);
+  CHECK(exchange.counters().crc_refusals == 1);
+  CHECK(exchange.counters().timeouts == 0);
+  CHECK(exchange.counters().firmware_errors == 0);
+}
+
+TEST_CASE("on RS-232 a request damaged every time fails with no_reply after its attempts", "[sdh2][exchange][crc]") {
+  MemoryPipe pipe;
+  FakeHand hand(pipe.hand());
+  hand.parser = RequestParser(BinaryCrc::crc16);
+  hand.respond = [](const ReceivedRequest&, int) { return Answer{ascii("E33\r\n")}; };
+  ExchangeConfig config;
+  config.binary_crc = BinaryCrc::crc16;
+  Exchange exchange(config);
+  REQUIRE(exchange.submit(binary_read_request(Command::pos, 0)));
+  const auto results = run(exchange, pipe.host(), hand, 0, 3000);
+  REQUIRE(results.size() == 1);
+  CHECK(results[0].result.outcome == Outcome::no_reply);
+  CHECK(results[0].result.attempts == 3);
+  CHECK(exchange.counters().crc_refusals == 3);
 }

@@ -3,6 +3,7 @@
 // they do not fit or the request cannot be made (an axis out of range, a value that is not a
 // finite number: the hand must never be sent NaN as a target).
 
+#include "sdh/link/sdh2_binary.hpp"
 #include "sdh/link/sdh2_commands.hpp"
 
 #include <cstddef>
@@ -11,13 +12,15 @@
 
 namespace sdh::sdh2 {
 
-/// Binary read: `code, 1, 0` (3 bytes). Also what a binary `m` or `stop` would be, though
-/// Schunk's library sends those two in ASCII (their reply, the move's duration, is ASCII).
-std::size_t encode_binary_read(std::span<std::uint8_t> out, Command command);
+/// Binary read: `code, 1, 0` (3 bytes); with the CRC16 of RS-232 `code, 3, 0, crc` (5 bytes).
+/// Also what a binary `m` or `stop` would be, though Schunk's library sends those two in ASCII
+/// (their reply, the move's duration, is ASCII).
+std::size_t encode_binary_read(std::span<std::uint8_t> out, Command command, BinaryCrc crc = BinaryCrc::none);
 
-/// Binary write of all axes: `code, 29, 7, 7 × float32 LE` (31 bytes).
+/// Binary write of all axes: `code, 29, 7, 7 × float32 LE` (31 bytes); with the CRC16
+/// `code, 31, 7, 7 × float32 LE, crc` (33 bytes).
 std::size_t encode_binary_write(std::span<std::uint8_t> out, Command command,
-                                std::span<const double, kAxisCount> values);
+                                std::span<const double, kAxisCount> values, BinaryCrc crc = BinaryCrc::none);
 
 /// `name\r\n`, e.g. "vlim\r\n".
 std::size_t encode_ascii_read(std::span<std::uint8_t> out, Command command);

@@ -6,6 +6,12 @@
 // input discarded for a drain period), a bounded number of times, as Schunk's library does.
 // Driven by the caller's tick: poll() never blocks and all time comes from the caller. Results
 // come back from poll(), one at most per call. No allocation after construction, no exceptions.
+//
+// On RS-232 (ExchangeConfig::binary_crc) binary requests go out with the CRC16 appended and
+// binary replies must carry a good one: a reply whose CRC does not match is dropped unread (the
+// parser's crc_errors), so its request times out and is sent again; a reply saying the hand got
+// the request with a bad CRC (crc_error, binary or E33) is retried at once after the resync, as
+// a transmission error and not a refusal. Both are what Schunk's library retries.
 
 #include "sdh/link/byte_channel.hpp"
 #include "sdh/link/sdh2_commands.hpp"
@@ -30,6 +36,8 @@ struct ExchangeConfig {
   /// Input discarded after each resync before sending again: what a late reply needs to arrive
   /// and be thrown away. The library's BinarySync drains 0.5 s.
   double drain_s = 0.5;
+  /// Whether the link's binary messages carry a CRC16 both ways: on RS-232 they do.
+  BinaryCrc binary_crc = BinaryCrc::none;
 };
 
 /// The first unusable field of `config` as a message naming it, or nullptr when it is usable.
@@ -38,7 +46,8 @@ const char* first_config_error(const ExchangeConfig& config);
 /// The longest request: a name, an axis and 9 values of 14 characters.
 constexpr std::size_t kMaxRequestBytes = 160;
 
-/// A request ready to go: its bytes, and what its reply must look like.
+/// A request ready to go: its bytes, and what its reply must look like. A binary request's bytes
+/// are as on CAN and TCP, without a CRC: the Exchange appends one on a link that has it.
 struct Request {
   std::uint32_t tag = 0;  ///< the caller's, handed back in the Result
   Command command = Command::ver;
@@ -61,7 +70,7 @@ enum class Outcome : std::uint8_t {
   completed,       ///< the reply is in Result::reply
   firmware_error,  ///< E<n>, or a binary reply with a status other than ok: not retried, since
                    ///< the hand understood and refused; Result::firmware_code says why
-  no_reply,        ///< every attempt timed out (or drew only garbled replies)
+  no_reply,        ///< every attempt timed out (or drew only garbled replies, or the hand's crc_error)
 };
 const char* to_string(Outcome outcome);
 
@@ -87,6 +96,7 @@ struct ExchangeCounters {
   std::uint64_t bytes_drained = 0;       ///< received while draining, thrown away unread
   std::uint64_t unexpected_replies = 0;  ///< replies with nothing outstanding, or not its reply
   std::uint64_t garbled_replies = 0;     ///< its binary reply, but with NaN or infinite values: ignored
+  std::uint64_t crc_refusals = 0;        ///< crc_error from the hand: the request arrived damaged, sent again
 };
 
 class Exchange {
@@ -123,11 +133,14 @@ class Exchange {
     draining,  // resync sent (or being sent), discarding input until deadline_s_
   };
 
-  void receive(link::ByteChannel& channel, std::optional<Result>& result);
-  void dispatch(const Reply& reply, std::optional<Result>& result);
+  void receive(double now_s, link::ByteChannel& channel, std::optional<Result>& result);
+  void dispatch(const Reply& reply, double now_s, std::optional<Result>& result);
   bool is_reply_to_current(const Reply& reply) const;
   void finish(Outcome outcome, ReturnCode firmware_code, const Reply& reply, std::optional<Result>& result);
   void time_out(double now_s, std::optional<Result>& result);
+  /// The attempt on the line failed (timed out, or the hand heard it damaged): resync and send
+  /// again, or give up after the last attempt.
+  void attempt_failed(double now_s, std::optional<Result>& result);
   void start_queued_work(double now_s);
   void start_next(double now_s);
   void send_current(double now_s);

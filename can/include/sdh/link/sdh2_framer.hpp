@@ -7,8 +7,11 @@
 // is dropped and the binary message read. Lines end at '\n'; '\r' is dropped. A control byte
 // other than '\t' cannot be in a line either: it is dropped with the partial line before it, so
 // binary debris does not glue itself to the front of the next good line. A header that cannot be
-// right loses its first byte and the scan resumes at the next. Nothing grows: input waits in a
-// fixed queue, a line in a fixed buffer.
+// right loses its first byte and the scan resumes at the next. On a link whose binary messages
+// carry a CRC16 (RS-232) the header's lengths count it, and a whole message whose CRC is wrong is
+// still delivered, marked and counted, so that the parser above can refuse it (the host throws
+// it away, the hand answers crc_error, as Schunk's firmware does). Nothing grows: input waits in
+// a fixed queue, a line in a fixed buffer.
 
 #include "sdh/link/byte_queue.hpp"
 #include "sdh/link/sdh2_binary.hpp"
@@ -32,15 +35,22 @@ struct FrameCounters {
   std::uint64_t cut_lines = 0;           ///< partial lines dropped at a control byte or a binary message
   std::uint64_t overlong_lines = 0;      ///< lines over kMaxLineBytes, dropped up to their '\n'
   std::uint64_t discarded_partials = 0;  ///< discard_pending() calls that had something to throw away
+  /// Binary messages delivered with a CRC16 that does not match (in binary_messages too), and the
+  /// last one's checksums: the one it carried and the one its bytes give.
+  std::uint64_t bad_crcs = 0;
+  std::uint16_t last_bad_crc_carried = 0;
+  std::uint16_t last_bad_crc_computed = 0;
 };
 
 enum class FrameKind : std::uint8_t { line, binary };
 
 struct Frame {
   FrameKind kind = FrameKind::line;
-  /// A line's text without '\r' and '\n', or a whole binary message. Valid until the next call
-  /// into the framer.
+  /// A line's text without '\r' and '\n', or a whole binary message, its CRC16 included when the
+  /// link has one. Valid until the next call into the framer.
   std::span<const std::uint8_t> bytes;
+  /// A binary message whose CRC16 does not match: its bytes cannot be believed.
+  bool bad_crc = false;
 };
 
 class Framer {
@@ -49,7 +59,9 @@ class Framer {
   /// Longest line, '\r's included, '\n' not: replies are far shorter (7 values of "-90.0").
   static constexpr std::size_t kMaxLineBytes = 256;
 
-  explicit Framer(Direction direction) : direction_(direction) {}
+  /// `crc`: whether the link's binary messages end in a CRC16 (RS-232) or not (CAN, TCP).
+  explicit Framer(Direction direction, BinaryCrc crc = BinaryCrc::none) : direction_(direction), crc_(crc) {}
+  BinaryCrc binary_crc() const { return crc_; }
 
   /// Takes as many of `bytes` as there is room for (see free_space()); returns how many.
   std::size_t feed(std::span<const std::uint8_t> bytes);
@@ -71,6 +83,7 @@ class Framer {
   void reset_line();
 
   Direction direction_;
+  BinaryCrc crc_;
   link::ByteQueue<kInputCapacity> input_;
   std::array<std::uint8_t, kMaxLineBytes> line_{};
   std::size_t line_length_ = 0;     // bytes stored in line_

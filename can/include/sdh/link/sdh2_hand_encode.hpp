@@ -3,6 +3,7 @@
 // returns the bytes written, or 0 when they do not fit or the reply cannot be made. Lines end in
 // "\r\n"; names are in upper case, as the firmware echoes them.
 
+#include "sdh/link/sdh2_binary.hpp"
 #include "sdh/link/sdh2_commands.hpp"
 
 #include <cstddef>
@@ -13,10 +14,10 @@
 namespace sdh::sdh2 {
 
 /// Binary response: `code, 30, n, status, 7 × float32 LE` (32 bytes), the first n = values.size()
-/// (≤ 7) floats from `values`, the rest 0. NaN is written as given: the emulator may need to
-/// send one to test the host.
+/// (≤ 7) floats from `values`, the rest 0; with the CRC16 of RS-232 `code, 32, …, crc` (34 bytes).
+/// NaN is written as given: the emulator may need to send one to test the host.
 std::size_t encode_binary_response(std::span<std::uint8_t> out, Command command, ReturnCode status,
-                                   std::span<const double> values);
+                                   std::span<const double> values, BinaryCrc crc = BinaryCrc::none);
 
 /// `NAME=v0,v1,…\r\n` with up to kMaxValues values, or `NAME\r\n` with none.
 std::size_t encode_ascii_reply(std::span<std::uint8_t> out, Command command, std::span<const double> values);

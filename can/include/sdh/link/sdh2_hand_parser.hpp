@@ -3,7 +3,10 @@
 // bytes in any chunking to typed values. ASCII command lines `name[(axis)][=v,…]` in any case,
 // and binary requests. A line the firmware would refuse is still returned, with the code it
 // would answer, so the emulator can answer it; framing garbage is counted and skipped as on the
-// host side (sdh2_framer.hpp). No allocation, no exceptions.
+// host side (sdh2_framer.hpp). On RS-232 a binary request whose CRC16 does not match is returned
+// refused with crc_error, the firmware's own code for a "Cyclic Redundancy Code error while
+// receiving binary input" (sdh_return_codes.h), naming the command its first byte says.
+// No allocation, no exceptions.
 
 #include "sdh/link/sdh2_commands.hpp"
 #include "sdh/link/sdh2_framer.hpp"
@@ -23,7 +26,8 @@ struct ReceivedRequest {
   std::optional<Command> command;
   /// ok, or what the firmware answers instead of doing it: cmd_unknown (E13), cmd_format_error
   /// (E14: bad syntax, a non-number, too many values), index_out_of_bounds (E26: axis ≥ 7),
-  /// invalid_parameter (E23: a binary value that is NaN or infinite).
+  /// invalid_parameter (E23: a binary value that is NaN or infinite), crc_error (E33: a binary
+/// request on RS-232 whose CRC16 does not match).
   ReturnCode error = ReturnCode::ok;
   /// ASCII `name(axis)`: the axis; otherwise kAllAxes.
   std::int8_t axis = kAllAxes;
@@ -34,7 +38,8 @@ struct ReceivedRequest {
 };
 
 /// frames.lines = ascii_requests + empty_lines; frames.binary_messages = binary_requests;
-/// unknown_commands + malformed_requests + non_finite_requests = requests returned with an error.
+/// unknown_commands + malformed_requests + non_finite_requests + crc_errors = requests returned
+/// with an error.
 struct RequestCounters {
   FrameCounters frames;
   std::uint64_t ascii_requests = 0;       ///< every ASCII request returned, refused ones included
@@ -43,11 +48,13 @@ struct RequestCounters {
   std::uint64_t unknown_commands = 0;     ///< error = cmd_unknown
   std::uint64_t malformed_requests = 0;   ///< error = cmd_format_error or index_out_of_bounds
   std::uint64_t non_finite_requests = 0;  ///< error = invalid_parameter
+  std::uint64_t crc_errors = 0;           ///< error = crc_error
 };
 
 class RequestParser {
  public:
-  RequestParser() : framer_(Direction::to_hand) {}
+  /// `crc`: whether the link's binary requests end in a CRC16 (RS-232) or not (CAN, TCP).
+  explicit RequestParser(BinaryCrc crc = BinaryCrc::none) : framer_(Direction::to_hand, crc) {}
 
   std::size_t feed(std::span<const std::uint8_t> bytes) { return framer_.feed(bytes); }
   std::size_t free_space() const { return framer_.free_space(); }
@@ -62,7 +69,7 @@ class RequestParser {
 
  private:
   bool read_line(std::string_view line, ReceivedRequest& request);
-  void read_binary(std::span<const std::uint8_t> message, ReceivedRequest& request);
+  void read_binary(const Frame& frame, ReceivedRequest& request);
   void refuse(ReceivedRequest& request, ReturnCode error);
 
   Framer framer_;

@@ -2,7 +2,10 @@
 // The host's side of the SDH2 link: the hand's replies, from bytes in any chunking to typed
 // values. Binary responses, ASCII `NAME=values` lines and `E<n>` errors share the stream; `@`
 // lines are the firmware's debug output. Bad input of each kind is counted and skipped, and the
-// next good reply still parses (see sdh2_framer.hpp for how the stream is resynchronised).
+// next good reply still parses (see sdh2_framer.hpp for how the stream is resynchronised). On
+// RS-232 every binary response ends in a CRC16: one that does not match is never believed; it is
+// counted (crc_errors, and the checksums in frames) and dropped, and the request it answered
+// times out and is sent again, as Schunk's library retries after its CRC error.
 // No allocation, no exceptions.
 
 #include "sdh/link/sdh2_commands.hpp"
@@ -49,13 +52,14 @@ struct Reply {
 
 /// Framing counters, then one per way a delivered line or message can be refused.
 /// frames.lines = ascii_replies + error_replies + debug_lines + empty_lines + malformed_lines +
-/// unknown_names + bad_number_lines, and frames.binary_messages = binary_replies.
+/// unknown_names + bad_number_lines, and frames.binary_messages = binary_replies + crc_errors.
 struct ReplyCounters {
   FrameCounters frames;
   std::uint64_t binary_replies = 0;
   std::uint64_t ascii_replies = 0;
   std::uint64_t error_replies = 0;
   std::uint64_t non_finite_replies = 0;  ///< binary replies delivered with non_finite_mask set
+  std::uint64_t crc_errors = 0;          ///< binary replies whose CRC16 did not match: dropped
   std::uint64_t debug_lines = 0;         ///< `@…`, skipped
   std::uint64_t empty_lines = 0;         ///< blank lines, skipped
   std::uint64_t malformed_lines = 0;     ///< not NAME[(axis)][=values] in upper case, or a bad E<n>
@@ -65,7 +69,8 @@ struct ReplyCounters {
 
 class ReplyParser {
  public:
-  ReplyParser() : framer_(Direction::to_host) {}
+  /// `crc`: whether the link's binary responses end in a CRC16 (RS-232) or not (CAN, TCP).
+  explicit ReplyParser(BinaryCrc crc = BinaryCrc::none) : framer_(Direction::to_host, crc) {}
 
   /// Takes as many of `bytes` as fit (at most free_space()); returns how many.
   std::size_t feed(std::span<const std::uint8_t> bytes) { return framer_.feed(bytes); }
@@ -82,7 +87,7 @@ class ReplyParser {
 
  private:
   bool read_line(std::string_view line, Reply& reply);
-  bool read_binary(std::span<const std::uint8_t> message, Reply& reply);
+  bool read_binary(const Frame& frame, Reply& reply);
 
   Framer framer_;
   ReplyCounters counters_;  // all but `frames`, which the framer keeps
