@@ -153,9 +153,9 @@ class Section {
 bool positive(double v) { return v > 0.0; }
 bool non_negative(double v) { return v >= 0.0; }
 
-/// Which links may be on RS-232. The joint controller's may not: on RS-232 the SDH2 appends a
-/// CRC16 to its binary messages, which the SDH2 codec does not write (CAN and TCP carry none).
-enum class SerialLink : bool { refused, allowed };
+/// Which of the hand's links a section describes: the joint link has a CAN bitrate to check, and
+/// the tactile link's default transport is the serial port.
+enum class LinkRole : bool { joints, tactile };
 
 /// The joint link's CAN bitrate, one the SDH2 can be set to, and what a mismatch does.
 void read_bitrate(Section& s, LinkConfig& link) {
@@ -171,7 +171,7 @@ void read_bitrate(Section& s, LinkConfig& link) {
            {{"refuse", BitrateCheck::refuse}, {"warn", BitrateCheck::warn}, {"off", BitrateCheck::off}});
 }
 
-void read_link(Section s, LinkConfig& link, SerialLink serial) {
+void read_link(Section s, LinkConfig& link, LinkRole role) {
   s.choice("transport", link.transport,
            {{"can", Transport::can}, {"tcp", Transport::tcp}, {"serial", Transport::serial}});
   s.text("interface", link.interface);
@@ -182,14 +182,9 @@ void read_link(Section s, LinkConfig& link, SerialLink serial) {
   if (link.can_ids.host_to_hand == link.can_ids.hand_to_host) {
     s.fail_here("hand_to_host_id", "must differ from host_to_hand_id");
   }
-  if (serial == SerialLink::refused) {
-    read_bitrate(s, link);
-    if (link.transport == Transport::serial) {
-      s.fail_here("transport", "\"serial\" is for the tactile link only: on RS-232 the SDH2 appends a CRC16 to "
-                               "binary messages, which this daemon does not write; use \"can\" or \"tcp\"");
-    }
-    return s.refuse_unknown();
-  }
+  if (role == LinkRole::joints) read_bitrate(s, link);
+  // On RS-232 both controllers run at 115200 8N1; the SDH2's binary messages then carry a CRC16,
+  // which the joint link writes and checks (the transport says so, there is nothing to set).
   s.text("device", link.device);
   s.integer("baud", link.baud, 1, 4'000'000);
   if (!link::SerialByteChannel::supports_baud(link.baud)) {
@@ -199,9 +194,14 @@ void read_link(Section s, LinkConfig& link, SerialLink serial) {
   // Unknown keys first: a misspelt `device` is named as such, not as a missing one.
   s.refuse_unknown();
   if (link.transport == Transport::serial && link.device.empty()) {
-    // Serial is the tactile link's default, so a file that names no link lands here too.
-    s.fail_here("device", "must be given with transport = \"serial\" (the tactile link's default): the port, e.g. "
-                          "/dev/serial/by-id/...; or set transport = \"can\" or \"tcp\"");
+    if (role == LinkRole::tactile) {
+      // Serial is the tactile link's default, so a file that names no link lands here too.
+      s.fail_here("device", "must be given with transport = \"serial\" (the tactile link's default): the port, "
+                            "e.g. /dev/serial/by-id/...; or set transport = \"can\" or \"tcp\"");
+    } else {
+      s.fail_here("device", "must be given with transport = \"serial\": the SDH2's RS-232 port, e.g. "
+                            "/dev/serial/by-id/...");
+    }
   }
 }
 
@@ -289,8 +289,8 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
   Section top(&root, "", source_name, error);
   {
     Section links = top.section("links");
-    read_link(links.section("joints"), c.joints, SerialLink::refused);
-    read_link(links.section("tactile"), c.tactile, SerialLink::allowed);
+    read_link(links.section("joints"), c.joints, LinkRole::joints);
+    read_link(links.section("tactile"), c.tactile, LinkRole::tactile);
     links.refuse_unknown();
   }
   {

@@ -51,6 +51,12 @@ struct LoopReport {
   JointLinkCounters joint_link{};
   std::uint64_t joint_retries = 0;
   std::uint64_t joint_timeouts = 0;
+  /// On RS-232: binary replies whose CRC16 did not match, dropped unread (the last one's CRC as
+  /// carried and as its bytes give it), and requests the hand said it got with a bad CRC.
+  std::uint64_t joint_crc_errors = 0;
+  std::uint16_t joint_last_bad_crc_carried = 0;
+  std::uint16_t joint_last_bad_crc_computed = 0;
+  std::uint64_t joint_crc_refusals = 0;
   std::uint64_t tactile_frames = 0;
   std::uint64_t tactile_invalid_frames = 0;
   std::uint64_t tactile_restarts = 0;

@@ -17,6 +17,13 @@ constexpr int kMaxRequestsPerTick = 16;
 /// axis was driven against.
 constexpr double kJointLimitTolerance_deg = 0.5;
 
+/// On RS-232 the SDH2's binary messages carry a CRC16 both ways; on CAN and TCP none.
+JointLinkConfig joint_config(const DaemonConfig& config) {
+  JointLinkConfig j;
+  j.exchange.binary_crc = config.joints.transport == Transport::serial ? sdh2::BinaryCrc::crc16 : sdh2::BinaryCrc::none;
+  return j;
+}
+
 TactileLinkConfig tactile_config(const DaemonConfig& config) {
   TactileLinkConfig t;
   t.distal_pad = config.core.hand.distal_pad;
@@ -36,7 +43,7 @@ ControlTick::ControlTick(const DaemonConfig& config, ControlQueues& queues)
     : config_(config),
       queues_(queues),
       core_(config.core),
-      joint_link_(JointLinkConfig{}),
+      joint_link_(joint_config(config)),
       tactile_link_(tactile_config(config)),
       turns_(config.max_queued_steps) {}
 
@@ -346,6 +353,11 @@ void ControlTick::report() {
   r.joint_link = joint_link_.counters();
   r.joint_retries = joint_link_.exchange().counters().retries;
   r.joint_timeouts = joint_link_.exchange().counters().timeouts;
+  r.joint_crc_refusals = joint_link_.exchange().counters().crc_refusals;
+  const sdh2::ReplyCounters replies = joint_link_.exchange().parser_counters();
+  r.joint_crc_errors = replies.crc_errors;
+  r.joint_last_bad_crc_carried = replies.frames.last_bad_crc_carried;
+  r.joint_last_bad_crc_computed = replies.frames.last_bad_crc_computed;
   r.tactile_frames = tactile_link_.counters().frames;
   r.tactile_invalid_frames = tactile_link_.client().counters().invalid_frames;
   r.tactile_restarts = tactile_link_.counters().restarts;

@@ -47,6 +47,8 @@ constexpr int kPollMs = 5;
 constexpr double kLinkRetry_s = 2.0;
 /// A link not up for this long is reported (the DSACON32m alone boots in about 8 s).
 constexpr double kSilentLinkReport_s = 15.0;
+/// Replies with a bad CRC16 (RS-232) are logged at most this often, with how many came since.
+constexpr double kCrcReport_s = 5.0;
 
 struct Arguments {
   std::string config_path = kDefaultConfig;
@@ -103,6 +105,29 @@ std::string status_line(const Telemetry& t, bool ready) {
     return "idle: axes off; the first close or open powers them and turns the base to the opposed posture";
   }
   return std::string("running: ") + to_string(t.state) + (t.grasp_established ? ", object held" : "");
+}
+
+/// What the RS-232 joint link's CRC16 caught since the last such line.
+std::string crc_line(const LoopReport& report, std::uint64_t errors_before, std::uint64_t refusals_before) {
+  char text[320];
+  std::string line = "joint link: ";
+  if (report.joint_crc_errors != errors_before) {
+    std::snprintf(text, sizeof text,
+                  "%llu binary replies with a bad CRC16 rejected (%llu in all; the last carried 0x%04X, its bytes "
+                  "give 0x%04X)",
+                  static_cast<unsigned long long>(report.joint_crc_errors - errors_before),
+                  static_cast<unsigned long long>(report.joint_crc_errors), report.joint_last_bad_crc_carried,
+                  report.joint_last_bad_crc_computed);
+    line += text;
+  }
+  if (report.joint_crc_refusals != refusals_before) {
+    std::snprintf(text, sizeof text, "%s%llu requests the hand received with a bad CRC16 (crc_error; %llu in all)",
+                  report.joint_crc_errors != errors_before ? ", " : "",
+                  static_cast<unsigned long long>(report.joint_crc_refusals - refusals_before),
+                  static_cast<unsigned long long>(report.joint_crc_refusals));
+    line += text;
+  }
+  return line + "; each request sent again after a resync: check the RS-232 cable and its ground";
 }
 
 /// Opens both links, serving the command socket meanwhile; false when asked to stop first.
@@ -199,6 +224,8 @@ int run(const Arguments& args) {
   TelemetryLog telemetry_log(joints->description(), tactile->description(), kSilentLinkReport_s);
   server.set_telemetry_observer([&telemetry_log](const Telemetry& t) { telemetry_log.update(t); });
   bool resumed_logged = false;
+  std::uint64_t crc_errors_logged = 0, crc_refusals_logged = 0;
+  double next_crc_report_s = 0.0;
   while (!stop_requested(signal_fd)) {
     server.poll(kPollMs);
     if (server.has_telemetry()) {
@@ -219,6 +246,14 @@ int run(const Arguments& args) {
     if (server.latest_report().resumed_grasp && !resumed_logged) {
       resumed_logged = true;
       journal_log(LogPriority::notice, "resumed the grasp the hand held from before the restart");
+    }
+    if (const LoopReport& report = server.latest_report();
+        (report.joint_crc_errors != crc_errors_logged || report.joint_crc_refusals != crc_refusals_logged) &&
+        now_s() >= next_crc_report_s) {
+      journal_log(LogPriority::warning, crc_line(report, crc_errors_logged, crc_refusals_logged));
+      crc_errors_logged = report.joint_crc_errors;
+      crc_refusals_logged = report.joint_crc_refusals;
+      next_crc_report_s = now_s() + kCrcReport_s;
     }
     if (watchdog && now_s() >= next_watchdog_check_s) {
       next_watchdog_check_s = now_s() + watchdog->check_interval_s();

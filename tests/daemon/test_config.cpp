@@ -28,6 +28,8 @@ TEST_CASE("the shipped configuration file is the built-in defaults", "[config]")
   CHECK(c.tactile.transport == Transport::serial);
   CHECK(c.tactile.transport == d.tactile.transport);
   CHECK(c.tactile.baud == 115200);
+  CHECK(c.joints.baud == d.joints.baud);
+  CHECK(c.joints.device.empty());
   // The one key without a default: the file names a placeholder of the form to use.
   CHECK(d.tactile.device.empty());
   CHECK(c.tactile.device.rfind("/dev/serial/by-id/", 0) == 0);
@@ -109,6 +111,33 @@ TEST_CASE("the tactile link on serial takes its device, and its baud or the DSAC
   CHECK(slow.config->tactile.baud == 57600);
 }
 
+TEST_CASE("the joint link on serial takes its device, and its baud or the SDH2's 115200", "[config]") {
+  // On RS-232 the SDH2's binary messages carry a CRC16, which the joint link writes and checks.
+  const ConfigResult r = parse_config(
+      "[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/serial/by-id/usb-FTDI_FT5678CD-if00-port0\"\n"
+      "[links.tactile]\ntransport = \"serial\"\ndevice = \"/dev/serial/by-id/usb-FTDI_FT1234AB-if00-port0\"\n",
+      "serial.toml");
+  INFO(r.error);
+  REQUIRE(r.config);
+  CHECK(r.config->joints.transport == Transport::serial);
+  CHECK(r.config->joints.device == "/dev/serial/by-id/usb-FTDI_FT5678CD-if00-port0");
+  CHECK(r.config->joints.baud == 115200);
+  CHECK(r.config->tactile.transport == Transport::serial);
+  const ConfigResult slow = parse_config(
+      "[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/ttyUSB0\"\nbaud = 57600\n[links.tactile]\n"
+      "transport = \"can\"\n",
+      "slow.toml");
+  INFO(slow.error);
+  REQUIRE(slow.config);
+  CHECK(slow.config->joints.baud == 57600);
+  // A device named for a joint link on CAN is kept and not used, as for the tactile link.
+  const ConfigResult unused =
+      parse_config("[links.joints]\ndevice = \"/dev/ttyUSB0\"\n[links.tactile]\ntransport = \"can\"\n", "can.toml");
+  INFO(unused.error);
+  REQUIRE(unused.config);
+  CHECK(unused.config->joints.transport == Transport::can);
+}
+
 TEST_CASE("each bad value is refused with file, line, key and reason", "[config]") {
   const struct {
     const char* text;
@@ -132,10 +161,13 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
       {"[links.tactile]\nbaud = \"fast\"\n", "links.tactile.baud: must be an integer"},
       {"[links.tactile]\ndevice = \"\"\n", "links.tactile.device: must not be empty"},
       {"[links.tactile]\ndevise = \"/dev/ttyUSB0\"\n", "links.tactile.devise: is not a known setting"},
-      {"[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/ttyUSB0\"\n",
-       "bad.toml:2:13: links.joints.transport: \"serial\" is for the tactile link only: on RS-232 the SDH2 appends a "
-       "CRC16 to binary messages, which this daemon does not write; use \"can\" or \"tcp\""},
-      {"[links.joints]\nbaud = 115200\n", "links.joints.baud: is not a known setting"},
+      {"[links.tactile]\ntransport = \"can\"\n[links.joints]\ntransport = \"serial\"\n",
+       "bad.toml:3:1: links.joints.device: must be given with transport = \"serial\": the SDH2's RS-232 port, e.g. "
+       "/dev/serial/by-id/..."},
+      {"[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/ttyUSB0\"\nbaud = 100000\n",
+       "bad.toml:4:8: links.joints.baud: must be one of 9600, 19200, 38400, 57600, 115200, 230400, 460800, 921600 "
+       "(got 100000)"},
+      {"[links.joints]\ndevise = \"/dev/ttyUSB0\"\n", "links.joints.devise: is not a known setting"},
       {"[links.joints]\nbitrate = 1000\n",
        "bad.toml:2:11: links.joints.bitrate: must be one the SDH2 can be set to: 1000000, 800000, 500000, 250000, "
        "125000, 100000, 50000, 20000, 10000 (got 1000)"},
