@@ -152,33 +152,45 @@ CanErrorWindow bus_fault_window(const SimOptions& options) {
 }
 
 /// Where the streams are, for the start-up line: "vcan0", "tcp 127.0.0.1, sdh2 port 2323, tactile
-/// port 13000", or with the tactile stream on a pseudo-terminal "tcp 127.0.0.1, sdh2 port 2323,
-/// tactile pty /dev/pts/3 at PATH".
+/// port 13000", or with a stream on a pseudo-terminal "tcp 127.0.0.1, sdh2 port 2323, tactile pty
+/// /dev/pts/3 at PATH" (and "sdh2 pty /dev/pts/4 at PATH, crc16" for the SDH2 stream). With both
+/// on pseudo-terminals the transport carries nothing: "pty only".
 std::string streams_description(const SimOptions& options, const Opened& sdh2, const Opened& tactile) {
   const bool tcp = options.transport == Transport::tcp;
-  std::string text = tcp ? "tcp 127.0.0.1, sdh2 port " + std::to_string(sdh2.tcp_port) : options.interface;
+  std::string text = sdh2.pty && tactile.pty ? std::string("pty only") : tcp ? std::string("tcp 127.0.0.1") : options.interface;
+  if (sdh2.pty) {
+    text += ", sdh2 pty " + std::string(sdh2.pty->slave_path()) + " at " + sdh2.pty->link_path() + ", crc16";
+  } else if (tcp) {
+    text += ", sdh2 port " + std::to_string(sdh2.tcp_port);
+  }
   if (tactile.pty) return text + ", tactile pty " + tactile.pty->slave_path() + " at " + tactile.pty->link_path();
   return tcp ? text + ", tactile port " + std::to_string(tactile.tcp_port) : text;
 }
 
-/// SIGRTMIN+1: the pseudo-terminal pulled out when in, put back when out.
-void toggle_plugged(PtyChannel* pty, double now_s) {
-  if (!pty) {
-    std::printf("sdh-sim: SIGRTMIN+1: no stream is on a pseudo-terminal\n");
-  } else if (pty->plugged()) {
-    pty->unplug();
-    std::printf("sdh-sim: SIGRTMIN+1: tactile pty unplugged at %.3f s\n", now_s);
-  } else if (pty->plug()) {
-    std::printf("sdh-sim: SIGRTMIN+1: tactile pty %s plugged in at %.3f s\n", pty->slave_path(), now_s);
+/// SIGRTMIN+1 for one stream's pseudo-terminal (`name`: "sdh2" or "tactile"): pulled out when
+/// in, put back when out.
+void toggle_plugged(PtyChannel& pty, const char* name, double now_s) {
+  if (pty.plugged()) {
+    pty.unplug();
+    std::printf("sdh-sim: SIGRTMIN+1: %s pty unplugged at %.3f s\n", name, now_s);
+  } else if (pty.plug()) {
+    std::printf("sdh-sim: SIGRTMIN+1: %s pty %s plugged in at %.3f s\n", name, pty.slave_path(), now_s);
   } else {
-    std::printf("sdh-sim: SIGRTMIN+1: cannot plug the tactile pty in: %s\n", std::strerror(pty->counters().last_errno));
+    std::printf("sdh-sim: SIGRTMIN+1: cannot plug the %s pty in: %s\n", name, std::strerror(pty.counters().last_errno));
   }
+}
+
+/// SIGRTMIN+1: every pseudo-terminal pulled out or put back.
+void toggle_plugged(PtyChannel* sdh2, PtyChannel* tactile, double now_s) {
+  if (!sdh2 && !tactile) std::printf("sdh-sim: SIGRTMIN+1: no stream is on a pseudo-terminal\n");
+  if (sdh2) toggle_plugged(*sdh2, "sdh2", now_s);
+  if (tactile) toggle_plugged(*tactile, "tactile", now_s);
   std::fflush(stdout);
 }
 
-void report_pty(const PtyChannel& pty) {
+void report_pty(const PtyChannel& pty, const char* name) {
   const PtyCounters& c = pty.counters();
-  std::printf("sdh-sim: tactile pty: %llu opens by a peer, %llu closes, %llu unplugs\n",
+  std::printf("sdh-sim: %s pty: %llu opens by a peer, %llu closes, %llu unplugs\n", name,
               static_cast<unsigned long long>(c.peer_opens), static_cast<unsigned long long>(c.peer_closes),
               static_cast<unsigned long long>(c.unplugs));
 }
@@ -206,7 +218,9 @@ int run(const SimOptions& options) {
   SimulatorJointPlant joints(simulator);
   SimulatorTactilePlant tactile(simulator, config.tactile.frame_rate_hz);
 
-  Opened sdh2_stream = open_stream(options, sdh::link::kSdh2CanIds, options.sdh2_port);
+  Opened sdh2_stream = options.joints_pty_path.empty()
+                           ? open_stream(options, sdh::link::kSdh2CanIds, options.sdh2_port)
+                           : open_pty_stream(options.joints_pty_path);
   if (!sdh2_stream.channel) {
     std::fprintf(stderr, "sdh-sim: %s\n", sdh2_stream.error.c_str());
     return 1;
@@ -244,6 +258,8 @@ int run(const SimOptions& options) {
   tactile_channel.set_rates_active(!options.rates_paused);
   Sdh2ServerConfig firmware;
   firmware.initially_powered = !options.unpowered;
+  // On RS-232 the SDH2's binary messages carry a CRC16 both ways.
+  if (sdh2_stream.pty) firmware.binary_crc = sdh::sdh2::BinaryCrc::crc16;
   Sdh2Server sdh2_server(joints, firmware);
   DsaconServer dsacon_server(tactile, dsacon_config(options));
 
@@ -309,7 +325,7 @@ int run(const SimOptions& options) {
     }
     if (g_unplug_signals != unplug_signals_seen) {
       ++unplug_signals_seen;
-      toggle_plugged(tactile_stream.pty, now_s);
+      toggle_plugged(sdh2_stream.pty, tactile_stream.pty, now_s);
     }
     serve(sdh2_server, sdh2_channel, now_s);
     serve(dsacon_server, tactile_channel, now_s);
@@ -334,7 +350,12 @@ int run(const SimOptions& options) {
               static_cast<unsigned long long>(sdh2.motion_requests()), static_cast<unsigned long long>(sdh2.move_requests),
               static_cast<unsigned long long>(sdh2.target_writes), static_cast<unsigned long long>(sdh2.velocity_writes),
               static_cast<unsigned long long>(sdh2.power_writes));
-  if (tactile_stream.pty) report_pty(*tactile_stream.pty);
+  if (sdh2_stream.pty) {
+    report_pty(*sdh2_stream.pty, "sdh2");
+    std::printf("sdh-sim: sdh2 binary requests with a bad CRC16 refused (crc_error): %llu\n",
+                static_cast<unsigned long long>(sdh2_server.parser_counters().crc_errors));
+  }
+  if (tactile_stream.pty) report_pty(*tactile_stream.pty, "tactile");
   if (truth) {
     truth->stop();
     report_truth(*truth);

@@ -40,7 +40,11 @@ bool is_axis_request(const ReceivedRequest& request) { return request.axis != sd
 }  // namespace
 
 Sdh2Server::Sdh2Server(JointPlant& plant, const Sdh2ServerConfig& config)
-    : plant_(plant), config_(config), controller_(config.initial_controller), profile_(config.initial_profile) {
+    : plant_(plant),
+      config_(config),
+      parser_(config.binary_crc),
+      controller_(config.initial_controller),
+      profile_(config.initial_profile) {
   const Sdh2Identity& id = config_.identity;
   // Power-on targets: where the hand is, clamped, so that a first `m` does not move it.
   const AxisValues actual = plant_.actual_angles_deg();
@@ -297,7 +301,8 @@ void Sdh2Server::queue_reply(const ReceivedRequest& request, const Answer& reply
   if (request.encoding == Encoding::binary) {
     // A binary reply carries at most the 7 floats of its fixed layout; a refusal carries none.
     const std::size_t count = reply.status == ReturnCode::ok ? std::min(reply.value_count, kAxisCount) : 0;
-    size = sdh2::encode_binary_response(bytes, command, reply.status, std::span(reply.values).first(count));
+    size = sdh2::encode_binary_response(bytes, command, reply.status, std::span(reply.values).first(count),
+                                        config_.binary_crc);
   } else if (reply.status != ReturnCode::ok) {
     size = sdh2::encode_error_reply(bytes, reply.status);
   } else if (!reply.text.empty()) {

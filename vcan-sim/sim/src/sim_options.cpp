@@ -9,7 +9,7 @@ namespace sdh::sim {
 
 const char* const kSimUsage =
     "usage: sdh-sim --scenario FILE [--interface IFACE | --tcp] [--sdh2-port N] [--tactile-port N]\n"
-    "               [--tactile-pty PATH]\n"
+    "               [--tactile-pty PATH] [--joints-pty PATH]\n"
     "               [--truth FILE] [--truth-socket PATH] [--truth-rate HZ] [--seconds N]\n"
     "               [--drop-rate P] [--duplicate-rate P] [--corrupt-rate P] [--delay-rate P]\n"
     "               [--delay-ms MS] [--rates-paused] [--silence START,END] [--fault-seed N]\n"
@@ -19,7 +19,8 @@ const char* const kSimUsage =
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
     "  or with --tcp on 127.0.0.1 ports 2323 and 13000 (port 0: a free one, printed at start-up).\n"
     "  --tactile-pty puts the tactile stream on a pseudo-terminal instead, as a real hand's RS-232:\n"
-    "  a symbolic link at PATH to its slave (printed at start-up, removed at exit).\n"
+    "  a symbolic link at PATH to its slave (printed at start-up, removed at exit). --joints-pty\n"
+    "  does the same for the SDH2 stream, whose binary messages then carry the CRC16 of RS-232.\n"
     "  --truth writes ground truth as JSON lines to FILE, --truth-socket streams them to every\n"
     "  reader of a Unix stream socket at PATH (a reader that falls behind loses whole lines).\n"
     "  --seconds 0 (the default) runs until SIGINT or SIGTERM. Rates are per byte, 0-1; a delayed\n"
@@ -35,8 +36,8 @@ const char* const kSimUsage =
     "  While it runs, SIGUSR1 silences both links until the next SIGUSR1 (the hand stops\n"
     "  answering), SIGUSR2 stops the tactile frames until the next SIGUSR2 (a dropout), and\n"
     "  SIGRTMIN switches the per-byte faults of the rates off or on (on at first, off with\n"
-    "  --rates-paused), and SIGRTMIN+1 unplugs the pseudo-terminal (closes it and removes the link,\n"
-    "  as a USB-serial adapter pulled out) until the next SIGRTMIN+1 plugs a new one in.\n";
+    "  --rates-paused), and SIGRTMIN+1 unplugs the pseudo-terminals (closes them and removes the\n"
+    "  links, as USB-serial adapters pulled out) until the next SIGRTMIN+1 plugs new ones in.\n";
 
 namespace {
 
@@ -113,6 +114,9 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
     } else if (flag == "--tactile-pty") {
       if (value.empty()) return bad();
       o.tactile_pty_path = value;
+    } else if (flag == "--joints-pty") {
+      if (value.empty()) return bad();
+      o.joints_pty_path = value;
     } else if (flag == "--truth") {
       o.truth_path = value;
     } else if (flag == "--truth-socket") {
@@ -160,6 +164,9 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
   }
   if (o.scenario_path.empty()) return failure("--scenario is required");
   if (interface_given && o.transport == Transport::tcp) return failure("--interface and --tcp exclude each other");
+  if (!o.joints_pty_path.empty() && o.joints_pty_path == o.tactile_pty_path) {
+    return failure("--joints-pty and --tactile-pty need two paths, not both " + o.joints_pty_path);
+  }
   if (o.bus_fault != BusFault::none && o.transport == Transport::tcp) {
     return failure("--error-frames needs CAN: TCP has no error frames");
   }

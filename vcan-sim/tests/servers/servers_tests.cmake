@@ -9,6 +9,7 @@ add_executable(sim_servers_tests
   ${SDH_SERVERS_TEST_DIR}/test_host_session.cpp
   ${SDH_SERVERS_TEST_DIR}/test_pty_session.cpp
   ${SDH_SERVERS_TEST_DIR}/test_sdh2_server.cpp
+  ${SDH_SERVERS_TEST_DIR}/test_sdh2_server_crc.cpp
   ${SDH_SERVERS_TEST_DIR}/test_tcp_session.cpp
 )
 target_include_directories(sim_servers_tests PRIVATE ${SDH_SERVERS_TEST_DIR} ${SDH_SERVERS_TEST_DIR}/../../../tests/link

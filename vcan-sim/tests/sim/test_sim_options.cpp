@@ -85,8 +85,22 @@ TEST_CASE("sdh-sim options put the tactile stream on a pseudo-terminal") {
   CHECK(parsed.options->tactile_pty_path == "/tmp/t");
   CHECK(parse_sim_options({"--scenario", "a"}).options->tactile_pty_path.empty());
   CHECK(parse_sim_options({"--scenario", "a", "--tactile-pty", ""}).error == "bad value for --tactile-pty: ''");
-  // Only the tactile stream: on RS-232 the SDH2 adds a CRC16 that the emulator does not write.
-  CHECK(parse_sim_options({"--scenario", "a", "--sdh2-pty", "/tmp/j"}).error == "unknown option --sdh2-pty");
+  CHECK(parsed.options->joints_pty_path.empty());
+}
+
+TEST_CASE("sdh-sim options put the SDH2 stream on a pseudo-terminal, apart from the tactile one") {
+  const ParsedOptions parsed =
+      parse_sim_options({"--scenario", "a", "--tcp", "--joints-pty", "/tmp/j", "--tactile-pty", "/tmp/t"});
+  REQUIRE(parsed.options);
+  CHECK(parsed.options->joints_pty_path == "/tmp/j");
+  CHECK(parsed.options->tactile_pty_path == "/tmp/t");
+  const ParsedOptions alone = parse_sim_options({"--scenario", "a", "--joints-pty", "/tmp/j"});
+  REQUIRE(alone.options);
+  CHECK(alone.options->joints_pty_path == "/tmp/j");
+  CHECK(alone.options->tactile_pty_path.empty());
+  CHECK(parse_sim_options({"--scenario", "a", "--joints-pty", ""}).error == "bad value for --joints-pty: ''");
+  CHECK(parse_sim_options({"--scenario", "a", "--joints-pty", "/tmp/x", "--tactile-pty", "/tmp/x"}).error ==
+        "--joints-pty and --tactile-pty need two paths, not both /tmp/x");
 }
 
 TEST_CASE("sdh-sim options refuse what cannot be run") {

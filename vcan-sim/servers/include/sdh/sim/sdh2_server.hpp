@@ -51,6 +51,9 @@ struct Sdh2ServerConfig {
   /// A real hand's line keeps a crashed client's half command and unsent replies across a
   /// reconnect; false clears both when the channel comes back.
   bool keep_stale_bytes_on_reconnect = true;
+  /// The link's framing: on RS-232 binary requests and replies carry a CRC16, and a request whose
+  /// CRC does not match is answered with crc_error (binary, with a good CRC) and not acted on.
+  sdh2::BinaryCrc binary_crc = sdh2::BinaryCrc::none;
   // Power-on state of the settings (the firmware's defaults: 40 °/s and 100 °/s²).
   AxisValues initial_velocities_deg_s{40, 40, 40, 40, 40, 40, 40};
   AxisValues initial_accelerations_deg_s2{100, 100, 100, 100, 100, 100, 100};

@@ -1,9 +1,8 @@
 #pragma once
 // The sdh-sim command line: which scenario, which transport, where the ground truth goes, how
 // long to run and which faults to inject. Parsing only; nothing is opened here.
-// The tactile stream may be moved off the transport onto a pseudo-terminal, as a real hand's
-// DSACON32m is reached on RS-232; the SDH2 stream stays on CAN or TCP (on RS-232 the SDH2 adds a
-// CRC16 to its binary messages, which neither this emulator nor the daemon writes).
+// Either stream may be moved off the transport onto a pseudo-terminal, as a real hand's
+// DSACON32m and SDH2 are reached on RS-232 (the SDH2's binary messages there carry a CRC16).
 
 #include <cstdint>
 #include <optional>
@@ -26,6 +25,8 @@ struct SimOptions {
   /// Where to make a symbolic link to a pseudo-terminal that carries the tactile stream in place
   /// of the transport; empty: the stream is on the transport.
   std::string tactile_pty_path;
+  /// The same for the SDH2 stream: its binary messages then carry the CRC16 of RS-232.
+  std::string joints_pty_path;
   std::string truth_path;  ///< empty: no ground truth written
   /// A Unix stream socket to listen on, streaming the truth lines to every reader; empty: none.
   std::string truth_socket_path;
