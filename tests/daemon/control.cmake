@@ -73,6 +73,15 @@ foreach(mode IN ITEMS session unplug)
                    $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO})
   set_tests_properties("daemon: tactile link on a pseudo-terminal, ${mode}" PROPERTIES TIMEOUT 180)
 endforeach()
+# The joint link on a serial port, as an SDH2 is reached on its RS-232 with the CRC16 on binary
+# messages, the emulator's end a pseudo-terminal (tactile on TCP): a session, the adapter
+# pulled out and put back, and bytes corrupted both ways, which the CRC16 catches.
+foreach(mode IN ITEMS session unplug corrupt)
+  add_test(NAME "daemon: joint link on a pseudo-terminal, ${mode}"
+           COMMAND ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-joints-on-pty ${mode} $<TARGET_FILE:sdh-sim>
+                   $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO})
+  set_tests_properties("daemon: joint link on a pseudo-terminal, ${mode}" PROPERTIES TIMEOUT 180)
+endforeach()
 sdh_add_vcan_test(NAME "daemon: end to end on vcan"
                   COMMAND ${SDH_END_TO_END} can $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd>
                           $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO} TIMEOUT 300)
