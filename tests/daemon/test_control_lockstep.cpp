@@ -42,7 +42,7 @@ TEST_CASE("motion commands before the hand is up are answered not_ready") {
 TEST_CASE("bring-up reads the hand, grasp, turn both ways and open without dropping the object") {
   ControlRig rig("wood_cylinder");
   REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
-  CHECK(rig.control->joint_link().version() == "0.0.3.1");
+  CHECK(rig.control->joint_link().version() == "0.0.3.3");
   CHECK(rig.control->joint_link().max_angles_deg()[1] == Approx(90.0));
   CHECK(rig.telemetry().joint_link == LinkPhase::up);
   CHECK(rig.telemetry().tactile_link == LinkPhase::up);

@@ -79,6 +79,13 @@ void PoseController::stop() {
   state_.fill(AxisState::idle);
 }
 
+void PoseController::hold_at(int axis, double rad) {
+  rad = std::clamp(rad, limits_[axis].min_rad, limits_[axis].max_rad);
+  ref_rad_[axis] = rad;
+  start_rad_[axis] = rad;
+  ref_vel_rad_s_[axis] = 0.0;
+}
+
 void PoseController::sample(int axis, double t, double& fraction, double& rate) const {
   const double T = duration_s_;
   if (profile_ == VelocityProfile::sin_squared) {

@@ -264,6 +264,24 @@ void Simulator::update_drop(double dt_s) {
   }
 }
 
+void Simulator::set_powered(const std::array<bool, kAxes>& powered) {
+  for (int f = 0; f < 2; ++f) {
+    for (int p = 0; p < 2; ++p) {
+      // MuJoCo's dry joint friction: it holds the joint still up to the torque, as a gearbox does.
+      h_->model->dof_frictionloss[h_->joint_dof[f][p]] =
+          powered[static_cast<std::size_t>(kAxisOf[f][p])] ? 0.0 : config_.servo.unpowered_holding_torque_nm[p];
+    }
+  }
+}
+
+void Simulator::hold_where_it_is(int axis) {
+  for (int f = 0; f < 2; ++f) {
+    for (int p = 0; p < 2; ++p) {
+      if (kAxisOf[f][p] == axis) controller_.hold_at(axis, h_->data->qpos[h_->joint_qpos[f][p]]);
+    }
+  }
+}
+
 bool Simulator::fingers_still() const {
   for (const auto& finger : kAxisOf) {
     for (const int axis : finger) {

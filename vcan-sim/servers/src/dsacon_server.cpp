@@ -121,7 +121,7 @@ void DsaconServer::configure(std::span<const std::uint8_t> payload, double now_s
   rle_ = config->rle;
   // Any rate above 0 means the highest rate; acquisition on with rate 0 (or single shot) asks
   // for one frame; acquisition off stops.
-  pushing_ = config->acquire && (config_.single_frame_floods || (!config->single_shot && config->rate > 0));
+  pushing_ = config->acquire && (floods_single_frames(config_.firmware_release) || (!config->single_shot && config->rate > 0));
   single_frame_ = config->acquire && !pushing_;
   acknowledge(command, ErrorCode::success, now_s);
   // The first frame follows the acknowledge.

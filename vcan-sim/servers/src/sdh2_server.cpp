@@ -205,6 +205,11 @@ Sdh2Server::Answer Sdh2Server::answer(const ReceivedRequest& request) {
         out.status = ReturnCode::no_params_expected;
         return out;
       }
+      // The firmware enables every axis for the move (0.0.3.1 on silently; older ones printed
+      // "@Enabling all axis", a line today's library would take for the reply): every client's
+      // close powers the axes off, and the next program's moves must still move.
+      targets_.power = kOnes;
+      apply(Command::power);
       out.values[0] = plant_.start_move();
       if (config_.reported_move_duration_s) out.values[0] = *config_.reported_move_duration_s;
       out.value_count = 1;

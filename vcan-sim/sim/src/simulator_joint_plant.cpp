@@ -59,7 +59,14 @@ void SimulatorJointPlant::set_velocity_profile(sdh2::VelocityProfile profile) {
 }
 
 void SimulatorJointPlant::set_power(const AxisFlags& powered) {
+  // An axis powered on holds where it went while limp, not where its reference was left.
+  for (std::size_t a = 0; a < kAxisCount; ++a) {
+    if (powered[a] && !powered_[a]) simulator_.hold_where_it_is(static_cast<int>(a));
+  }
   powered_ = powered;
+  std::array<bool, kAxes> on{};
+  for (std::size_t a = 0; a < kAxisCount; ++a) on[a] = powered_[a];
+  simulator_.set_powered(on);
   apply_current_limits();
   apply_targets();
 }

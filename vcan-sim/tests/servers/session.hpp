@@ -52,7 +52,7 @@ void sdh2_bring_up_and_session(sdh::sdh2::Exchange& exchange, sdh::link::ByteCha
   auto ver = call(exchange, ascii_read_request(Command::ver, 1), now_s, step_s, tick, host);
   REQUIRE(ver);
   REQUIRE(ver->outcome == Outcome::completed);
-  CHECK(ver->reply.text_view() == "0.0.3.1");
+  CHECK(ver->reply.text_view() == "0.0.3.3");
   auto vlim = call(exchange, ascii_read_request(Command::vlim, 2), now_s, step_s, tick, host);
   REQUIRE(vlim);
   REQUIRE(vlim->outcome == Outcome::completed);

@@ -102,7 +102,7 @@ TEST_CASE("dsacon server describes the controller and sensor and the SDH2 matric
   const auto info = decode_controller_info(packets(controller).at(0).payload);
   REQUIRE(info);
   CHECK(info->error_code == 0);
-  CHECK(info->sw_version == 288);
+  CHECK(info->sw_version == 0x2900);  // 2.9.0.0: single frames answered as asked
   CHECK((info->status_flags & kStatusOperable) != 0);
 
   const auto sensor = decode_sensor_info(packets(rig.exchange(hex("aa aa aa 02 00 00"))).at(0).payload);
@@ -164,9 +164,9 @@ TEST_CASE("dsacon server stops pushing and sends single frames when asked") {
   CHECK(single[1].command == 0x00);
 }
 
-TEST_CASE("dsacon server that floods pushes frames when asked for one") {
+TEST_CASE("dsacon server reporting R288 pushes frames when asked for one, as that firmware does") {
   DsaconServerConfig config = Rig::booted_config();
-  config.single_frame_floods = true;
+  config.firmware_release = kDsaconRelease288;
   Rig rig(config);
   rig.run(0.5);
   CHECK(packets(rig.exchange(request_configure_acquisition({true, false, true, 0}), 0.5)).size() >= 15);

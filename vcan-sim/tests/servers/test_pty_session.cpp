@@ -133,7 +133,7 @@ TEST_CASE("pty end: nobody there until the slave is opened, a peer that leaves, 
 
   {
     SerialByteChannel first = serial_on(link);
-    CHECK(ask_ver(first) == "VER=0.0.3.1\r\n");
+    CHECK(ask_ver(first) == "VER=0.0.3.3\r\n");
   }
   // The daemon closed the port: the master reads EIO from now on, which is nobody there.
   for (int i = 0; i < 5; ++i) hand.service();
@@ -142,7 +142,7 @@ TEST_CASE("pty end: nobody there until the slave is opened, a peer that leaves, 
   CHECK(hand.counters().last_errno == 0);
 
   SerialByteChannel host = serial_on(link);
-  CHECK(ask_ver(host) == "VER=0.0.3.1\r\n");
+  CHECK(ask_ver(host) == "VER=0.0.3.3\r\n");
   CHECK(hand.counters().peer_opens == 2);
 
   // Pulled out: the daemon's end hangs up and finds no device behind the link.
@@ -155,7 +155,7 @@ TEST_CASE("pty end: nobody there until the slave is opened, a peer that leaves, 
   // Plugged in again: a new pseudo-terminal behind the same link, found by the retries.
   REQUIRE(hand.plug());
   CHECK(link_target(link) == hand.slave_path());
-  CHECK(ask_ver(host) == "VER=0.0.3.1\r\n");
+  CHECK(ask_ver(host) == "VER=0.0.3.3\r\n");
   CHECK(host.counters().opens == 2);
   CHECK(hand.counters().unplugs == 1);
 }

@@ -50,7 +50,7 @@ std::string text(const Bytes& bytes) { return {bytes.begin(), bytes.end()}; }
 
 TEST_CASE("sdh2 server identifies itself as a real SDH2 does") {
   Rig rig;
-  CHECK(text(rig.exchange(ascii("ver\r\n"))) == "VER=0.0.3.1\r\n");
+  CHECK(text(rig.exchange(ascii("ver\r\n"))) == "VER=0.0.3.3\r\n");
   CHECK(text(rig.exchange(ascii("numaxis\r\n"))) == "NUMAXIS=7\r\n");
   CHECK(text(rig.exchange(ascii("vlim\r\n"))) == "VLIM=83,140,200,140,200,140,200\r\n");
   CHECK(text(rig.exchange(ascii("alim\r\n"))) == "ALIM=5000,400,1500,400,1500,400,1500\r\n");
@@ -68,7 +68,7 @@ TEST_CASE("sdh2 server answers after its latency and not before") {
   Rig rig(config);
   REQUIRE(rig.pipe.host().send(ascii("ver\r\n")) == 5);
   CHECK(rig.run(0.0045).empty());
-  CHECK(text(rig.run(0.002)) == "VER=0.0.3.1\r\n");
+  CHECK(text(rig.run(0.002)) == "VER=0.0.3.3\r\n");
 }
 
 TEST_CASE("sdh2 server sets targets and starts the move with m") {
@@ -86,6 +86,19 @@ TEST_CASE("sdh2 server sets targets and starts the move with m") {
   CHECK(text(rig.exchange(ascii("pos\r\n"))) == "POS=0,-10,10,12.5,10,-10,10\r\n");
   CHECK(text(rig.exchange(ascii("stop\r\n"))) == "STOP\r\n");
   CHECK(rig.plant.stops == 1);
+}
+
+TEST_CASE("sdh2 server's m enables the axes a previous client's close powered off, without a word") {
+  // SDHLibrary-CPP's Close() writes power=0 for every axis; the next program's MoveHand() sends
+  // only p and m. Firmware before 0.0.3.1 printed "@Enabling all axis" first; today's library
+  // reads exactly one line for m and would take that one for the reply.
+  Rig rig;
+  CHECK(text(rig.exchange(ascii("power=0,0,0,0,0,0,0\r\n"))) == "POWER=0,0,0,0,0,0,0\r\n");
+  CHECK_FALSE(rig.plant.powered[3]);
+  CHECK(text(rig.exchange(ascii("m\r\n"))) == "M=4.51\r\n");
+  CHECK(rig.plant.moves == 1);
+  for (const bool on : rig.plant.powered) CHECK(on);
+  CHECK(text(rig.exchange(ascii("power\r\n"))) == "POWER=1,1,1,1,1,1,1\r\n");
 }
 
 TEST_CASE("sdh2 server reads measurements and settings") {
@@ -157,7 +170,7 @@ TEST_CASE("sdh2 server speaks binary on the same stream") {
         hex("8a 1e 01 00 0000803f 00000000 00000000 00000000 00000000 00000000 00000000"));
   CHECK(rig.plant.controller == sdh::sdh2::Controller::velocity);
   // ASCII in between is still understood.
-  CHECK(text(rig.exchange(ascii("ver\r\n"))) == "VER=0.0.3.1\r\n");
+  CHECK(text(rig.exchange(ascii("ver\r\n"))) == "VER=0.0.3.3\r\n");
 }
 
 TEST_CASE("sdh2 server partial binary write: only the 0.0.2.16 firmware zeroes the other axes") {
@@ -208,7 +221,7 @@ TEST_CASE("sdh2 server keeps a crashed client's half command across a reconnect"
     CHECK(server.counters().reconnects == 1);
     if (keep) {
       // The old reply, then the new client's "\r\n" completing the old half command.
-      CHECK(got == "VER=0.0.3.1\r\nE13\r\n");
+      CHECK(got == "VER=0.0.3.3\r\nE13\r\n");
     } else {
       CHECK(got.empty());
     }

@@ -128,15 +128,15 @@ TEST_CASE("tcp listening end replaces its client and survives disconnects") {
   {
     // Replaced, it would reconnect after its retry time: long enough not to replace the second.
     TcpByteChannel first = connect_to(hand.port(), {2.0, 30.0, 30.0});
-    CHECK(ask_ver(first) == "VER=0.0.3.1\r\n");
+    CHECK(ask_ver(first) == "VER=0.0.3.3\r\n");
     TcpByteChannel second = connect_to(hand.port());
-    CHECK(ask_ver(second) == "VER=0.0.3.1\r\n");
+    CHECK(ask_ver(second) == "VER=0.0.3.3\r\n");
     CHECK(hand.counters().replaced == 1);
     CHECK(hand.counters().accepted == 2);
   }
   // Both closed: the listening end notices and takes the next client.
   TcpByteChannel probe = connect_to(hand.port());
-  CHECK(ask_ver(probe) == "VER=0.0.3.1\r\n");
+  CHECK(ask_ver(probe) == "VER=0.0.3.3\r\n");
   CHECK(hand.counters().accepted == 3);
   CHECK(hand.counters().disconnects + hand.counters().replaced >= 2);
 }

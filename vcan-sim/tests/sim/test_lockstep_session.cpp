@@ -85,7 +85,7 @@ TEST_CASE("host exchange brings up the simulated hand and its fingers arrive at 
   exchange.request_resync();
   auto ver = call(exchange, ascii_read_request(Command::ver, 1), now_s, kTick_s, step, rig.sdh2_pipe.host());
   REQUIRE(ver);
-  CHECK(ver->reply.text_view() == "0.0.3.1");
+  CHECK(ver->reply.text_view() == "0.0.3.3");
   auto temp = call(exchange, binary_read_request(Command::temp, 2), now_s, kTick_s, step, rig.sdh2_pipe.host());
   REQUIRE(temp);
   CHECK(temp->outcome == Outcome::completed);

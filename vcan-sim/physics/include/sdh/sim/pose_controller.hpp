@@ -41,6 +41,9 @@ class PoseController {
   double start_move();
   /// Ends the move where the reference is now.
   void stop();
+  /// The axis' reference starts afresh at `rad`, at rest: an axis powered on holds where it is
+  /// rather than where its reference was left when it went limp.
+  void hold_at(int axis, double rad);
   void advance(double dt_s);
 
   double reference_rad(int axis) const { return ref_rad_[axis]; }

@@ -42,6 +42,11 @@ struct ServoConfig {
   std::array<double, 2> damping_nm_s_per_rad{0.6, 0.12};
   /// Torque at the full 1.0 A current: the SDH2 data sheet's 2.1 N·m proximal, 1.4 N·m distal.
   std::array<double, 2> torque_at_full_current_nm{2.1, 1.4};
+  /// An axis powered off is held by its gearbox's friction up to this torque, as a real SDH2's
+  /// fingers stay where they were when a program's close powers the axes off (the emulator's
+  /// estimate: about twice what the links' own weight needs, a tenth of the motors' torque, so
+  /// a squeezed object still pushes them open).
+  std::array<double, 2> unpowered_holding_torque_nm{0.3, 0.1};
 };
 
 struct SimConfig {
@@ -129,8 +134,14 @@ class Simulator {
   /// Returns the move's duration, as the firmware answers `m`.
   double start_move() { return controller_.start_move(); }
   void stop() { controller_.stop(); }
+  /// The axis' reference moves to where the joint is, at rest (an axis powered on); an axis
+  /// without a joint in the physics keeps its reference, which is where it is.
+  void hold_where_it_is(int axis);
   /// Motor current limits per axis, 0–1 A (the firmware's `ilim`): they bound the joint torque.
   void set_current_limits(const std::array<double, kAxes>& amps) { current_limit_a_ = amps; }
+  /// Which axes are powered. One powered off applies no torque and is held only by its
+  /// gearbox's friction (ServoConfig::unpowered_holding_torque_nm).
+  void set_powered(const std::array<bool, kAxes>& powered);
 
   /// Advances by dt in whole physics steps (a remainder is carried to the next call).
   void step(double dt_s);

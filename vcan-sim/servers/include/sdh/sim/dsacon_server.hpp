@@ -21,6 +21,18 @@ namespace sdh::sim {
 
 constexpr std::size_t kSdh2Matrices = 6;
 
+/// DSACON32m firmware releases the library tells apart: R288, the last of the old numbering,
+/// and 2.9.0.0 after it.
+constexpr std::uint16_t kDsaconRelease288 = 288;
+constexpr std::uint16_t kDsaconRelease2900 = 0x2900;
+
+/// The quirk of controller firmware up to R288 but R269 (SDHLibrary-CPP's `ReadFrame`): asked
+/// for a single frame it starts pushing, and the library stops it after the frame. The emulator
+/// behaves as the release it reports.
+constexpr bool floods_single_frames(std::uint16_t firmware_release) {
+  return firmware_release <= kDsaconRelease288 && firmware_release != 269;
+}
+
 struct DsaconServerConfig {
   /// From power-up to the first command taken: the real controller needs about 8 s.
   double boot_delay_s = 8.0;
@@ -30,10 +42,11 @@ struct DsaconServerConfig {
   double reply_latency_s = 0.002;
   /// "The highest possible rate (for now: 30 FPS)".
   double frame_period_s = 1.0 / 30.0;
-  /// Identity. Firmware release 288 is one a real controller reports; the serial numbers are
-  /// the emulator's own.
+  /// Identity. The firmware release is what the controller reports as sw_version: up to R288
+  /// a plain number, from 2011 on four nibbles (0x2900 is "2.9.0.0", the release that fixed
+  /// single frames; SDHLibrary-CPP's bug 996 and 703). The serial numbers are the emulator's own.
   std::uint32_t controller_serial = 1;
-  std::uint16_t firmware_release = 288;
+  std::uint16_t firmware_release = kDsaconRelease2900;
   std::uint32_t sensor_serial = 1;
   /// The SDH2's pads: 3.4 mm texels, full scale 4095 (12 bits).
   float texel_size_mm = 3.4f;
@@ -45,8 +58,6 @@ struct DsaconServerConfig {
   /// otherwise hold every later command back until that many bytes had come, and a client's
   /// bring-up sends a few bytes a second.
   double command_gap_timeout_s = 0.05;
-  /// The quirk of some controller firmware: asked for a single frame, it starts pushing.
-  bool single_frame_floods = false;
   /// Tactile dropout: pushed frames that are not sent, at random (seeded) and in a window.
   double frame_drop_probability = 0.0;
   std::uint64_t frame_drop_seed = 1;

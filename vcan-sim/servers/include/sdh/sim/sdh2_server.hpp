@@ -5,7 +5,8 @@
 // without ever blocking. No allocation after construction, no exceptions.
 //
 // Quirks of the real firmware it keeps, because clients must cope with them:
-// - `m` is answered with the move's duration; nothing is sent when the move ends.
+// - `m` is answered with the move's duration; nothing is sent when the move ends. It enables
+//   every axis first, without a word (firmware 0.0.3.1 and later).
 // - A blank line (the host's " \r\n" resync) draws no reply.
 // - After a reconnect the line still holds what the previous client left: a half-received
 //   command and replies not yet sent (keep_stale_bytes_on_reconnect).
@@ -23,11 +24,13 @@
 namespace sdh::sim {
 
 /// What the hand says about itself. The version and the limits are what real SDH2s report
-/// (Schunk's library and its release notes); the dates, id and serial number are the
-/// emulator's own, since they identify one physical hand. The texts are not copied: what they
-/// point to must outlive the server.
+/// (Schunk's library and its release notes): 0.0.3.3, the release SDHLibrary-CPP 0.0.2.10
+/// recommends, at least 0.0.3.2 since the emulator serves the tactile controller over TCP
+/// (which came with 0.0.3.2). The dates, id and serial number are the emulator's own, since
+/// they identify one physical hand. The texts are not copied: what they point to must outlive
+/// the server.
 struct Sdh2Identity {
-  std::string_view version = "0.0.3.1";
+  std::string_view version = "0.0.3.3";
   std::string_view version_date = "emulated";
   std::string_view id = "sdh-teleop-emulator";
   std::string_view serial_number = "0";

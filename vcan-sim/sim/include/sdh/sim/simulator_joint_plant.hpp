@@ -10,7 +10,8 @@
 //   `a` in pose mode); zero or negative values leave an axis' limit as it was.
 // - Both velocity profiles (sin² and ramp).
 // - Power: an axis powered off gets a current limit of 0 A, so its servo applies no torque and
-//   the link goes limp; it reports `disabled` and keeps its present angle as its target.
+//   only its gearbox's friction holds the link (a push beyond it moves it); it reports
+//   `disabled` and keeps its present angle as its target. Powered on again it holds where it is.
 // - Temperatures are constants: the physics has no thermal model.
 //
 // Each measurement samples the encoders afresh (with their noise), as the firmware reads them
