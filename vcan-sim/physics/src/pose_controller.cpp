@@ -51,7 +51,18 @@ void PoseController::set_accelerations(const std::array<double, kAxes>& accelera
   }
 }
 
+void PoseController::set_mode(ControlMode mode) {
+  if (mode == mode_) return;
+  mode_ = mode;
+  moving_ = false;
+  target_rad_ = ref_rad_;
+  ref_vel_rad_s_.fill(0.0);
+  target_vel_rad_s_.fill(0.0);
+  state_.fill(AxisState::idle);
+}
+
 double PoseController::start_move() {
+  if (mode_ != ControlMode::pose) return 0.0;
   start_rad_ = ref_rad_;
   duration_s_ = 0.0;
   for (int a = 0; a < kAxes; ++a) {
@@ -76,6 +87,7 @@ void PoseController::stop() {
   moving_ = false;
   target_rad_ = ref_rad_;
   ref_vel_rad_s_.fill(0.0);
+  target_vel_rad_s_.fill(0.0);
   state_.fill(AxisState::idle);
 }
 
@@ -83,7 +95,9 @@ void PoseController::hold_at(int axis, double rad) {
   rad = std::clamp(rad, limits_[axis].min_rad, limits_[axis].max_rad);
   ref_rad_[axis] = rad;
   start_rad_[axis] = rad;
+  target_rad_[axis] = rad;  // a move under way leaves it there
   ref_vel_rad_s_[axis] = 0.0;
+  target_vel_rad_s_[axis] = 0.0;
 }
 
 void PoseController::sample(int axis, double t, double& fraction, double& rate) const {
@@ -121,7 +135,41 @@ void PoseController::sample(int axis, double t, double& fraction, double& rate) 
   rate = ds / d;
 }
 
+void PoseController::advance_velocities(double dt_s) {
+  for (int a = 0; a < kAxes; ++a) {
+    const double wanted = target_vel_rad_s_[a];
+    double velocity = wanted;
+    if (mode_ == ControlMode::velocity_ramp) {
+      const double step = limits_[a].acceleration_rad_s2 * dt_s;
+      velocity = ref_vel_rad_s_[a] + std::clamp(wanted - ref_vel_rad_s_[a], -step, step);
+    }
+    double next = ref_rad_[a] + velocity * dt_s;
+    // The ends of the range stop the axis, as the firmware's angle limits do.
+    bool stopped_at_limit = false;
+    if (next >= limits_[a].max_rad && velocity > 0.0) {
+      next = limits_[a].max_rad;
+      velocity = 0.0;
+      stopped_at_limit = true;
+    } else if (next <= limits_[a].min_rad && velocity < 0.0) {
+      next = limits_[a].min_rad;
+      velocity = 0.0;
+      stopped_at_limit = true;
+    }
+    ref_rad_[a] = next;
+    ref_vel_rad_s_[a] = velocity;
+    // Busy while it runs or is still to reach its velocity: the library's WaitAxis() waits for
+    // speed_mode to end, i.e. for the axis to come to rest.
+    if (stopped_at_limit) {
+      state_[a] = AxisState::limits_reached;
+    } else {
+      state_[a] = velocity != 0.0 || wanted != 0.0 ? AxisState::speed_mode : AxisState::idle;
+    }
+  }
+  target_rad_ = ref_rad_;
+}
+
 void PoseController::advance(double dt_s) {
+  if (mode_ != ControlMode::pose) return advance_velocities(dt_s);
   if (!moving_) {
     ref_vel_rad_s_.fill(0.0);
     return;

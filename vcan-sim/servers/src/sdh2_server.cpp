@@ -184,7 +184,12 @@ Sdh2Server::Answer Sdh2Server::answer(const ReceivedRequest& request) {
     case Command::rvel: return read_only(plant_.reference_velocities_deg_s());
     case Command::state: return read_only(plant_.axis_states());
     case Command::temp: return read_only(plant_.temperatures_c());
-    case Command::con: return mode(controller_, 2);
+    case Command::con: {
+      const sdh2::Controller before = controller_;
+      const Answer reply = mode(controller_, 2);
+      if (controller_ != before) take_controller_defaults();
+      return reply;
+    }
     case Command::vp: return mode(profile_, 1);
     case Command::p: return setting(request, targets_.angles_deg, id.min_angles_deg, id.max_angles_deg);
     case Command::v:
@@ -221,12 +226,38 @@ Sdh2Server::Answer Sdh2Server::answer(const ReceivedRequest& request) {
         return out;
       }
       plant_.stop();
+      // In the velocity modes the axes stay at rest: their target velocities are 0 now.
+      if (controller_ != sdh2::Controller::pose) targets_.velocities_deg_s = kZeros;
       return out;
     default:
       // Known to the firmware, but nothing this emulator models (grasps, homing, PID, demo, …).
       out.status = ReturnCode::feature_not_supported;
       return out;
   }
+}
+
+void Sdh2Server::take_controller_defaults() {
+  // Firmware 0.0.2.7 and later (SDHLibrary-CPP's SetController()): the pose controller starts
+  // with the default velocities (40 °/s) and accelerations (100 °/s²) and targets of 0°; the
+  // velocity controllers with velocities of 0, so that nothing runs until `v` says so, and the
+  // ramp's with the default accelerations. The emulator resets them only when the controller
+  // changes: the library does not say whether selecting the current one again resets them.
+  switch (controller_) {
+    case sdh2::Controller::pose:
+      targets_.velocities_deg_s = config_.initial_velocities_deg_s;
+      targets_.accelerations_deg_s2 = config_.initial_accelerations_deg_s2;
+      for (std::size_t i = 0; i < kAxisCount; ++i) {
+        targets_.angles_deg[i] =
+            std::clamp(0.0, config_.identity.min_angles_deg[i], config_.identity.max_angles_deg[i]);
+      }
+      break;
+    case sdh2::Controller::velocity: targets_.velocities_deg_s = kZeros; break;
+    case sdh2::Controller::velocity_acceleration:
+      targets_.velocities_deg_s = kZeros;
+      targets_.accelerations_deg_s2 = config_.initial_accelerations_deg_s2;
+      break;
+  }
+  for (const Command command : {Command::v, Command::a, Command::p}) apply(command);
 }
 
 Sdh2Server::Answer Sdh2Server::setting(const ReceivedRequest& request, AxisValues& target, const AxisValues& min,

@@ -19,7 +19,22 @@ AxisValues to_deg(const std::array<double, kAxes>& rad) {
 }
 
 sdh2::AxisState firmware_state(AxisState state) {
-  return state == AxisState::positioning ? sdh2::AxisState::positioning : sdh2::AxisState::idle;
+  switch (state) {
+    case AxisState::idle: return sdh2::AxisState::idle;
+    case AxisState::positioning: return sdh2::AxisState::positioning;
+    case AxisState::speed_mode: return sdh2::AxisState::speed_mode;
+    case AxisState::limits_reached: return sdh2::AxisState::limits_reached;
+  }
+  return sdh2::AxisState::idle;
+}
+
+ControlMode control_mode(sdh2::Controller controller) {
+  switch (controller) {
+    case sdh2::Controller::pose: return ControlMode::pose;
+    case sdh2::Controller::velocity: return ControlMode::velocity;
+    case sdh2::Controller::velocity_acceleration: return ControlMode::velocity_ramp;
+  }
+  return ControlMode::pose;
 }
 
 // Warm but well below the firmware's limits: what a hand reports after some minutes of work.
@@ -43,7 +58,8 @@ void SimulatorJointPlant::set_target_angles_deg(const AxisValues& angles_deg) {
 }
 
 void SimulatorJointPlant::set_target_velocities_deg_s(const AxisValues& velocities_deg_s) {
-  simulator_.set_velocities(to_rad(velocities_deg_s));
+  velocities_deg_s_ = velocities_deg_s;
+  apply_velocities();
 }
 
 void SimulatorJointPlant::set_target_accelerations_deg_s2(const AxisValues& accelerations_deg_s2) {
@@ -51,7 +67,9 @@ void SimulatorJointPlant::set_target_accelerations_deg_s2(const AxisValues& acce
 }
 
 void SimulatorJointPlant::set_controller(sdh2::Controller controller) {
-  if (controller != sdh2::Controller::pose) ++controller_refusals_;
+  controller_ = controller;
+  simulator_.set_mode(control_mode(controller));
+  apply_velocities();
 }
 
 void SimulatorJointPlant::set_velocity_profile(sdh2::VelocityProfile profile) {
@@ -59,9 +77,11 @@ void SimulatorJointPlant::set_velocity_profile(sdh2::VelocityProfile profile) {
 }
 
 void SimulatorJointPlant::set_power(const AxisFlags& powered) {
-  // An axis powered on holds where it went while limp, not where its reference was left.
+  // An axis powered on holds where it went while limp, not where its reference was left; one
+  // powered off stops at once, whatever it was doing.
   for (std::size_t a = 0; a < kAxisCount; ++a) {
     if (powered[a] && !powered_[a]) simulator_.hold_where_it_is(static_cast<int>(a));
+    if (!powered[a] && powered_[a]) simulator_.halt(static_cast<int>(a));
   }
   powered_ = powered;
   std::array<bool, kAxes> on{};
@@ -69,6 +89,7 @@ void SimulatorJointPlant::set_power(const AxisFlags& powered) {
   simulator_.set_powered(on);
   apply_current_limits();
   apply_targets();
+  apply_velocities();
 }
 
 void SimulatorJointPlant::set_current_limits_a(const AxisValues& limits_a) {
@@ -119,6 +140,19 @@ void SimulatorJointPlant::apply_current_limits() {
   std::array<double, kAxes> amps{};
   for (std::size_t a = 0; a < kAxisCount; ++a) amps[a] = powered_[a] ? current_limits_a_[a] : 0.0;
   simulator_.set_current_limits(amps);
+}
+
+void SimulatorJointPlant::apply_velocities() {
+  if (controller_ == sdh2::Controller::pose) {
+    // The velocities of the next coordinated move.
+    simulator_.set_velocities(to_rad(velocities_deg_s_));
+    return;
+  }
+  std::array<double, kAxes> rad_s = to_rad(velocities_deg_s_);
+  for (std::size_t a = 0; a < kAxisCount; ++a) {
+    if (!powered_[a]) rad_s[a] = 0.0;  // the velocity modes do not enable axes: `power` does
+  }
+  simulator_.set_target_velocities(rad_s);
 }
 
 void SimulatorJointPlant::apply_targets() {

@@ -119,3 +119,68 @@ TEST_CASE("The simulated fingers follow a move and report it through their encod
   CHECK(peak_speed > 0.0);
   CHECK(r.angle_rad[0] == Approx(deg_to_rad(90.0)));
 }
+
+TEST_CASE("In velocity mode each axis runs at its velocity at once and stops at the end of its range") {
+  PoseController pc(sdh2_axis_limits(), kStart);
+  pc.set_mode(ControlMode::velocity);
+  std::array<double, kAxes> velocities{};
+  velocities[2] = deg_to_rad(40.0);
+  velocities[3] = deg_to_rad(-20.0);
+  pc.set_target_velocities(velocities);
+  pc.advance(0.001);
+  CHECK(pc.reference_velocity_rad_s(2) == Approx(deg_to_rad(40.0)));
+  CHECK(pc.state(2) == AxisState::speed_mode);
+  CHECK(pc.state(1) == AxisState::idle);
+  for (int i = 0; i < 499; ++i) pc.advance(0.001);
+  CHECK(rad_to_deg(pc.reference_rad(2)) == Approx(20.0).margin(0.01));
+  CHECK(rad_to_deg(pc.reference_rad(3)) == Approx(-10.0).margin(0.01));
+  CHECK(pc.reference_rad(1) == 0.0);
+  // 90° is reached after 2.25 s: the axis stops there.
+  for (int i = 0; i < 2000; ++i) pc.advance(0.001);
+  CHECK(rad_to_deg(pc.reference_rad(2)) == Approx(90.0));
+  CHECK(pc.reference_velocity_rad_s(2) == 0.0);
+  CHECK(pc.state(2) == AxisState::limits_reached);
+  // A move started with `m` does nothing here.
+  pc.set_targets(kTarget);
+  CHECK(pc.start_move() == 0.0);
+}
+
+TEST_CASE("In velocity mode with ramps an axis reaches its velocity and rest at its acceleration") {
+  PoseController pc(sdh2_axis_limits(), kStart);
+  pc.set_mode(ControlMode::velocity_ramp);
+  std::array<double, kAxes> accelerations{};
+  accelerations.fill(deg_to_rad(100.0));
+  accelerations[2] = deg_to_rad(20.0);
+  pc.set_accelerations(accelerations);
+  std::array<double, kAxes> velocities{};
+  velocities[2] = deg_to_rad(-20.0);
+  pc.set_target_velocities(velocities);
+  for (int i = 0; i < 500; ++i) pc.advance(0.001);  // 0.5 s at 20 °/s²: 10 °/s, 2.5° covered
+  CHECK(rad_to_deg(pc.reference_velocity_rad_s(2)) == Approx(-10.0).margin(0.05));
+  CHECK(rad_to_deg(pc.reference_rad(2)) == Approx(-2.5).margin(0.05));
+  CHECK(pc.state(2) == AxisState::speed_mode);
+  for (int i = 0; i < 1500; ++i) pc.advance(0.001);  // at 20 °/s from 1 s on: -10° then -30°
+  CHECK(rad_to_deg(pc.reference_velocity_rad_s(2)) == Approx(-20.0));
+  CHECK(rad_to_deg(pc.reference_rad(2)) == Approx(-30.0).margin(0.05));
+  velocities[2] = 0.0;
+  pc.set_target_velocities(velocities);
+  for (int i = 0; i < 500; ++i) pc.advance(0.001);
+  CHECK(pc.state(2) == AxisState::speed_mode);  // still slowing down: 1 s from 20 °/s
+  for (int i = 0; i < 510; ++i) pc.advance(0.001);
+  CHECK(pc.reference_velocity_rad_s(2) == 0.0);
+  CHECK(rad_to_deg(pc.reference_rad(2)) == Approx(-40.0).margin(0.05));
+  CHECK(pc.state(2) == AxisState::idle);
+}
+
+TEST_CASE("A change of controller mode brings the axes to rest where they are") {
+  PoseController pc(sdh2_axis_limits(), kStart);
+  pc.set_targets(kTarget);
+  pc.start_move();
+  pc.advance(0.1);
+  const double halfway = pc.reference_rad(1);
+  pc.set_mode(ControlMode::velocity_ramp);
+  for (int i = 0; i < 100; ++i) pc.advance(0.001);
+  CHECK(pc.reference_rad(1) == halfway);
+  CHECK(pc.reference_velocity_rad_s(1) == 0.0);
+  CHECK(pc.state(1) == AxisState::idle);
+}

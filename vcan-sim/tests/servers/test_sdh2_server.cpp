@@ -126,6 +126,31 @@ TEST_CASE("sdh2 server reads measurements and settings") {
   CHECK(rig.plant.velocities_deg_s[2] == Approx(-20));
 }
 
+TEST_CASE("sdh2 server: selecting a controller starts it with the firmware's defaults") {
+  // SDHLibrary-CPP's SetController(), for firmware 0.0.2.7 and later: velocity controllers start
+  // at velocity 0 (and the ramp's at 100 °/s²), the pose controller at 40 °/s, 100 °/s² and 0°.
+  Rig rig;
+  CHECK(text(rig.exchange(ascii("a=50,50,50,50,50,50,50\r\n"))) == "A=50,50,50,50,50,50,50\r\n");
+  CHECK(text(rig.exchange(ascii("p=10,10,10,10,10,10,10\r\n"))) == "P=10,10,10,10,10,10,10\r\n");
+  CHECK(text(rig.exchange(ascii("con=0\r\n"))) == "CON=0\r\n");  // unchanged: nothing reset
+  CHECK(text(rig.exchange(ascii("a\r\n"))) == "A=50,50,50,50,50,50,50\r\n");
+  CHECK(text(rig.exchange(ascii("con=2\r\n"))) == "CON=2\r\n");
+  CHECK(rig.plant.controller == sdh::sdh2::Controller::velocity_acceleration);
+  CHECK(text(rig.exchange(ascii("v\r\n"))) == "V=0,0,0,0,0,0,0\r\n");
+  CHECK(text(rig.exchange(ascii("a\r\n"))) == "A=100,100,100,100,100,100,100\r\n");
+  CHECK(rig.plant.velocities_deg_s[2] == 0.0);
+  // Negative velocities are the velocity controllers' business: they act at once, no `m`.
+  CHECK(text(rig.exchange(ascii("v=0,0,-40,0,0,0,0\r\n"))) == "V=0,0,-40,0,0,0,0\r\n");
+  CHECK(rig.plant.velocities_deg_s[2] == Approx(-40));
+  CHECK(rig.plant.moves == 0);
+  CHECK(text(rig.exchange(ascii("stop\r\n"))) == "STOP\r\n");
+  CHECK(text(rig.exchange(ascii("v\r\n"))) == "V=0,0,0,0,0,0,0\r\n");
+  CHECK(text(rig.exchange(ascii("con=0\r\n"))) == "CON=0\r\n");
+  CHECK(text(rig.exchange(ascii("v\r\n"))) == "V=40,40,40,40,40,40,40\r\n");
+  CHECK(text(rig.exchange(ascii("p\r\n"))) == "P=0,0,0,0,0,0,0\r\n");
+  CHECK(rig.plant.targets_deg[1] == 0.0);
+}
+
 TEST_CASE("sdh2 server refuses what it cannot do with the firmware's codes") {
   Rig rig;
   CHECK(text(rig.exchange(ascii("frobnicate\r\n"))) == "E13\r\n");

@@ -76,14 +76,33 @@ TEST_CASE("joint plant: an axis powered on again holds where it went while limp"
   for (const std::size_t axis : {1u, 2u, 5u, 6u}) CHECK(held_deg[axis] == Catch::Detail::Approx(limp_deg[axis]).margin(1.0));
 }
 
-TEST_CASE("joint plant refuses the velocity controllers and stays in pose mode") {
+TEST_CASE("joint plant runs a finger at the velocity the velocity controller is given") {
   Simulator simulator(test::shipped("wood_block"));
   SimulatorJointPlant plant(simulator);
-  plant.set_controller(sdh::sdh2::Controller::pose);
-  CHECK(plant.controller_refusals() == 0);
-  plant.set_controller(sdh::sdh2::Controller::velocity);
+  const AxisValues start_deg = plant.actual_angles_deg();
   plant.set_controller(sdh::sdh2::Controller::velocity_acceleration);
-  CHECK(plant.controller_refusals() == 2);
+  plant.set_target_accelerations_deg_s2({100, 100, 100, 100, 100, 100, 100});
+  plant.set_target_velocities_deg_s({0, 0, -20, 10, 0, 0, 0});
+  simulator.step(1.0);  // ramps of 0.2 s and 0.1 s, then 20 °/s and 10 °/s: 18° and 9.5°
+  const AxisValues moved_deg = plant.actual_angles_deg();
+  CHECK(moved_deg[2] == Catch::Detail::Approx(start_deg[2] - 18.0).margin(1.5));
+  CHECK(moved_deg[3] == Catch::Detail::Approx(start_deg[3] + 9.5).margin(0.1));
+  CHECK(moved_deg[1] == Catch::Detail::Approx(start_deg[1]).margin(0.5));
+  CHECK(plant.axis_states()[2] == sdh::sdh2::AxisState::speed_mode);
+  CHECK(plant.reference_velocities_deg_s()[2] == Catch::Detail::Approx(-20.0));
+  // An axis powered off does not run, whatever its velocity.
+  AxisFlags powered{};
+  powered.fill(true);
+  powered[3] = false;
+  plant.set_power(powered);
+  simulator.step(0.5);
+  CHECK(plant.actual_angles_deg()[3] == Catch::Detail::Approx(moved_deg[3]).margin(0.01));
+  plant.set_target_velocities_deg_s({0, 0, 0, 0, 0, 0, 0});
+  simulator.step(0.5);
+  CHECK(plant.axis_states()[2] == sdh::sdh2::AxisState::idle);
+  // Back in pose mode `m` moves it again.
+  plant.set_controller(sdh::sdh2::Controller::pose);
+  plant.set_target_velocities_deg_s({40, 40, 40, 40, 40, 40, 40});
   plant.set_target_angles_deg({90, -20, 30, 0, 0, -20, 30});
   CHECK(plant.start_move() > 0.0);
 }

@@ -129,6 +129,9 @@ class Simulator {
 
   void set_targets(const std::array<double, kAxes>& targets_rad) { controller_.set_targets(targets_rad); }
   void set_profile(VelocityProfile profile) { controller_.set_profile(profile); }
+  void set_mode(ControlMode mode) { controller_.set_mode(mode); }
+  /// Velocity modes: each axis' signed velocity (PoseController::set_target_velocities).
+  void set_target_velocities(const std::array<double, kAxes>& rad_s) { controller_.set_target_velocities(rad_s); }
   void set_velocities(const std::array<double, kAxes>& rad_s) { controller_.set_velocities(rad_s); }
   void set_accelerations(const std::array<double, kAxes>& rad_s2) { controller_.set_accelerations(rad_s2); }
   /// Returns the move's duration, as the firmware answers `m`.
@@ -137,6 +140,8 @@ class Simulator {
   /// The axis' reference moves to where the joint is, at rest (an axis powered on); an axis
   /// without a joint in the physics keeps its reference, which is where it is.
   void hold_where_it_is(int axis);
+  /// The axis' reference stops where it is (an axis powered off).
+  void halt(int axis) { controller_.hold_at(axis, controller_.reference_rad(axis)); }
   /// Motor current limits per axis, 0–1 A (the firmware's `ilim`): they bound the joint torque.
   void set_current_limits(const std::array<double, kAxes>& amps) { current_limit_a_ = amps; }
   /// Which axes are powered. One powered off applies no torque and is held only by its

@@ -11,6 +11,9 @@
 // - After a reconnect the line still holds what the previous client left: a half-received
 //   command and replies not yet sent (keep_stale_bytes_on_reconnect).
 // - Optionally the 0.0.2.16 bug: a binary write of fewer than 7 values zeroes the other axes.
+// - `con` selects the pose controller or a velocity controller (1: velocities taken at once,
+//   2: reached along acceleration ramps; `v` acts at once, without `m`). A change of controller
+//   resets the velocities, accelerations and pose targets to its defaults, as 0.0.2.7 and later do.
 
 #include "sdh/link/byte_channel.hpp"
 #include "sdh/link/sdh2_hand_parser.hpp"
@@ -122,6 +125,8 @@ class Sdh2Server {
                  const AxisValues& max);
   /// Hands a changed setting to the plant.
   void apply(sdh2::Command command);
+  /// The settings a newly selected controller starts with.
+  void take_controller_defaults();
   void queue_reply(const sdh2::ReceivedRequest& request, const Answer& answer, double now_s);
 
   JointPlant& plant_;

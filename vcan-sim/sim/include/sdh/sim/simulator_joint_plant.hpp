@@ -3,11 +3,11 @@
 // boundary, radians in the physics.
 //
 // What the physics supports and what it does not:
-// - Controller: only the pose controller (coordinated moves started with `m`). Selecting a
-//   velocity controller is refused: the plant stays in pose mode and counts the refusal
-//   (controller_refusals()), since the interface has no way to answer an error.
-// - Velocities and accelerations are the limits of the next pose move (the firmware's `v` and
-//   `a` in pose mode); zero or negative values leave an axis' limit as it was.
+// - Controllers: the pose controller (coordinated moves started with `m`) and both velocity
+//   controllers (PoseController's modes). In pose mode velocities and accelerations are the
+//   limits of the next move (the firmware's `v` and `a` there; zero or negative values leave an
+//   axis' limit as it was); in the velocity modes `v` is each axis' signed velocity, taken at
+//   once, and `a` the ramp's acceleration. An axis powered off runs at none.
 // - Both velocity profiles (sin² and ramp).
 // - Power: an axis powered off gets a current limit of 0 A, so its servo applies no torque and
 //   only its gearbox's friction holds the link (a push beyond it moves it); it reports
@@ -45,20 +45,21 @@ class SimulatorJointPlant final : public JointPlant {
   AxisStates axis_states() const override;
   Temperatures temperatures_c() const override;
 
-  /// Requests for a controller other than the pose controller, which the physics lacks.
-  std::uint64_t controller_refusals() const { return controller_refusals_; }
-
  private:
   /// Hands the current limits to the physics, 0 A on axes powered off.
   void apply_current_limits();
   /// Hands the targets to the physics, the present reference on axes powered off.
   void apply_targets();
+  /// Hands `v` to the physics as the controller reads it: pose moves' limits, or the velocity
+  /// modes' velocities (0 on axes powered off).
+  void apply_velocities();
 
   Simulator& simulator_;
   AxisValues targets_deg_{};
   AxisValues current_limits_a_{};
+  AxisValues velocities_deg_s_{};
   AxisFlags powered_{};
-  std::uint64_t controller_refusals_ = 0;
+  sdh2::Controller controller_ = sdh2::Controller::pose;
 };
 
 }  // namespace sdh::sim
