@@ -68,6 +68,8 @@ void Sdh2Server::poll(double now_s, link::ByteChannel& channel) {
   }
   was_connected_ = connected;
 
+  if (grasp_end_.pending && now_s >= grasp_end_.at_s) finish_grasp();
+
   std::array<std::uint8_t, 256> chunk{};
   for (;;) {
     const std::size_t room = std::min(chunk.size(), parser_.free_space());
@@ -75,7 +77,8 @@ void Sdh2Server::poll(double now_s, link::ByteChannel& channel) {
     if (n > 0) parser_.feed(std::span(chunk).first(n));
     ReceivedRequest request;
     bool any = false;
-    while (parser_.next(request)) {
+    // A grasp under way is finished before the next request is read.
+    while (!grasp_end_.pending && parser_.next(request)) {
       handle(request, now_s);
       any = true;
     }
@@ -87,7 +90,14 @@ void Sdh2Server::poll(double now_s, link::ByteChannel& channel) {
 void Sdh2Server::handle(const ReceivedRequest& request, double now_s) {
   ++counters_.requests;
   count_motion_request(request);
-  const Answer reply = answer(request);
+  Answer reply;
+  if (request.error == ReturnCode::ok && request.command == Command::selgrip) {
+    reply = select_grasp(request, now_s);
+  } else if (request.error == ReturnCode::ok && request.command == Command::grip) {
+    reply = grip(request, now_s);
+  } else {
+    reply = answer(request);
+  }
   if (reply.status != ReturnCode::ok) ++counters_.error_replies;
   queue_reply(request, reply, now_s);
 }
@@ -96,7 +106,9 @@ void Sdh2Server::count_motion_request(const ReceivedRequest& request) {
   if (!request.command) return;
   const bool writes = request.value_count > 0;
   switch (*request.command) {
-    case Command::m: ++counters_.move_requests; break;
+    case Command::m:
+    case Command::selgrip:
+    case Command::grip: ++counters_.move_requests; break;
     case Command::p:
     case Command::tpap: counters_.target_writes += writes ? 1 : 0; break;
     case Command::tvav: counters_.velocity_writes += writes ? 1 : 0; break;
@@ -110,6 +122,16 @@ Sdh2Server::Answer Sdh2Server::answer(const ReceivedRequest& request) {
   if (request.error != ReturnCode::ok || !request.command) {
     out.status = request.error != ReturnCode::ok ? request.error : ReturnCode::cmd_unknown;
     return out;
+  }
+  // Whatever moves the hand next moves it as the host set it up, not as the last grasp did.
+  switch (*request.command) {
+    case Command::m:
+    case Command::con:
+    case Command::v:
+    case Command::tvav:
+      restore_after_grasp();
+      break;
+    default: break;
   }
   const Sdh2Identity& id = config_.identity;
   const Command command = *request.command;
@@ -236,6 +258,109 @@ Sdh2Server::Answer Sdh2Server::answer(const ReceivedRequest& request) {
   }
 }
 
+Sdh2Server::Answer Sdh2Server::select_grasp(const ReceivedRequest& request, double now_s) {
+  Answer out;
+  if (request.encoding != Encoding::ascii || is_axis_request(request) || request.value_count != 1) {
+    out.status = ReturnCode::cmd_format_error;
+    return out;
+  }
+  const double id = request.values[0];
+  if (id != std::floor(id) || id < 0 || id >= static_cast<double>(config_.grasps.size())) {
+    out.status = ReturnCode::range_error;
+    return out;
+  }
+  grasp_ = static_cast<std::size_t>(id);
+  const Sdh2Grasp& grasp = config_.grasps[grasp_];
+  // The base to the grasp's rotation, the fingers to its pose at the last close ratio, at the
+  // host's velocities.
+  AxisValues angles{};
+  for (std::size_t i = 1; i < kAxisCount; ++i)
+    angles[i] = grasp.open_deg[i] + close_ratio_ * (grasp.closed_deg[i] - grasp.open_deg[i]);
+  angles[0] = grasp.base_deg;
+  AxisFlags all{};
+  all.fill(true);
+  out.delay_s = start_grasp_move(angles, targets_.velocities_deg_s, all, true, now_s);
+  out.values[0] = out.delay_s;
+  out.values[1] = static_cast<double>(grasp_);
+  out.value_count = 2;
+  return out;
+}
+
+Sdh2Server::Answer Sdh2Server::grip(const ReceivedRequest& request, double now_s) {
+  Answer out;
+  if (request.encoding != Encoding::ascii || is_axis_request(request) || request.value_count != 2) {
+    out.status = ReturnCode::cmd_format_error;
+    return out;
+  }
+  const double close = request.values[0];
+  const double velocity = request.values[1];
+  // The library checks close in [0, 1] and velocity in (0, 100] °/s before it sends.
+  if (close < 0.0 || close > 1.0 || !(velocity > 0.0) || velocity > 100.0) {
+    out.status = ReturnCode::range_error;
+    return out;
+  }
+  close_ratio_ = close;
+  const Sdh2Grasp& grasp = config_.grasps[grasp_];
+  AxisValues angles = plant_.actual_angles_deg();  // the base stays where it is
+  angles[0] = std::clamp(angles[0], config_.identity.min_angles_deg[0], config_.identity.max_angles_deg[0]);
+  AxisValues velocities{};
+  AxisFlags fingers{};
+  for (std::size_t i = 0; i < kAxisCount; ++i) {
+    velocities[i] = std::min(velocity, config_.identity.velocity_limits_deg_s[i]);
+    if (i == 0) continue;
+    angles[i] = grasp.open_deg[i] + close * (grasp.closed_deg[i] - grasp.open_deg[i]);
+    fingers[i] = true;  // "@Enabling finger axis"
+  }
+  out.delay_s = start_grasp_move(angles, velocities, fingers, false, now_s);
+  out.values[0] = out.delay_s;
+  out.values[1] = close;
+  out.value_count = 2;
+  return out;
+}
+
+double Sdh2Server::start_grasp_move(const AxisValues& angles_deg, const AxisValues& velocities_deg_s,
+                                    const AxisFlags& moving, bool disable_base, double now_s) {
+  const Sdh2Identity& id = config_.identity;
+  AxisValues currents = targets_.current_limits_a;
+  for (std::size_t i = 0; i < kAxisCount; ++i) {
+    if (!moving[i]) continue;
+    targets_.power[i] = 1.0;
+    currents[i] = targets_.grip_currents_a[i];
+  }
+  apply(Command::power);
+  plant_.set_current_limits_a(currents);
+  AxisValues clamped{};
+  for (std::size_t i = 0; i < kAxisCount; ++i)
+    clamped[i] = std::clamp(angles_deg[i], id.min_angles_deg[i], id.max_angles_deg[i]);
+  // The pose controller's move, whatever controller the host selected.
+  plant_.set_controller(sdh2::Controller::pose);
+  plant_.set_target_velocities_deg_s(velocities_deg_s);
+  plant_.set_target_angles_deg(clamped);
+  const double duration_s = plant_.start_move();
+  ++counters_.moves;
+  grasp_end_ = {true, now_s + duration_s, disable_base};
+  return duration_s;
+}
+
+void Sdh2Server::finish_grasp() {
+  // "@Setting current limit to" the hold currents: they replace the host's moving currents.
+  for (std::size_t i = 0; i < kAxisCount; ++i) {
+    if (targets_.power[i] != 0.0) targets_.current_limits_a[i] = targets_.hold_currents_a[i];
+  }
+  if (grasp_end_.disable_base) targets_.power[0] = 0.0;
+  grasp_end_ = {};
+  for (const Command command : {Command::ilim, Command::power}) apply(command);
+  // The host's targets and velocities go back to the plant before the next move, not now: the
+  // physics may run behind the clock, and retargeting a move still under way would turn it.
+  grasp_in_plant_ = true;
+}
+
+void Sdh2Server::restore_after_grasp() {
+  if (!grasp_in_plant_) return;
+  grasp_in_plant_ = false;
+  for (const Command command : {Command::con, Command::v, Command::a, Command::p}) apply(command);
+}
+
 void Sdh2Server::take_controller_defaults() {
   // Firmware 0.0.2.7 and later (SDHLibrary-CPP's SetController()): the pose controller starts
   // with the default velocities (40 °/s) and accelerations (100 °/s²) and targets of 0°; the
@@ -343,7 +468,7 @@ void Sdh2Server::queue_reply(const ReceivedRequest& request, const Answer& reply
   } else {
     size = sdh2::encode_ascii_reply(bytes, command, std::span(reply.values).first(reply.value_count));
   }
-  const double due_s = std::max(now_s, last_due_s_) + config_.reply_latency_s;
+  const double due_s = std::max(now_s, last_due_s_) + reply.delay_s + config_.reply_latency_s;
   if (size == 0 || !replies_.push(std::span(bytes).first(size), due_s)) {
     ++counters_.dropped_replies;
     return;

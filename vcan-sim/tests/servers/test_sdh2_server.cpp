@@ -151,6 +151,43 @@ TEST_CASE("sdh2 server: selecting a controller starts it with the firmware's def
   CHECK(rig.plant.targets_deg[1] == 0.0);
 }
 
+TEST_CASE("sdh2 server runs the built-in grasps to their end, then answers with the duration") {
+  // SDHLibrary-CPP's GripHand(): vp=0, selgrip=N, vp=0, grip=close,velocity; the replies
+  // SELGRIP=<duration>,<grasp> and GRIP=<duration>,<close> (firmware 0.0.3.1 on).
+  Rig rig;
+  CHECK(text(rig.exchange(ascii("p=10,10,10,10,10,10,10\r\n"))) == "P=10,10,10,10,10,10,10\r\n");
+  CHECK(text(rig.exchange(ascii("power=0,0,0,0,0,0,0\r\n"))) == "POWER=0,0,0,0,0,0,0\r\n");
+  REQUIRE(rig.pipe.host().send(ascii("selgrip=1\r\nver\r\n")) == 16);
+  CHECK(rig.run(4.0).empty());  // the fake plant's moves take 4.51 s
+  CHECK(text(rig.run(1.0)) == "SELGRIP=4.51,1\r\nVER=0.0.3.3\r\n");
+  CHECK(rig.plant.actual_deg[0] == Approx(0.0));   // the parallel grasp's base rotation
+  CHECK(rig.plant.actual_deg[1] == Approx(-76.0));  // open: the last close ratio, 0
+  // The base disabled afterwards, the hold currents left as the current limits.
+  CHECK(text(rig.exchange(ascii("power\r\n"))) == "POWER=0,1,1,1,1,1,1\r\n");
+  CHECK(text(rig.exchange(ascii("ilim\r\n"))) == "ILIM=0.1,0.1,0.1,0.1,0.1,0.1,0.1\r\n");
+  // The host's targets are as they were.
+  CHECK(text(rig.exchange(ascii("p\r\n"))) == "P=10,10,10,10,10,10,10\r\n");
+
+  REQUIRE(rig.pipe.host().send(ascii("grip=0.100000,40.000000\r\n")) == 25);
+  CHECK(rig.run(4.0).empty());
+  CHECK(text(rig.run(1.0)) == "GRIP=4.51,0.1\r\n");
+  // The library's one sample of a real hand: parallel at 0.1 is -66.8° proximal, 66.8° distal.
+  CHECK(rig.plant.actual_deg[1] == Approx(-66.8));
+  CHECK(rig.plant.actual_deg[2] == Approx(66.8));
+  CHECK(rig.plant.actual_deg[0] == Approx(0.0));  // grip leaves the base alone
+  CHECK(text(rig.exchange(ascii("power\r\n"))) == "POWER=0,1,1,1,1,1,1\r\n");
+
+  // The next m moves to the host's targets at the host's velocities.
+  CHECK(text(rig.exchange(ascii("m\r\n"))) == "M=4.51\r\n");
+  CHECK(rig.plant.targets_deg[1] == Approx(10.0));
+  CHECK(rig.plant.velocities_deg_s[1] == Approx(40.0));
+  CHECK(rig.plant.actual_deg[1] == Approx(10.0));
+
+  CHECK(text(rig.exchange(ascii("selgrip=4\r\n"))) == "E24\r\n");
+  CHECK(text(rig.exchange(ascii("grip=1.5,40\r\n"))) == "E24\r\n");
+  CHECK(text(rig.exchange(ascii("grip=0.5\r\n"))) == "E14\r\n");
+}
+
 TEST_CASE("sdh2 server refuses what it cannot do with the firmware's codes") {
   Rig rig;
   CHECK(text(rig.exchange(ascii("frobnicate\r\n"))) == "E13\r\n");
@@ -163,7 +200,7 @@ TEST_CASE("sdh2 server refuses what it cannot do with the firmware's codes") {
   CHECK(text(rig.exchange(ascii("con=3\r\n"))) == "E24\r\n");
   CHECK(text(rig.exchange(ascii("p(7)\r\n"))) == "E26\r\n");
   CHECK(text(rig.exchange(ascii("pos=1,2,3,4,5,6,7\r\n"))) == "E12\r\n");
-  CHECK(text(rig.exchange(ascii("grip\r\n"))) == "E4\r\n");
+  CHECK(text(rig.exchange(ascii("ref\r\n"))) == "E4\r\n");
   CHECK(rig.server.counters().error_replies == 10);
 }
 

@@ -11,6 +11,11 @@
 // - After a reconnect the line still holds what the previous client left: a half-received
 //   command and replies not yet sent (keep_stale_bytes_on_reconnect).
 // - Optionally the 0.0.2.16 bug: a binary write of fewer than 7 values zeroes the other axes.
+// - `selgrip` and `grip` run the firmware's built-in grasps to their end before answering (with
+//   the duration) or reading the next request: a grasp cannot be interrupted. They move with
+//   the grip currents (`igrip`), enable the axes they move, and leave the hold currents
+//   (`ihold`) as the current limits; selgrip then disables the base (axis 0). The targets set
+//   with `p` and the velocities of `v` are not changed.
 // - `con` selects the pose controller or a velocity controller (1: velocities taken at once,
 //   2: reached along acceleration ramps; `v` acts at once, without `m`). A change of controller
 //   resets the velocities, accelerations and pose targets to its defaults, as 0.0.2.7 and later do.
@@ -45,6 +50,26 @@ struct Sdh2Identity {
   AxisValues max_angles_deg{90, 90, 90, 90, 90, 90, 90};
 };
 
+/// The firmware's built-in grasps (`selgrip`, `grip`; SDHLibrary-CPP's eGraspId: 0 centrical,
+/// 1 parallel, 2 cylindrical, 3 spherical): the base rotation each takes and its finger pose
+/// (axes 1–6) fully open (close ratio 0) and fully closed (1), the pose in between linear in
+/// the ratio. The library gives one sample of a real hand, parallel at ratio 0.1: all proximal
+/// axes at -66.8°, all distal at 66.8°; the parallel grasp goes through it, the rest are the
+/// emulator's own.
+struct Sdh2Grasp {
+  double base_deg;
+  AxisValues open_deg;
+  AxisValues closed_deg;
+};
+constexpr std::size_t kSdh2GraspCount = 4;
+using Sdh2Grasps = std::array<Sdh2Grasp, kSdh2GraspCount>;
+constexpr Sdh2Grasps kSdh2Grasps{{
+    {60.0, {0, -45, 45, -45, 45, -45, 45}, {0, 25, 35, 25, 35, 25, 35}},          // centrical
+    {0.0, {0, -76, 76, -76, 76, -76, 76}, {0, 16, -16, 16, -16, 16, -16}},         // parallel
+    {0.0, {0, -40, 40, -40, 40, -40, 40}, {0, 45, 45, 45, 45, 45, 45}},            // cylindrical
+    {60.0, {0, -40, 40, -40, 40, -40, 40}, {0, 40, 40, 40, 40, 40, 40}},           // spherical
+}};
+
 struct Sdh2ServerConfig {
   Sdh2Identity identity{};
   /// From a request's arrival to its reply. About 3–6 ms gives the ~160 cycles per second
@@ -52,6 +77,7 @@ struct Sdh2ServerConfig {
   double reply_latency_s = 0.004;
   /// Firmware 0.0.2.16: a binary write with nb_valid < 7 sets the other axes to 0.
   bool partial_binary_write_zeroes_others = false;
+  Sdh2Grasps grasps = kSdh2Grasps;
   /// A confused firmware: `m` answers this duration instead of the move's own (which still runs).
   std::optional<double> reported_move_duration_s;
   /// A real hand's line keeps a crashed client's half command and unsent replies across a
@@ -115,6 +141,13 @@ class Sdh2Server {
     std::array<double, sdh2::kMaxValues> values{};
     std::size_t value_count = 0;
     std::string_view text{};  ///< a text reply (`ver`)
+    double delay_s = 0.0;     ///< answered this much later than usual (a grasp's duration)
+  };
+  /// What the end of a grasp's move leaves behind.
+  struct GraspEnd {
+    bool pending = false;
+    double at_s = 0.0;
+    bool disable_base = false;  ///< selgrip's "@Disabling axis 0"
   };
 
   void handle(const sdh2::ReceivedRequest& request, double now_s);
@@ -127,6 +160,19 @@ class Sdh2Server {
   void apply(sdh2::Command command);
   /// The settings a newly selected controller starts with.
   void take_controller_defaults();
+  /// `selgrip=N` and `grip=close,velocity`.
+  Answer select_grasp(const sdh2::ReceivedRequest& request, double now_s);
+  Answer grip(const sdh2::ReceivedRequest& request, double now_s);
+  /// Moves to `angles_deg` at most at `velocities_deg_s` with the grip currents on the axes of
+  /// `moving`, powering them; returns the duration, after which finish_grasp() runs.
+  double start_grasp_move(const AxisValues& angles_deg, const AxisValues& velocities_deg_s, const AxisFlags& moving,
+                          bool disable_base, double now_s);
+  /// The hold currents, the base disabled after selgrip, and the host's targets and velocities
+  /// back in the plant.
+  void finish_grasp();
+  /// Hands the host's controller, targets, velocities and accelerations back to the plant after
+  /// a grasp, once something is to move the hand again.
+  void restore_after_grasp();
   void queue_reply(const sdh2::ReceivedRequest& request, const Answer& answer, double now_s);
 
   JointPlant& plant_;
@@ -136,6 +182,10 @@ class Sdh2Server {
   Targets targets_{};
   sdh2::Controller controller_;
   sdh2::VelocityProfile profile_;
+  std::size_t grasp_ = 0;       ///< the grasp selgrip selected last
+  double close_ratio_ = 0.0;    ///< the close ratio grip reached last
+  GraspEnd grasp_end_{};
+  bool grasp_in_plant_ = false;  ///< the plant still has the last grasp's settings
   /// When the last queued reply is due: the firmware answers one request after the other.
   double last_due_s_ = 0.0;
   bool was_connected_ = true;
