@@ -42,7 +42,14 @@ void DsaconServer::poll(double now_s, link::ByteChannel& channel) {
   if (parser_.buffered() > 0 && now_s - last_receive_s_ >= config_.command_gap_timeout_s) parser_.drain(on_packet);
 
   if ((pushing_ || single_frame_) && now_s >= next_frame_s_) {
-    push_frame(now_s);
+    // A frame pushed while nobody is connected is lost, as on a line nobody reads: the next
+    // client finds the controller still pushing, not a backlog of old frames ahead of the
+    // replies to its first commands (which SDHLibrary-CPP reads past only five frames deep).
+    if (channel.connected()) {
+      push_frame(now_s);
+    } else {
+      ++counters_.frames_unheard;
+    }
     single_frame_ = false;
     // Keep the rate without drifting, but never try to catch up a backlog after a stall.
     next_frame_s_ = std::max(next_frame_s_ + config_.frame_period_s, now_s);

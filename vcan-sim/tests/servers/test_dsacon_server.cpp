@@ -173,6 +173,53 @@ TEST_CASE("dsacon server reporting R288 pushes frames when asked for one, as tha
   CHECK(rig.server.pushing());
 }
 
+namespace {
+
+/// A MemoryPipe end whose client can be gone, as a TCP port between two programs.
+class Unplugged final : public sdh::link::ByteChannel {
+ public:
+  explicit Unplugged(sdh::link::ByteChannel& inner) : inner_(inner) {}
+  std::size_t receive(std::span<std::uint8_t> bytes) override { return inner_.receive(bytes); }
+  std::size_t send(std::span<const std::uint8_t> bytes) override { return connected_ ? inner_.send(bytes) : 0; }
+  void service() override {}
+  bool connected() const override { return connected_; }
+  bool connected_ = true;
+
+ private:
+  sdh::link::ByteChannel& inner_;
+};
+
+}  // namespace
+
+TEST_CASE("dsacon server pushes no frames while nobody is connected: the next client finds no backlog") {
+  // A program killed in push mode leaves the controller pushing. The next one stops it first and
+  // SDHLibrary-CPP reads past at most five frames for the acknowledge.
+  Rig rig;
+  Unplugged line(rig.pipe.hand());
+  REQUIRE(rig.pipe.host().send(request_configure_acquisition({true, false, true, 1}).view()) > 0);
+  for (int i = 0; i < 100; ++i, rig.now_s += 0.001) rig.server.poll(rig.now_s, line);
+  line.connected_ = false;  // the program is gone, the controller still pushing
+  for (int i = 0; i < 2000; ++i, rig.now_s += 0.001) rig.server.poll(rig.now_s, line);
+  CHECK(rig.server.pushing());
+  CHECK(rig.server.counters().frames_unheard >= 55);
+  std::array<std::uint8_t, 8192> drain{};
+  while (rig.pipe.host().receive(drain) > 0) {
+  }
+  line.connected_ = true;  // the next program, which stops the pushing first
+  REQUIRE(rig.pipe.host().send(kStopPush) == kStopPush.size());
+  Bytes got;
+  for (int i = 0; i < 50; ++i, rig.now_s += 0.001) {
+    rig.server.poll(rig.now_s, line);
+    std::array<std::uint8_t, 2048> chunk{};
+    while (const std::size_t n = rig.pipe.host().receive(chunk)) got.insert(got.end(), chunk.begin(), chunk.begin() + n);
+  }
+  const std::vector<Parsed> replies = packets(got);
+  REQUIRE(!replies.empty());
+  CHECK(replies.size() <= 2);  // at most the frame that was due as it came, then the acknowledge
+  CHECK(replies.back().command == 0x03);
+  CHECK_FALSE(rig.server.pushing());
+}
+
 TEST_CASE("dsacon server clamps texels to 12 bits") {
   Rig rig;
   rig.plant.texels.fill(5000);

@@ -72,6 +72,7 @@ struct DsaconServerCounters {
   std::uint64_t frames_sent = 0;
   std::uint64_t frames_dropped = 0;   ///< by the dropout fault
   std::uint64_t frames_overrun = 0;   ///< no room to queue the frame: the host is not reading
+  std::uint64_t frames_unheard = 0;   ///< due while nobody was connected: not sent
 };
 
 class DsaconServer {
