@@ -23,6 +23,8 @@
 #include "sdh/sim/tcp_listen_channel.hpp"
 #include "sdh/sim/truth_writer.hpp"
 
+#include <array>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -198,6 +200,52 @@ void report_truth(const TruthWriter& truth) {
   }
 }
 
+/// One client's session on the SDH2 stream over TCP, reported when it ends: what it asked and
+/// how far the axes' references went meanwhile, so that a script running client programs one
+/// after the other can tell which of them moved the hand.
+class Sdh2Sessions {
+ public:
+  /// After a tick's serving: `before` are the counters from before it, which a session that
+  /// began in this tick (its first request may have come with the connection) starts from.
+  void update(bool connected, const Sdh2ServerCounters& before, const Sdh2ServerCounters& counters,
+              const PoseController& controller, double now_s) {
+    if (connected && !open_) {
+      open_ = true;
+      ++sessions_;
+      start_s_ = now_s;
+      requests_ = before.requests;
+      moves_ = before.moves;
+      travel_deg_.fill(0.0);
+      for (int a = 0; a < kAxes; ++a) last_rad_[a] = controller.reference_rad(a);
+    }
+    if (!open_) return;
+    for (int a = 0; a < kAxes; ++a) {
+      travel_deg_[a] += sdh::rad_to_deg(std::abs(controller.reference_rad(a) - last_rad_[a]));
+      last_rad_[a] = controller.reference_rad(a);
+    }
+    if (connected) return;
+    open_ = false;
+    double total_deg = 0.0;
+    for (const double deg : travel_deg_) total_deg += deg;
+    std::printf("sdh-sim: sdh2 session %llu ended after %.1f s: %llu requests, %llu moves, axes moved %.1f deg "
+                "(%.1f %.1f %.1f %.1f %.1f %.1f %.1f)\n",
+                static_cast<unsigned long long>(sessions_), now_s - start_s_,
+                static_cast<unsigned long long>(counters.requests - requests_),
+                static_cast<unsigned long long>(counters.moves - moves_), total_deg, travel_deg_[0], travel_deg_[1],
+                travel_deg_[2], travel_deg_[3], travel_deg_[4], travel_deg_[5], travel_deg_[6]);
+    std::fflush(stdout);
+  }
+
+ private:
+  bool open_ = false;
+  unsigned long long sessions_ = 0;
+  double start_s_ = 0.0;
+  std::uint64_t requests_ = 0;
+  std::uint64_t moves_ = 0;
+  std::array<double, kAxes> last_rad_{};
+  std::array<double, kAxes> travel_deg_{};
+};
+
 int run(const SimOptions& options) {
   const Scenario scenario = load_scenario(options.scenario_path);
   SimConfig config{};
@@ -272,6 +320,7 @@ int run(const SimOptions& options) {
   std::sig_atomic_t dropout_signals_seen = 0;
   std::sig_atomic_t rates_signals_seen = 0;
   std::sig_atomic_t unplug_signals_seen = 0;
+  Sdh2Sessions sessions;
   while (g_stop == 0) {
     deadline_ns += kTick_ns;
     const timespec deadline = from_ns(deadline_ns);
@@ -311,8 +360,13 @@ int run(const SimOptions& options) {
       ++unplug_signals_seen;
       toggle_plugged(tactile_stream.pty, now_s);
     }
+    const Sdh2ServerCounters before_serving = sdh2_server.counters();
     serve(sdh2_server, sdh2_channel, now_s);
     serve(dsacon_server, tactile_channel, now_s);
+    if (options.transport == Transport::tcp) {
+      sessions.update(sdh2_channel.connected(), before_serving, sdh2_server.counters(), simulator.controller(),
+                      now_s);
+    }
     if (bus_errors) {
       // A frame the kernel refuses (its queue full) is due again next tick.
       if (const std::optional<CanErrorKind> kind = bus_fault.due(now_s); kind && bus_errors->inject(*kind)) {

@@ -18,6 +18,8 @@ const char* const kSimUsage =
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
     "  or with --tcp on 127.0.0.1 ports 2323 and 13000 (port 0: a free one, printed at start-up).\n"
+    "  Over TCP each SDH2 client's session is reported when it ends (requests, moves, and how far\n"
+    "  each axis moved), so that client programs run one after the other can be told apart.\n"
     "  --tactile-pty puts the tactile stream on a pseudo-terminal instead, as a real hand's RS-232:\n"
     "  a symbolic link at PATH to its slave (printed at start-up, removed at exit).\n"
     "  --truth writes ground truth as JSON lines to FILE, --truth-socket streams them to every\n"
