@@ -76,6 +76,8 @@ TEST_CASE("sdh2 server sets targets and starts the move with m") {
   CHECK(text(rig.exchange(ascii("p=0,-10,10,-10,10,-10,10\r\n"))) == "P=0,-10,10,-10,10,-10,10\r\n");
   CHECK(rig.plant.targets_deg[1] == Approx(-10));
   CHECK(text(rig.exchange(ascii("p(3)=12.5\r\n"))) == "P(3)=12.5\r\n");
+  // SDHLibrary-CPP writes one axis in ASCII as "%s(%d)=%12.3f": the value padded with spaces.
+  CHECK(text(rig.exchange(ascii("p(3)=      12.500\r\n"))) == "P(3)=12.5\r\n");
   CHECK(rig.plant.targets_deg[3] == Approx(12.5));
   CHECK(text(rig.exchange(ascii("p(3)\r\n"))) == "P(3)=12.5\r\n");
   CHECK(rig.plant.moves == 0);

@@ -5,9 +5,11 @@ set(SDH_SIM_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(SDH_SIM_SCENARIOS ${SDH_SIM_TEST_DIR}/../../scenarios)
 
 add_executable(sim_plant_tests ${SDH_SIM_TEST_DIR}/test_lockstep_session.cpp ${SDH_SIM_TEST_DIR}/test_sim_options.cpp
-               ${SDH_SIM_TEST_DIR}/test_simulator_plants.cpp ${SDH_SIM_TEST_DIR}/test_truth_socket.cpp
-               ${SDH_SIM_TEST_DIR}/test_truth_writer.cpp)
-target_compile_definitions(sim_plant_tests PRIVATE SDH_SIM_SCENARIO_DIR="${SDH_SIM_SCENARIOS}")
+               ${SDH_SIM_TEST_DIR}/test_sdhlibrary_transcripts.cpp ${SDH_SIM_TEST_DIR}/test_simulator_plants.cpp
+               ${SDH_SIM_TEST_DIR}/test_truth_socket.cpp ${SDH_SIM_TEST_DIR}/test_truth_writer.cpp)
+# The transcripts of SDHLibrary-CPP's demos against sdh-sim (scripts/sdhlibrary-demos --record).
+target_compile_definitions(sim_plant_tests PRIVATE SDH_SIM_SCENARIO_DIR="${SDH_SIM_SCENARIOS}"
+                           SDH_SIM_TRANSCRIPT_DIR="${SDH_SIM_TEST_DIR}/data")
 target_include_directories(sim_plant_tests PRIVATE ${SDH_SIM_TEST_DIR}/../servers ${SDH_SIM_TEST_DIR}/../physics)
 target_link_libraries(sim_plant_tests PRIVATE sdh_sim_plants sdh_sim_options sdh_sim_truth_out catch_main)
 catch_discover_tests(sim_plant_tests TEST_PREFIX "sdh-sim: ")
