@@ -50,7 +50,7 @@ std::string text(const Bytes& bytes) { return {bytes.begin(), bytes.end()}; }
 
 TEST_CASE("sdh2 server identifies itself as a real SDH2 does") {
   Rig rig;
-  CHECK(text(rig.exchange(ascii("ver\r\n"))) == "VER=0.0.3.1\r\n");
+  CHECK(text(rig.exchange(ascii("ver\r\n"))) == "VER=0.0.3.3\r\n");
   CHECK(text(rig.exchange(ascii("numaxis\r\n"))) == "NUMAXIS=7\r\n");
   CHECK(text(rig.exchange(ascii("vlim\r\n"))) == "VLIM=83,140,200,140,200,140,200\r\n");
   CHECK(text(rig.exchange(ascii("alim\r\n"))) == "ALIM=5000,400,1500,400,1500,400,1500\r\n");
@@ -68,7 +68,7 @@ TEST_CASE("sdh2 server answers after its latency and not before") {
   Rig rig(config);
   REQUIRE(rig.pipe.host().send(ascii("ver\r\n")) == 5);
   CHECK(rig.run(0.0045).empty());
-  CHECK(text(rig.run(0.002)) == "VER=0.0.3.1\r\n");
+  CHECK(text(rig.run(0.002)) == "VER=0.0.3.3\r\n");
 }
 
 TEST_CASE("sdh2 server sets targets and starts the move with m") {
@@ -76,6 +76,8 @@ TEST_CASE("sdh2 server sets targets and starts the move with m") {
   CHECK(text(rig.exchange(ascii("p=0,-10,10,-10,10,-10,10\r\n"))) == "P=0,-10,10,-10,10,-10,10\r\n");
   CHECK(rig.plant.targets_deg[1] == Approx(-10));
   CHECK(text(rig.exchange(ascii("p(3)=12.5\r\n"))) == "P(3)=12.5\r\n");
+  // SDHLibrary-CPP writes one axis in ASCII as "%s(%d)=%12.3f": the value padded with spaces.
+  CHECK(text(rig.exchange(ascii("p(3)=      12.500\r\n"))) == "P(3)=12.5\r\n");
   CHECK(rig.plant.targets_deg[3] == Approx(12.5));
   CHECK(text(rig.exchange(ascii("p(3)\r\n"))) == "P(3)=12.5\r\n");
   CHECK(rig.plant.moves == 0);
@@ -86,6 +88,19 @@ TEST_CASE("sdh2 server sets targets and starts the move with m") {
   CHECK(text(rig.exchange(ascii("pos\r\n"))) == "POS=0,-10,10,12.5,10,-10,10\r\n");
   CHECK(text(rig.exchange(ascii("stop\r\n"))) == "STOP\r\n");
   CHECK(rig.plant.stops == 1);
+}
+
+TEST_CASE("sdh2 server's m enables the axes a previous client's close powered off, without a word") {
+  // SDHLibrary-CPP's Close() writes power=0 for every axis; the next program's MoveHand() sends
+  // only p and m. Firmware before 0.0.3.1 printed "@Enabling all axis" first; today's library
+  // reads exactly one line for m and would take that one for the reply.
+  Rig rig;
+  CHECK(text(rig.exchange(ascii("power=0,0,0,0,0,0,0\r\n"))) == "POWER=0,0,0,0,0,0,0\r\n");
+  CHECK_FALSE(rig.plant.powered[3]);
+  CHECK(text(rig.exchange(ascii("m\r\n"))) == "M=4.51\r\n");
+  CHECK(rig.plant.moves == 1);
+  for (const bool on : rig.plant.powered) CHECK(on);
+  CHECK(text(rig.exchange(ascii("power\r\n"))) == "POWER=1,1,1,1,1,1,1\r\n");
 }
 
 TEST_CASE("sdh2 server reads measurements and settings") {
@@ -113,6 +128,68 @@ TEST_CASE("sdh2 server reads measurements and settings") {
   CHECK(rig.plant.velocities_deg_s[2] == Approx(-20));
 }
 
+TEST_CASE("sdh2 server: selecting a controller starts it with the firmware's defaults") {
+  // SDHLibrary-CPP's SetController(), for firmware 0.0.2.7 and later: velocity controllers start
+  // at velocity 0 (and the ramp's at 100 °/s²), the pose controller at 40 °/s, 100 °/s² and 0°.
+  Rig rig;
+  CHECK(text(rig.exchange(ascii("a=50,50,50,50,50,50,50\r\n"))) == "A=50,50,50,50,50,50,50\r\n");
+  CHECK(text(rig.exchange(ascii("p=10,10,10,10,10,10,10\r\n"))) == "P=10,10,10,10,10,10,10\r\n");
+  CHECK(text(rig.exchange(ascii("con=0\r\n"))) == "CON=0\r\n");  // unchanged: nothing reset
+  CHECK(text(rig.exchange(ascii("a\r\n"))) == "A=50,50,50,50,50,50,50\r\n");
+  CHECK(text(rig.exchange(ascii("con=2\r\n"))) == "CON=2\r\n");
+  CHECK(rig.plant.controller == sdh::sdh2::Controller::velocity_acceleration);
+  CHECK(text(rig.exchange(ascii("v\r\n"))) == "V=0,0,0,0,0,0,0\r\n");
+  CHECK(text(rig.exchange(ascii("a\r\n"))) == "A=100,100,100,100,100,100,100\r\n");
+  CHECK(rig.plant.velocities_deg_s[2] == 0.0);
+  // Negative velocities are the velocity controllers' business: they act at once, no `m`.
+  CHECK(text(rig.exchange(ascii("v=0,0,-40,0,0,0,0\r\n"))) == "V=0,0,-40,0,0,0,0\r\n");
+  CHECK(rig.plant.velocities_deg_s[2] == Approx(-40));
+  CHECK(rig.plant.moves == 0);
+  CHECK(text(rig.exchange(ascii("stop\r\n"))) == "STOP\r\n");
+  CHECK(text(rig.exchange(ascii("v\r\n"))) == "V=0,0,0,0,0,0,0\r\n");
+  CHECK(text(rig.exchange(ascii("con=0\r\n"))) == "CON=0\r\n");
+  CHECK(text(rig.exchange(ascii("v\r\n"))) == "V=40,40,40,40,40,40,40\r\n");
+  CHECK(text(rig.exchange(ascii("p\r\n"))) == "P=0,0,0,0,0,0,0\r\n");
+  CHECK(rig.plant.targets_deg[1] == 0.0);
+}
+
+TEST_CASE("sdh2 server runs the built-in grasps to their end, then answers with the duration") {
+  // SDHLibrary-CPP's GripHand(): vp=0, selgrip=N, vp=0, grip=close,velocity; the replies
+  // SELGRIP=<duration>,<grasp> and GRIP=<duration>,<close> (firmware 0.0.3.1 on).
+  Rig rig;
+  CHECK(text(rig.exchange(ascii("p=10,10,10,10,10,10,10\r\n"))) == "P=10,10,10,10,10,10,10\r\n");
+  CHECK(text(rig.exchange(ascii("power=0,0,0,0,0,0,0\r\n"))) == "POWER=0,0,0,0,0,0,0\r\n");
+  REQUIRE(rig.pipe.host().send(ascii("selgrip=1\r\nver\r\n")) == 16);
+  CHECK(rig.run(4.0).empty());  // the fake plant's moves take 4.51 s
+  CHECK(text(rig.run(1.0)) == "SELGRIP=4.51,1\r\nVER=0.0.3.3\r\n");
+  CHECK(rig.plant.actual_deg[0] == Approx(0.0));   // the parallel grasp's base rotation
+  CHECK(rig.plant.actual_deg[1] == Approx(-76.0));  // open: the last close ratio, 0
+  // The base disabled afterwards, the hold currents left as the current limits.
+  CHECK(text(rig.exchange(ascii("power\r\n"))) == "POWER=0,1,1,1,1,1,1\r\n");
+  CHECK(text(rig.exchange(ascii("ilim\r\n"))) == "ILIM=0.1,0.1,0.1,0.1,0.1,0.1,0.1\r\n");
+  // The host's targets are as they were.
+  CHECK(text(rig.exchange(ascii("p\r\n"))) == "P=10,10,10,10,10,10,10\r\n");
+
+  REQUIRE(rig.pipe.host().send(ascii("grip=0.100000,40.000000\r\n")) == 25);
+  CHECK(rig.run(4.0).empty());
+  CHECK(text(rig.run(1.0)) == "GRIP=4.51,0.1\r\n");
+  // The library's one sample of a real hand: parallel at 0.1 is -66.8° proximal, 66.8° distal.
+  CHECK(rig.plant.actual_deg[1] == Approx(-66.8));
+  CHECK(rig.plant.actual_deg[2] == Approx(66.8));
+  CHECK(rig.plant.actual_deg[0] == Approx(0.0));  // grip leaves the base alone
+  CHECK(text(rig.exchange(ascii("power\r\n"))) == "POWER=0,1,1,1,1,1,1\r\n");
+
+  // The next m moves to the host's targets at the host's velocities.
+  CHECK(text(rig.exchange(ascii("m\r\n"))) == "M=4.51\r\n");
+  CHECK(rig.plant.targets_deg[1] == Approx(10.0));
+  CHECK(rig.plant.velocities_deg_s[1] == Approx(40.0));
+  CHECK(rig.plant.actual_deg[1] == Approx(10.0));
+
+  CHECK(text(rig.exchange(ascii("selgrip=4\r\n"))) == "E24\r\n");
+  CHECK(text(rig.exchange(ascii("grip=1.5,40\r\n"))) == "E24\r\n");
+  CHECK(text(rig.exchange(ascii("grip=0.5\r\n"))) == "E14\r\n");
+}
+
 TEST_CASE("sdh2 server refuses what it cannot do with the firmware's codes") {
   Rig rig;
   CHECK(text(rig.exchange(ascii("frobnicate\r\n"))) == "E13\r\n");
@@ -125,7 +202,7 @@ TEST_CASE("sdh2 server refuses what it cannot do with the firmware's codes") {
   CHECK(text(rig.exchange(ascii("con=3\r\n"))) == "E24\r\n");
   CHECK(text(rig.exchange(ascii("p(7)\r\n"))) == "E26\r\n");
   CHECK(text(rig.exchange(ascii("pos=1,2,3,4,5,6,7\r\n"))) == "E12\r\n");
-  CHECK(text(rig.exchange(ascii("grip\r\n"))) == "E4\r\n");
+  CHECK(text(rig.exchange(ascii("ref\r\n"))) == "E4\r\n");
   CHECK(rig.server.counters().error_replies == 10);
 }
 
@@ -157,7 +234,7 @@ TEST_CASE("sdh2 server speaks binary on the same stream") {
         hex("8a 1e 01 00 0000803f 00000000 00000000 00000000 00000000 00000000 00000000"));
   CHECK(rig.plant.controller == sdh::sdh2::Controller::velocity);
   // ASCII in between is still understood.
-  CHECK(text(rig.exchange(ascii("ver\r\n"))) == "VER=0.0.3.1\r\n");
+  CHECK(text(rig.exchange(ascii("ver\r\n"))) == "VER=0.0.3.3\r\n");
 }
 
 TEST_CASE("sdh2 server partial binary write: only the 0.0.2.16 firmware zeroes the other axes") {
@@ -208,7 +285,7 @@ TEST_CASE("sdh2 server keeps a crashed client's half command across a reconnect"
     CHECK(server.counters().reconnects == 1);
     if (keep) {
       // The old reply, then the new client's "\r\n" completing the old half command.
-      CHECK(got == "VER=0.0.3.1\r\nE13\r\n");
+      CHECK(got == "VER=0.0.3.3\r\nE13\r\n");
     } else {
       CHECK(got.empty());
     }
