@@ -40,9 +40,10 @@ DaemonLine classify_line(std::string_view line) {
 
 const char* error_code_name(int code) {
   // Indexed by code; README, "The command socket".
-  static constexpr std::array<const char*, 10> kNames{
+  static constexpr std::array<const char*, 11> kNames{
       "unknown",    "unknown_command", "bad_argument",   "line_too_long", "faulted",
       "queue_full", "refused",         "fault_persists", "not_ready",     "busy",
+      "not_allowed",
   };
   return code > 0 && code < static_cast<int>(kNames.size()) ? kNames[code] : "unknown";
 }

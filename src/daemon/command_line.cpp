@@ -84,6 +84,7 @@ const char* to_string(CommandError error) {
     case CommandError::fault_persists: return "fault_persists";
     case CommandError::not_ready: return "not_ready";
     case CommandError::busy: return "busy";
+    case CommandError::not_allowed: return "not_allowed";
   }
   return "unknown";
 }

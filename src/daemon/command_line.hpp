@@ -27,6 +27,7 @@ enum class CommandError : std::uint8_t {
   fault_persists = 7,  ///< `clear` while a fault's cause is present
   not_ready = 8,       ///< a motion command before the hand is up
   busy = 9,            ///< the queue to the control thread is full
+  not_allowed = 10,    ///< a read-only connection, or one in a control slot, sent what it may not
 };
 const char* to_string(CommandError error);
 

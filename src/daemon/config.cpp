@@ -139,6 +139,9 @@ class Section {
     }
   }
 
+  /// Whether the file gives `key` in this table.
+  bool given(std::string_view key) const { return table_ && table_->get(key); }
+
   /// Reports a problem found after reading, at this table's place in the file.
   void fail_here(std::string_view key, const std::string& reason) {
     const toml::node* node = table_ ? table_->get(key) : nullptr;
@@ -350,6 +353,13 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
     socket.text("path", c.socket_path);
     socket.text("group", c.socket_group, true);
     socket.integer("max_queued_steps", c.max_queued_steps, 1, 1000);
+    socket.integer("max_clients", c.socket_max_clients, 1, 1024);
+    socket.number("idle_timeout_s", c.socket_idle_timeout_s, [](double v) { return v >= 5 && v <= 3600; },
+                  "from 5 to 3600");
+    socket.number("max_accepts_per_s", c.socket_max_accepts_per_s, [](double v) { return v >= 1 && v <= 1000; },
+                  "from 1 to 1000");
+    c.socket_control_group = c.socket_group;
+    if (socket.given("control_group")) socket.text("control_group", c.socket_control_group, true);
     socket.refuse_unknown();
   }
   top.refuse_unknown();

@@ -65,6 +65,13 @@ struct DaemonConfig {
   std::string socket_path = "/run/sdh-teleop/command.sock";
   std::string socket_group = "sdh-teleop";
   int max_queued_steps = 50;          ///< turn steps waiting for the core; more are refused
+  /// The command socket's limits (README "The command socket"): ordinary client slots, the idle
+  /// timeout, connections accepted a second, and the group whose members may send motion
+  /// commands ("" every peer; when not given, socket_group).
+  int socket_max_clients = 32;
+  double socket_idle_timeout_s = 120.0;
+  double socket_max_accepts_per_s = 50.0;
+  std::string socket_control_group = "sdh-teleop";
 };
 
 struct ConfigResult {

@@ -44,33 +44,6 @@ class Undo {
   std::string path_;
 };
 
-struct GroupLookup {
-  std::optional<gid_t> gid;  ///< empty when the process's group is kept
-  std::string error;
-};
-
-GroupLookup look_up_group(const std::string& name) {
-  if (name.empty()) return {};
-  const long size = ::sysconf(_SC_GETGR_R_SIZE_MAX);
-  std::vector<char> buffer(size > 0 ? static_cast<std::size_t>(size) : 16384);
-  for (;;) {
-    struct group entry {};
-    struct group* found = nullptr;
-    const int r = ::getgrnam_r(name.c_str(), &entry, buffer.data(), buffer.size(), &found);
-    if (r == ERANGE) {
-      buffer.resize(buffer.size() * 2);
-      continue;
-    }
-    if (r != 0) return {std::nullopt, system_error("socket group '" + name + "': cannot look it up", r)};
-    if (!found) {
-      return {std::nullopt, "socket group '" + name +
-                                "' does not exist (socket.group in the configuration; \"\" "
-                                "keeps the daemon's own group)"};
-    }
-    return {entry.gr_gid, {}};
-  }
-}
-
 /// Removes a socket file that nobody accepts on. Returns an error when the path is in use or is
 /// not a socket; a missing file is fine.
 std::string clear_stale_socket(const std::string& path, const sockaddr_un& address) {
@@ -95,6 +68,29 @@ std::string clear_stale_socket(const std::string& path, const sockaddr_un& addre
 }
 
 }  // namespace
+
+GroupLookup look_up_group(const std::string& name, const std::string& key) {
+  if (name.empty()) return {};
+  const long size = ::sysconf(_SC_GETGR_R_SIZE_MAX);
+  std::vector<char> buffer(size > 0 ? static_cast<std::size_t>(size) : 16384);
+  for (;;) {
+    struct group entry {};
+    struct group* found = nullptr;
+    const int r = ::getgrnam_r(name.c_str(), &entry, buffer.data(), buffer.size(), &found);
+    if (r == ERANGE) {
+      buffer.resize(buffer.size() * 2);
+      continue;
+    }
+    if (r != 0) return {std::nullopt, system_error("group '" + name + "' (" + key + "): cannot look it up", r)};
+    if (!found) {
+      return {std::nullopt, std::string(key == "socket.group" ? "socket group '" : "group '") + name +
+                                "' does not exist (" + key +
+                                " in the configuration; \"\" " +
+                                (key == "socket.group" ? "keeps the daemon's own group)" : "lets every peer control)")};
+    }
+    return {entry.gr_gid, {}};
+  }
+}
 
 ListenSocket::Opened ListenSocket::open(const std::string& path, const std::string& group) {
   char** names = nullptr;

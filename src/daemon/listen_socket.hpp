@@ -21,6 +21,14 @@
 
 namespace sdh::daemon {
 
+struct GroupLookup {
+  std::optional<gid_t> gid;  ///< empty when the name is "" (the process's group is kept)
+  std::string error;         ///< the group does not exist, or cannot be looked up
+};
+
+/// The group `name` (socket.group, socket.control_group), looked up through NSS; "" is no group.
+GroupLookup look_up_group(const std::string& name, const std::string& key = "socket.group");
+
 enum class ListenSocketOrigin : std::uint8_t {
   socket_activation,  ///< systemd passed it (sd_listen_fds); systemd owns the file
   created_at_path,    ///< made here: stale file removed, bound, mode 0660, group set

@@ -4,6 +4,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <vector>
@@ -28,6 +29,22 @@ std::string user_name(uid_t uid) {
   }
 }
 
+/// The supplementary groups the peer had when it connected. The kernel says how much room they
+/// need when the first guess is too small (ERANGE with the length set).
+std::vector<gid_t> peer_groups(int fd) {
+  std::vector<gid_t> groups(32);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    socklen_t length = static_cast<socklen_t>(groups.size() * sizeof(gid_t));
+    if (::getsockopt(fd, SOL_SOCKET, SO_PEERGROUPS, groups.data(), &length) == 0) {
+      groups.resize(length / sizeof(gid_t));
+      return groups;
+    }
+    if (errno != ERANGE) break;
+    groups.resize(length / sizeof(gid_t) + 1);
+  }
+  return {};
+}
+
 }  // namespace
 
 PeerCredentialsResult read_peer_credentials(int fd) {
@@ -37,7 +54,11 @@ PeerCredentialsResult read_peer_credentials(int fd) {
     return {std::nullopt, "cannot read the peer's credentials on fd " + std::to_string(fd) +
                               " (SO_PEERCRED): " + std::strerror(errno)};
   }
-  return {PeerCredentials{cred.pid, cred.uid, cred.gid, user_name(cred.uid)}, {}};
+  return {PeerCredentials{cred.pid, cred.uid, cred.gid, user_name(cred.uid), peer_groups(fd)}, {}};
+}
+
+bool in_group(const PeerCredentials& peer, gid_t group) {
+  return peer.gid == group || std::find(peer.groups.begin(), peer.groups.end(), group) != peer.groups.end();
 }
 
 std::string describe(const PeerCredentials& peer) {

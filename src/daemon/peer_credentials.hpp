@@ -14,6 +14,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace sdh::daemon {
 
@@ -22,7 +23,13 @@ struct PeerCredentials {
   uid_t uid = 0;
   gid_t gid = 0;
   std::string user;  ///< the name of uid; empty when it has none
+  /// The peer's supplementary groups when it connected (SO_PEERGROUPS); empty when the kernel
+  /// gave none.
+  std::vector<gid_t> groups;
 };
+
+/// Whether the peer was in `group` when it connected: its primary group or a supplementary one.
+bool in_group(const PeerCredentials& peer, gid_t group);
 
 struct PeerCredentialsResult {
   std::optional<PeerCredentials> credentials;

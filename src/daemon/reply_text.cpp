@@ -80,6 +80,10 @@ std::string busy_reply(Verb verb) {
   return err(CommandError::busy, std::string(to_string(verb)) + " not taken: the control thread's queue is full; try again");
 }
 
+std::string not_allowed_reply(Verb verb, const std::string& why) {
+  return err(CommandError::not_allowed, std::string(to_string(verb)) + " not allowed: " + why);
+}
+
 std::string help_reply() { return "ok close open cw [n] ccw [n] stop status [--json] watch clear help\n"; }
 
 std::string watch_reply() { return "ok watch\n"; }
@@ -140,7 +144,12 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        field("bad_lines", server.bad_lines) + "," + field("busy", server.busy) + "," +
        field("watch_lines_dropped", server.watch_lines_dropped) + "," +
        field("slow_clients_dropped", server.slow_clients_dropped) + "," +
-       field("refused_connections", server.refused_connections) + "}";
+       field("refused_connections", server.refused_connections) + "," +
+       field("idle_clients_dropped", server.idle_clients_dropped) + "," +
+       field("control_slot_connections", server.control_slot_connections) + "," +
+       field("control_slot_evictions", server.control_slot_evictions) + "," +
+       field("not_allowed", server.not_allowed) + "," + field("accepts_delayed", server.accepts_delayed) + "," +
+       field("log_lines_suppressed", server.log_lines_suppressed) + "}";
   s += loop.resumed_grasp ? ",\"resumed_grasp\":true}\n" : ",\"resumed_grasp\":false}\n";
   return s;
 }

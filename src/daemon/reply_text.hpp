@@ -20,8 +20,14 @@ struct ServerCounters {
   std::uint64_t bad_lines = 0;     ///< answered with err 1, 2 or 3
   std::uint64_t busy = 0;          ///< answered with err 9
   std::uint64_t watch_lines_dropped = 0;  ///< not sent to slow watchers
-  std::uint64_t slow_clients_dropped = 0; ///< disconnected because their replies did not fit
-  std::uint64_t refused_connections = 0;  ///< beyond max_clients
+  std::uint64_t slow_clients_dropped = 0; ///< idle with replies or watch lines not taken
+  std::uint64_t refused_connections = 0;  ///< no slot: ordinary and control slots taken, each with a reply due
+  std::uint64_t idle_clients_dropped = 0; ///< disconnected at the idle timeout
+  std::uint64_t control_slot_connections = 0;  ///< taken into a control slot, every client slot taken
+  std::uint64_t control_slot_evictions = 0;    ///< control-slot connections dropped for a newer one
+  std::uint64_t not_allowed = 0;          ///< answered with err 10
+  std::uint64_t accepts_delayed = 0;      ///< times connections were left waiting by the accept rate
+  std::uint64_t log_lines_suppressed = 0; ///< per-connection journal lines summed up instead
 };
 
 /// "tactile_stale,bus_off", or "none".
@@ -32,6 +38,8 @@ std::string parse_error_reply(const ParseResult& parsed);
 std::string operator_reply(const OperatorReply& reply);
 /// `err 9 …`: the queue to the control thread was full.
 std::string busy_reply(Verb verb);
+/// `err 10 VERB not allowed: WHY`: a read-only connection, or one in a control slot.
+std::string not_allowed_reply(Verb verb, const std::string& why);
 std::string help_reply();
 std::string watch_reply();
 /// `ok state=… grasped=… phi_deg=… force_n=F1,F2 faults=… links=J,T queued=Q`

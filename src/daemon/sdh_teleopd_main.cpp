@@ -196,9 +196,24 @@ int run(const Arguments& args) {
   }
   journal_log(LogPriority::info, listening.socket->describe());
 
+  ServerSettings limits;
+  limits.max_clients = static_cast<std::size_t>(config.socket_max_clients);
+  limits.idle_timeout_s = config.socket_idle_timeout_s;
+  limits.max_accepts_per_s = config.socket_max_accepts_per_s;
+  if (!config.socket_control_group.empty()) {
+    const GroupLookup control = look_up_group(config.socket_control_group, "socket.control_group");
+    if (!control.gid) {
+      journal_log(LogPriority::err, control.error);
+      return 1;
+    }
+    // Root may always; anyone else by the groups it had when it connected.
+    limits.may_control = [gid = *control.gid](const PeerCredentials& peer) { return peer.uid == 0 || in_group(peer, gid); };
+    limits.control_group = config.socket_control_group;
+  }
+
   // The queues and the tick are large and are made once here, never on the real-time thread.
   auto queues = std::make_unique<ControlQueues>();
-  CommandServer server(listening.socket->fd(), *queues, ServerSettings{},
+  CommandServer server(listening.socket->fd(), *queues, std::move(limits),
                        [](const std::string& line, std::span<const LogField> fields) {
                          journal_log(LogPriority::info, line, fields);
                        });

@@ -34,8 +34,9 @@ TEST_CASE("error codes have their README names", "[client][reply]") {
   CHECK(std::string(error_code_name(5)) == "queue_full");
   CHECK(std::string(error_code_name(6)) == "refused");
   CHECK(std::string(error_code_name(9)) == "busy");
+  CHECK(std::string(error_code_name(10)) == "not_allowed");
   CHECK(std::string(error_code_name(0)) == "unknown");
-  CHECK(std::string(error_code_name(10)) == "unknown");
+  CHECK(std::string(error_code_name(11)) == "unknown");
 }
 
 TEST_CASE("an ok reply answers only its own command", "[client][reply]") {

@@ -10,7 +10,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <functional>
 #include <cstring>
 #include <memory>
 #include <span>
@@ -79,32 +81,6 @@ struct TestClient {
   std::string received;
 };
 
-struct Rig {
-  Rig() : queues(std::make_unique<ControlQueues>()), server(listener.fd, *queues, ServerSettings{}, {}) {
-    server.set_control_running(true);
-  }
-  /// Serves until `client` has `count` complete lines, answering requests with `answer`.
-  std::vector<std::string> serve(TestClient& client, std::size_t count,
-                                 const std::function<OperatorReply(const OperatorRequest&)>& answer = {}) {
-    std::vector<std::string> got;
-    for (int i = 0; i < 500 && got.size() < count; ++i) {
-      server.poll(1);
-      while (auto request = queues->requests.try_pop()) {
-        requests.push_back(*request);
-        if (answer) REQUIRE(queues->replies.try_push(answer(*request)));
-      }
-      server.poll(0);
-      if (!client.read_available()) break;
-      for (auto& line : client.lines()) got.push_back(line);
-    }
-    return got;
-  }
-  Listener listener;
-  std::unique_ptr<ControlQueues> queues;
-  CommandServer server;
-  std::vector<OperatorRequest> requests;
-};
-
 OperatorReply ok_reply(const OperatorRequest& request) {
   OperatorReply r;
   r.id = request.id;
@@ -113,6 +89,64 @@ OperatorReply ok_reply(const OperatorRequest& request) {
   r.queued = request.steps;
   return r;
 }
+
+/// A clock the test moves.
+struct FakeClock {
+  double now_s = 1000.0;
+  std::function<double()> function() {
+    return [this] { return now_s; };
+  }
+};
+
+struct Rig {
+  explicit Rig(ServerSettings settings = {}, CommandServer::Log log = {})
+      : queues(std::make_unique<ControlQueues>()), server(listener.fd, *queues, with_clock(std::move(settings)), std::move(log)) {
+    server.set_control_running(true);
+  }
+  ServerSettings with_clock(ServerSettings settings) {
+    if (!settings.clock) settings.clock = clock.function();
+    return settings;
+  }
+  /// Answers what the control thread was asked.
+  void answer(const std::function<OperatorReply(const OperatorRequest&)>& answer) {
+    while (auto request = queues->requests.try_pop()) {
+      requests.push_back(*request);
+      if (answer) REQUIRE(queues->replies.try_push(answer(*request)));
+    }
+  }
+  /// Takes what the control thread was asked without answering yet; returns how many wait.
+  std::size_t take() {
+    while (auto request = queues->requests.try_pop()) taken.push_back(*request);
+    return taken.size();
+  }
+  void answer_taken() {
+    for (const OperatorRequest& request : taken) {
+      requests.push_back(request);
+      REQUIRE(queues->replies.try_push(ok_reply(request)));
+    }
+    taken.clear();
+  }
+  /// Serves until `client` has `count` complete lines, answering requests with `answer`.
+  std::vector<std::string> serve(TestClient& client, std::size_t count,
+                                 const std::function<OperatorReply(const OperatorRequest&)>& answer_with = {}) {
+    std::vector<std::string> got;
+    for (int i = 0; i < 500 && got.size() < count; ++i) {
+      server.poll(1);
+      answer(answer_with);
+      server.poll(0);
+      if (!client.read_available()) break;
+      for (auto& line : client.lines()) got.push_back(line);
+    }
+    return got;
+  }
+  FakeClock clock;
+  Listener listener;
+  std::unique_ptr<ControlQueues> queues;
+  CommandServer server;
+  std::vector<OperatorRequest> requests;
+  std::vector<OperatorRequest> taken;
+};
+
 
 }  // namespace
 
@@ -190,20 +224,69 @@ TEST_CASE("commands for the control thread before it runs are answered not_ready
   CHECK(rig.queues->requests.empty());
 }
 
-TEST_CASE("no more requests are in flight than the reply queue holds: the rest are busy") {
+TEST_CASE("no more requests are in flight than the reply queue holds: the rest wait, none is lost") {
   Rig rig;
   TestClient client(rig.listener.path);
   std::string burst;
   for (std::size_t i = 0; i < ReplyQueue::capacity() + 6; ++i) burst += "stop\n";
   client.send_text(burst);
-  // The control thread takes nothing yet: the first 64 wait for it, the others are refused.
+  // The control thread takes nothing yet: the first 64 wait for it, the others wait to be read.
   for (int i = 0; i < 20; ++i) rig.server.poll(1);
-  CHECK(rig.server.counters().busy == 6);
+  CHECK(rig.take() == std::min<std::size_t>(ReplyQueue::capacity(), ServerSettings{}.max_pending_replies));
+  rig.answer_taken();
   const auto lines = rig.serve(client, ReplyQueue::capacity() + 6, ok_reply);
   REQUIRE(lines.size() == ReplyQueue::capacity() + 6);
-  // In the client's order: the 64 taken, then the 6 refused.
-  CHECK(lines[ReplyQueue::capacity() - 1] == "ok stop cancelled=0");
-  CHECK(lines.back().rfind("err 9 stop not taken", 0) == 0);
+  for (const auto& line : lines) CHECK(line == "ok stop cancelled=0");
+  CHECK(rig.server.counters().busy == 0);
+}
+
+TEST_CASE("the last requests in flight are kept for stop and open") {
+  ServerSettings many;
+  many.max_pending_replies = 1000;
+  Rig rig(many);
+  TestClient turner(rig.listener.path);
+  TestClient stopper(rig.listener.path);
+  std::string burst;
+  for (std::size_t i = 0; i < ReplyQueue::capacity(); ++i) burst += "cw\n";
+  turner.send_text(burst);
+  for (int i = 0; i < 20; ++i) rig.server.poll(1);
+  const std::size_t turns = rig.take();
+  CHECK(turns == ReplyQueue::capacity() - 8);
+  stopper.send_text("stop\nopen\n");
+  for (int i = 0; i < 20; ++i) rig.server.poll(1);
+  CHECK(rig.take() == turns + 2);
+  CHECK(rig.taken.back().verb == Verb::open);
+  rig.answer_taken();
+  const auto lines = rig.serve(stopper, 2, ok_reply);
+  CHECK(lines == std::vector<std::string>{"ok stop cancelled=0", "ok open"});
+}
+
+TEST_CASE("a client writing 1,000 commands before it reads gets 1,000 replies, in order") {
+  Rig rig;
+  TestClient client(rig.listener.path);
+  // Half go to the control thread, half are status --json replies of over a kilobyte: 0.7 MB in
+  // all, far more than the output buffer and the socket hold, so the server must stop reading.
+  std::string commands;
+  for (int i = 0; i < 500; ++i) commands += "cw 1\nstatus --json\n";
+  client.send_text(commands);
+  std::vector<std::string> lines;
+  for (int i = 0; i < 20000 && lines.size() < 1000; ++i) {
+    rig.server.poll(0);
+    rig.answer(ok_reply);
+    rig.server.poll(0);
+    while (client.read_available() && !client.received.empty()) {
+      for (auto& line : client.lines()) lines.push_back(line);
+      if (client.received.empty()) break;
+    }
+  }
+  REQUIRE(lines.size() == 1000);
+  for (std::size_t i = 0; i < lines.size(); i += 2) {
+    CHECK(lines[i] == "ok cw 1 queued=1");
+    CHECK(lines[i + 1].rfind("ok {\"tick\":0,", 0) == 0);
+  }
+  CHECK(rig.requests.size() == 500);
+  CHECK(rig.server.counters().clients == 1);
+  CHECK(rig.server.counters().busy == 0);
 }
 
 TEST_CASE("an overlong line is refused once and the next line is served") {
@@ -236,40 +319,173 @@ TEST_CASE("watchers get one JSON line per telemetry record, others get none") {
   CHECK(rig.server.latest_telemetry().tick == 3);
 }
 
-TEST_CASE("a client that stops reading loses watch lines, then is dropped, and nobody else waits") {
+TEST_CASE("a client that stops reading loses watch lines, keeps its replies, and nobody else waits") {
   ServerSettings small;
   small.max_output_bytes = 4096;
-  Listener listener;
-  auto queues = std::make_unique<ControlQueues>();
-  CommandServer server(listener.fd, *queues, small, {});
-  TestClient sleeper(listener.path);
-  int size = 4096;
-  setsockopt(sleeper.fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+  Rig rig(small);
+  TestClient sleeper(rig.listener.path);
   sleeper.send_text("watch\n");
   for (int i = 0; i < 2000; ++i) {
     Telemetry t;
     t.tick = static_cast<std::uint64_t>(i);
-    queues->telemetry.try_push(t);
-    server.poll(0);
+    rig.queues->telemetry.try_push(t);
+    rig.server.poll(0);
   }
-  CHECK(server.counters().watch_lines_dropped > 0);
-  // Replies that cannot fit either: the client is cut off.
+  CHECK(rig.server.counters().watch_lines_dropped > 0);
+  // Replies that cannot fit either: they wait, and so do its further commands.
   std::string many;
   for (int i = 0; i < 400; ++i) many += "help\n";
   sleeper.send_text(many);
-  for (int i = 0; i < 50; ++i) server.poll(1);
-  CHECK(server.counters().slow_clients_dropped == 1);
-  CHECK(server.counters().clients == 0);
+  for (int i = 0; i < 50; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().clients == 1);
+  CHECK(rig.server.counters().lines < 400);
 
-  TestClient other(listener.path);
+  TestClient other(rig.listener.path);
   other.send_text("help\n");
-  std::vector<std::string> lines;
-  for (int i = 0; i < 100 && lines.empty(); ++i) {
-    server.poll(1);
-    other.read_available();
-    lines = other.lines();
+  REQUIRE(rig.serve(other, 1).size() == 1);
+
+  // Not reading for the idle timeout is being idle: it goes then.
+  rig.clock.now_s += ServerSettings{}.idle_timeout_s + 1;
+  other.send_text("help\n");
+  for (int i = 0; i < 5; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().slow_clients_dropped == 1);
+  CHECK(rig.server.counters().clients == 1);
+}
+
+TEST_CASE("a client that sends nothing for the idle timeout is disconnected, a watcher keeping up is not") {
+  ServerSettings settings;
+  settings.idle_timeout_s = 60;
+  Rig rig(settings);
+  TestClient idle(rig.listener.path);
+  TestClient talker(rig.listener.path);
+  TestClient watcher(rig.listener.path);
+  watcher.send_text("watch\n");
+  REQUIRE(rig.serve(watcher, 1) == std::vector<std::string>{"ok watch"});
+  for (int step = 0; step < 10; ++step) {
+    rig.clock.now_s += 5.9;  // 59 s in all
+    talker.send_text("status\n");
+    rig.serve(talker, 1);
   }
-  REQUIRE(lines.size() == 1);
+  CHECK(rig.server.counters().clients == 3);
+  rig.clock.now_s += 1.5;
+  for (int i = 0; i < 5; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().clients == 2);  // the idle one
+  CHECK(rig.server.counters().idle_clients_dropped == 1);
+  CHECK_FALSE(idle.read_available());  // closed
+  // The watcher took everything it was sent (no telemetry came): keeping up, not idle. The talker
+  // sent its last line 1.5 s ago.
+  rig.clock.now_s += 59;
+  for (int i = 0; i < 5; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().clients == 1);
+  CHECK(watcher.read_available());
+  talker.read_available();
+  CHECK_FALSE(talker.read_available());
+}
+
+TEST_CASE("with every client slot taken, stop, open and status still get through a control slot") {
+  std::vector<std::unique_ptr<TestClient>> hogs;
+  Rig rig;
+  const std::size_t slots = ServerSettings{}.max_clients;
+  for (std::size_t i = 0; i < slots; ++i) {
+    hogs.push_back(std::make_unique<TestClient>(rig.listener.path));
+    rig.server.poll(0);
+  }
+  for (int i = 0; i < 5; ++i) rig.server.poll(1);
+  REQUIRE(rig.server.counters().clients == slots);
+  TestClient operator_client(rig.listener.path);
+  operator_client.send_text("watch\ncw\nstop\nopen\nstatus\n");
+  const auto lines = rig.serve(operator_client, 5, ok_reply);
+  REQUIRE(lines.size() == 5);
+  CHECK(lines[0] == "err 10 watch not allowed: all 32 client slots are taken; this connection has a control slot, "
+                    "for stop, open, status and help only");
+  CHECK(lines[1].rfind("err 10 cw not allowed", 0) == 0);
+  CHECK(lines[2] == "ok stop cancelled=0");
+  CHECK(lines[3] == "ok open");
+  CHECK(lines[4].rfind("ok state=", 0) == 0);
+  CHECK(rig.server.counters().control_slot_connections == 1);
+
+  // Control slots taken too: the oldest without a reply due leaves for the newest.
+  TestClient second(rig.listener.path);
+  TestClient third(rig.listener.path);
+  for (int i = 0; i < 5; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().control_slot_evictions == 1);
+  operator_client.read_available();
+  CHECK_FALSE(operator_client.read_available());
+  third.send_text("stop\n");
+  CHECK(rig.serve(third, 1, ok_reply) == std::vector<std::string>{"ok stop cancelled=0"});
+
+  // An ordinary slot freed: the connection in a control slot is an ordinary one again.
+  hogs.pop_back();
+  for (int i = 0; i < 5; ++i) rig.server.poll(1);
+  second.send_text("watch\n");
+  CHECK(rig.serve(second, 1) == std::vector<std::string>{"ok watch"});
+}
+
+TEST_CASE("a read-only peer may watch and ask for status, motion commands are refused clearly") {
+  ServerSettings settings;
+  settings.may_control = [](const PeerCredentials&) { return false; };
+  settings.control_group = "sdh-operators";
+  Rig rig(settings);
+  TestClient viewer(rig.listener.path);
+  viewer.send_text("close\ncw 3\nstop\nclear\nopen\nstatus\nhelp\nwatch\n");
+  const auto lines = rig.serve(viewer, 8, ok_reply);
+  REQUIRE(lines.size() == 8);
+  CHECK(lines[0] == "err 10 close not allowed: this connection is read-only (its user is not in the group "
+                    "sdh-operators, socket.control_group); status, watch and help only");
+  for (std::size_t i = 1; i < 5; ++i) CHECK(lines[i].rfind("err 10 ", 0) == 0);
+  CHECK(lines[5].rfind("ok state=", 0) == 0);
+  CHECK(lines[6].rfind("ok close open", 0) == 0);
+  CHECK(lines[7] == "ok watch");
+  CHECK(rig.requests.empty());
+  CHECK(rig.server.counters().not_allowed == 5);
+}
+
+TEST_CASE("connections beyond the accept rate wait in the backlog and are taken in turn") {
+  ServerSettings settings;
+  settings.max_accepts_per_s = 5;
+  Rig rig(settings);
+  std::vector<std::unique_ptr<TestClient>> clients;
+  for (int i = 0; i < 12; ++i) clients.push_back(std::make_unique<TestClient>(rig.listener.path));
+  for (int i = 0; i < 10; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().connections == 5);
+  CHECK(rig.server.counters().accepts_delayed == 1);
+  rig.clock.now_s += 0.5;
+  for (int i = 0; i < 10; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().connections == 7);
+  rig.clock.now_s += 2.0;
+  for (int i = 0; i < 10; ++i) rig.server.poll(1);
+  CHECK(rig.server.counters().connections == 12);
+  CHECK(rig.server.counters().refused_connections == 0);
+  // The last one waited and is served as any other.
+  clients.back()->send_text("help\n");
+  CHECK(rig.serve(*clients.back(), 1).size() == 1);
+}
+
+TEST_CASE("a reconnect loop's journal lines are bounded: a summary line instead of a line each") {
+  std::vector<std::string> log;
+  ServerSettings settings;
+  settings.max_accepts_per_s = 1000;
+  Rig rig(settings, [&](const std::string& line, std::span<const LogField>) { log.push_back(line); });
+  for (int i = 0; i < 200; ++i) {
+    { TestClient client(rig.listener.path); rig.server.poll(0); }
+    rig.server.poll(0);
+    rig.clock.now_s += 0.01;  // 2 s in all: one window
+  }
+  for (int i = 0; i < 5; ++i) rig.server.poll(1);
+  CHECK(log.size() == ServerSettings{}.log_lines_per_window);
+  rig.clock.now_s += 10;
+  rig.server.poll(0);
+  REQUIRE(log.size() == ServerSettings{}.log_lines_per_window + 1);
+  const std::string uid = std::to_string(getuid());
+  INFO(log.back());
+  CHECK(log.back().rfind("200 connections and 200 disconnections in the last 10 s; 390 of their lines not logged one "
+                         "by one (uid " + uid,
+                         0) == 0);
+  CHECK(rig.server.counters().log_lines_suppressed == 390);
+  // A quiet window after it: each line again.
+  { TestClient client(rig.listener.path); rig.server.poll(1); }
+  for (int i = 0; i < 5; ++i) rig.server.poll(1);
+  CHECK(log.size() == ServerSettings{}.log_lines_per_window + 3);
 }
 
 TEST_CASE("replies still go out after the client has finished sending") {

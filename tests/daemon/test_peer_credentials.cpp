@@ -7,6 +7,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <vector>
+
 using namespace sdh::daemon;
 
 TEST_CASE("a socketpair's peer is this process, with its user's name", "[peer_credentials]") {
@@ -28,8 +30,25 @@ TEST_CASE("a socketpair's peer is this process, with its user's name", "[peer_cr
                               " (" + me->pw_name + "), gid " + std::to_string(::getegid()));
 }
 
+TEST_CASE("a peer's groups are its primary and supplementary groups when it connected", "[peer_credentials]") {
+  int ends[2];
+  REQUIRE(::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, ends) == 0);
+  const PeerCredentialsResult r = read_peer_credentials(ends[0]);
+  ::close(ends[0]);
+  ::close(ends[1]);
+  REQUIRE(r.credentials);
+  std::vector<gid_t> mine(static_cast<std::size_t>(::getgroups(0, nullptr)));
+  REQUIRE(::getgroups(static_cast<int>(mine.size()), mine.data()) == static_cast<int>(mine.size()));
+  for (const gid_t g : mine) CHECK(in_group(*r.credentials, g));
+  CHECK(in_group(*r.credentials, ::getegid()));
+  const PeerCredentials stranger{1, 4242, 4343, "", {20, 27}};
+  CHECK(in_group(stranger, 4343));
+  CHECK(in_group(stranger, 27));
+  CHECK_FALSE(in_group(stranger, 0));
+}
+
 TEST_CASE("a uid without a name is described by its number", "[peer_credentials]") {
-  const PeerCredentials peer{1234, 4242, 4343, ""};
+  const PeerCredentials peer{1234, 4242, 4343, "", {}};
   CHECK(describe(peer) == "pid 1234, uid 4242 (no user name), gid 4343");
 }
 
