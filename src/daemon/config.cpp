@@ -3,13 +3,24 @@
 #include "sdh/link/dsacon_commands.hpp"
 #include "sdh/link/sdh2_exchange.hpp"
 
+#include "listen_socket.hpp"
+#include "sdh/kinematics.hpp"
+
+#include <sys/stat.h>
+#include <sys/un.h>
+
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
+#include <vector>
 #include <sstream>
 
 namespace sdh::daemon {
@@ -22,19 +33,26 @@ std::string format(double v) {
   return s.str();
 }
 
+/// What reading the file found: every problem, the keys refused, and where each key was given.
+struct Problems {
+  std::vector<std::string> errors;
+  std::set<std::string> refused;
+  std::map<std::string, std::string> places;
+};
+
 /// Walks one table of the file: reads the keys it knows, remembers them, and names the first
 /// problem with its place in the file.
 class Section {
  public:
-  Section(const toml::table* table, std::string path, const std::string& source, std::string& error)
-      : table_(table), path_(std::move(path)), source_(source), error_(error) {}
+  Section(const toml::table* table, std::string path, const std::string& source, Problems& problems)
+      : table_(table), path_(std::move(path)), source_(source), problems_(problems) {}
 
   /// A sub-table; a missing one reads as empty (all defaults).
   Section section(std::string_view key) {
     known_.insert(std::string(key));
     const toml::node* node = table_ ? table_->get(key) : nullptr;
     if (node && !node->is_table()) fail(node, key, "must be a table");
-    return Section(node ? node->as_table() : nullptr, qualified(key), source_, error_);
+    return Section(node ? node->as_table() : nullptr, qualified(key), source_, problems_);
   }
 
   void number(std::string_view key, double& out, const std::function<bool(double)>& valid, const char* requirement) {
@@ -142,6 +160,9 @@ class Section {
   /// Whether the file gives `key` in this table.
   bool given(std::string_view key) const { return table_ && table_->get(key); }
 
+  /// Whether `key` of this table was refused already (a cross-check on it would judge a default).
+  bool refused(std::string_view key) const { return problems_.refused.count(qualified(key)) > 0; }
+
   /// Reports a problem found after reading, at this table's place in the file.
   void fail_here(std::string_view key, const std::string& reason) {
     const toml::node* node = table_ ? table_->get(key) : nullptr;
@@ -151,30 +172,47 @@ class Section {
  private:
   const toml::node* get(std::string_view key) {
     known_.insert(std::string(key));
-    return table_ ? table_->get(key) : nullptr;
+    const toml::node* node = table_ ? table_->get(key) : nullptr;
+    if (node) problems_.places[qualified(key)] = place(node->source());
+    return node;
   }
   std::string qualified(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
+  std::string place(const toml::source_region& where) const {
+    std::ostringstream s;
+    s << source_;
+    if (where.begin) s << ":" << where.begin.line << ":" << where.begin.column;
+    return s.str();
+  }
   void fail(const toml::node* node, std::string_view key, const std::string& reason) {
     fail_at(node ? node->source() : toml::source_region{}, key, reason);
   }
   void fail_at(const toml::source_region& where, std::string_view key, const std::string& reason) {
-    if (!error_.empty()) return;  // the first problem is the one reported
-    std::ostringstream s;
-    s << source_;
-    if (where.begin) s << ":" << where.begin.line << ":" << where.begin.column;
-    s << ": " << qualified(key) << ": " << reason;
-    error_ = s.str();
+    // Every problem is reported, in the file's order of reading, so that one run names them all.
+    problems_.refused.insert(qualified(key));
+    problems_.errors.push_back(place(where) + ": " + qualified(key) + ": " + reason);
   }
 
   const toml::table* table_;
   std::string path_;
   const std::string& source_;
-  std::string& error_;
+  Problems& problems_;
   std::set<std::string> known_;
 };
 
+/// IFNAMSIZ: an interface name and its NUL.
+constexpr std::size_t kInterfaceNameBytes = 16;
+/// How much closer the closed pose's fingertips must be than the open pose's.
+constexpr double kMinPoseGapDifference_mm = 5.0;
+
 bool positive(double v) { return v > 0.0; }
 bool non_negative(double v) { return v >= 0.0; }
+/// [lo, hi] and (lo, hi].
+std::function<bool(double)> within(double lo, double hi) {
+  return [lo, hi](double v) { return v >= lo && v <= hi; };
+}
+std::function<bool(double)> above(double lo, double hi) {
+  return [lo, hi](double v) { return v > lo && v <= hi; };
+}
 
 /// Which of the hand's links a section describes: the joint link has a CAN bitrate to check, and
 /// the tactile link's default transport is the serial port.
@@ -230,38 +268,47 @@ void read_link(Section s, LinkConfig& link, LinkRole role) {
 
 void read_params(Section s, CoreConfig& core) {
   ManipulationParams& p = core.params;
-  s.number("desired_force_n", p.desired_force_n, positive, "> 0");
-  s.number("min_force_n", p.force_band.min_n, positive, "> 0");
-  s.number("max_force_n", p.force_band.max_n, positive, "> 0");
-  s.number("distance_step_mm", p.force_band.step_mm, positive, "> 0");
-  s.number("release_step_mm", p.force_band.release_step_mm, positive, "> 0");
+  // Forces: the fingertip pads read up to about 20 N before whole regions saturate, and the
+  // objects this method is for (cups, wooden and plastic parts) are handled at a few newtons.
+  s.number("desired_force_n", p.desired_force_n, within(0.2, 10), "from 0.2 to 10");
+  s.number("min_force_n", p.force_band.min_n, within(0.1, 10), "from 0.1 to 10");
+  s.number("max_force_n", p.force_band.max_n, within(0.3, 15), "from 0.3 to 15");
+  s.number("distance_step_mm", p.force_band.step_mm, above(0, 5), "in (0, 5]");
+  s.number("release_step_mm", p.force_band.release_step_mm, above(0, 5), "in (0, 5]");
   s.scaled("turn_step_deg", p.turn_step_rad, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 5; }, "in (0, 5]");
-  s.number("friction_coefficient", p.friction_coefficient, positive, "> 0");
-  s.number("max_squeeze_mm", p.max_squeeze_mm, positive, "> 0");
-  s.number("lost_force_n", p.lost_force_n, non_negative, ">= 0");
-  s.number("lost_after_s", p.lost_after_s, non_negative, ">= 0");
-  s.number("max_input_age_s", p.max_input_age_s, positive, "> 0");
+  // μ above 1 would let turns run up to 45° off the contact normal and beyond, which no pad on
+  // wood, cardboard or plastic holds; below 0.05 nothing could turn.
+  s.number("friction_coefficient", p.friction_coefficient, within(0.05, 1), "from 0.05 to 1");
+  s.number("max_squeeze_mm", p.max_squeeze_mm, above(0, 15), "in (0, 15]");
+  // Below the pads' noise a lost object would not be seen as lost; 0 never is by force.
+  s.number("lost_force_n", p.lost_force_n, within(0.05, 10), "from 0.05 to 10");
+  // Three tactile frames at least, so that one noisy frame does not drop a grasp; at most 2 s of
+  // turning an object that has gone.
+  s.number("lost_after_s", p.lost_after_s, within(0.1, 2), "from 0.1 to 2");
+  // Two tactile frames at least (30 a second), or readings would be too old half the time; at
+  // most 5 s, what a loaded test machine needs (0.25 s on a hand).
+  s.number("max_input_age_s", p.max_input_age_s, within(0.05, 5), "from 0.05 to 5");
   s.pose("open_pose_deg", p.open_pose, 90.0);
   s.pose("closed_pose_deg", p.closed_pose, 90.0);
   s.scaled("close_speed_deg_s", p.close_speed_rad_s, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 100; },
            "in (0, 100]");
   s.number("close_lead_mm", p.close_lead_mm, [](double v) { return v > 0 && v <= 10; }, "in (0, 10]");
-  s.number("close_timeout_s", p.close_timeout_s, positive, "> 0");
+  s.number("close_timeout_s", p.close_timeout_s, above(0, 60), "in (0, 60]");
   s.scaled("pose_tolerance_deg", p.pose_tolerance_rad, deg_to_rad(1.0), positive, "> 0");
   s.scaled("settle_tolerance_deg", p.settle_tolerance_rad, deg_to_rad(1.0), positive, "> 0");
-  s.number("settle_time_s", p.settle_time_s, positive, "> 0");
-  s.number("move_timeout_s", p.move_timeout_s, positive, "> 0");
-  s.number("regulation_interval_s", p.regulation_interval_s, non_negative, ">= 0");
+  s.number("settle_time_s", p.settle_time_s, above(0, 2), "in (0, 2]");
+  s.number("move_timeout_s", p.move_timeout_s, above(0, 10), "in (0, 10]");
+  s.number("regulation_interval_s", p.regulation_interval_s, within(0, 5), "from 0 to 5");
   s.number("pad_tip_margin_mm", p.pad_tip_margin_mm, non_negative, ">= 0");
   s.number("pad_joint_margin_mm", p.pad_joint_margin_mm, non_negative, ">= 0");
   s.number("slip_creep_mm", p.slip.creep_mm, positive, "> 0");
   s.number("slip_force_drop_fraction", p.slip.force_drop_fraction, [](double v) { return v > 0 && v < 1; },
            "in (0, 1)");
   s.number("slip_rolling_mm", p.slip.rolling_mm, positive, "> 0");
-  s.number("slip_quiet_s", p.slip_quiet_s, non_negative, ">= 0");
-  s.number("grip_step_n", p.grip_step_n, non_negative, ">= 0");
-  s.number("max_grip_force_n", p.max_grip_force_n, positive, "> 0");
-  s.number("carry_force_n", p.carry_force_n, non_negative, ">= 0");
+  s.number("slip_quiet_s", p.slip_quiet_s, within(0, 10), "from 0 to 10");
+  s.number("grip_step_n", p.grip_step_n, within(0, 5), "from 0 to 5");
+  s.number("max_grip_force_n", p.max_grip_force_n, within(0.3, 20), "from 0.3 to 20");
+  s.number("carry_force_n", p.carry_force_n, within(0, 20), "from 0 to 20");
   s.number("uncertainty_per_turn", p.uncertainty_per_turn, non_negative, ">= 0");
   s.number("uncertainty_per_turn_at_cone_edge", p.uncertainty_per_turn_at_cone_edge, non_negative, ">= 0");
   s.scaled("uncertainty_per_slip_mm_deg", p.uncertainty_per_slip_mm_rad, deg_to_rad(1.0), non_negative, ">= 0");
@@ -284,25 +331,102 @@ void read_tactile(Section s, TactileCalibration& t, std::array<double, kFingers>
   s.refuse_unknown();
 }
 
-/// What the fault limits must leave the links they watch, or empty when they do. The joint link's
-/// exchange is built in (the SDH2's own timings), as is the tactile controller's push rate.
-std::string first_faults_error(const DaemonConfig& c) {
+/// A result with every problem found, the first line first.
+ConfigResult failed(std::vector<std::string> errors) {
+  ConfigResult r;
+  for (const std::string& e : errors) r.error += (r.error.empty() ? "" : "\n") + e;
+  r.errors = std::move(errors);
+  return r;
+}
+
+/// A SocketCAN interface name as the kernel takes it (dev_valid_name): 1 to 15 bytes, not "." or
+/// "..", no '/', ':' or blank.
+void check_interface_name(Section& s, const LinkConfig& link) {
+  if (link.transport != Transport::can || s.refused("interface")) return;
+  const std::string& name = link.interface;
+  const bool bad_char = std::any_of(name.begin(), name.end(), [](char ch) {
+    return ch == '/' || ch == ':' || std::isspace(static_cast<unsigned char>(ch)) || ch == '\0';
+  });
+  if (name.size() >= kInterfaceNameBytes || name == "." || name == ".." || bad_char) {
+    s.fail_here("interface", "'" + name + "' is no network interface name (1 to " +
+                                 std::to_string(kInterfaceNameBytes - 1) + " bytes, no '/', ':' or blank)");
+  }
+}
+
+/// The two links must not share a channel: the same CAN IDs on one interface would feed each
+/// link the other's bytes, and one TCP server or serial port cannot be both controllers.
+void check_links_apart(Section& tactile_section, const LinkConfig& joints, const LinkConfig& tactile) {
+  if (joints.transport != tactile.transport) return;
+  switch (joints.transport) {
+    case Transport::can: {
+      if (joints.interface != tactile.interface) return;
+      const std::array<std::uint32_t, 2> a{joints.can_ids.host_to_hand, joints.can_ids.hand_to_host};
+      const std::array<std::uint32_t, 2> b{tactile.can_ids.host_to_hand, tactile.can_ids.hand_to_host};
+      for (const std::uint32_t id : a) {
+        if (std::find(b.begin(), b.end(), id) != b.end()) {
+          std::ostringstream m;
+          m << "uses CAN ID 0x" << std::hex << std::uppercase << id << " on " << tactile.interface
+            << " as the joint link does: each link needs its own two IDs";
+          return tactile_section.fail_here(id == b[0] ? "host_to_hand_id" : "hand_to_host_id", m.str());
+        }
+      }
+      return;
+    }
+    case Transport::tcp:
+      if (joints.host == tactile.host && joints.port == tactile.port) {
+        tactile_section.fail_here("port", "is the joint link's too (" + joints.host + ":" +
+                                              std::to_string(joints.port) + "): each controller has its own server");
+      }
+      return;
+    case Transport::serial:
+      if (!joints.device.empty() && joints.device == tactile.device) {
+        tactile_section.fail_here("device", "is the joint link's too (" + joints.device +
+                                                "): each controller has its own serial port");
+      }
+      return;
+  }
+}
+
+/// The closed pose must bring the fingertips closer together than the open one: swapped, "open"
+/// would close on the object and "close" would open.
+void check_poses(Section& s, const CoreConfig& core) {
+  if (s.refused("open_pose_deg") || s.refused("closed_pose_deg")) return;
+  const HandGeometry& hand = core.hand;
+  const auto gap_mm = [&](const FingerJoints& q) {
+    const Vec2 tip{hand.distal_link_mm, 0.0};
+    return (tip_point_to_world(forward_pose(hand, 0, q), tip) - tip_point_to_world(forward_pose(hand, 1, q), tip))
+        .norm();
+  };
+  const double open_mm = gap_mm(core.params.open_pose), closed_mm = gap_mm(core.params.closed_pose);
+  if (!(closed_mm + kMinPoseGapDifference_mm <= open_mm)) {
+    s.fail_here("closed_pose_deg", "must put the fingertips closer together than open_pose_deg, by " +
+                                       format(kMinPoseGapDifference_mm) + " mm at least (closed " +
+                                       format(std::round(closed_mm)) + " mm apart, open " +
+                                       format(std::round(open_mm)) + " mm): are the two swapped?");
+  }
+}
+
+/// What the fault limits must leave the links they watch. The joint link's exchange is built in
+/// (the SDH2's own timings), as is the tactile controller's push rate.
+void check_faults(Section& s, const DaemonConfig& c) {
   const sdh2::ExchangeConfig joints{};
   const double recovery_s = joints.binary_timeout_s + joints.drain_s;
-  if (c.joint_link_timeout_s <= recovery_s) {
-    return "faults.joint_link_timeout_s must be above " + format(recovery_s) +
-           " s, what the joint link takes to recover from one lost reply (its timeout and the drain after it): "
-           "one lost reply would latch hand_link_timeout";
+  if (!s.refused("joint_link_timeout_s") && c.joint_link_timeout_s <= recovery_s) {
+    s.fail_here("joint_link_timeout_s",
+                "must be above " + format(recovery_s) +
+                    " s, what the joint link takes to recover from one lost reply (its timeout and the drain "
+                    "after it): one lost reply would latch hand_link_timeout");
   }
   const double two_frames_s = 2.0 / dsacon::kPushFramesPerSecond;
-  if (c.tactile_stale_s <= two_frames_s) {
-    return "faults.tactile_stale_s must be above " + format(two_frames_s) +
-           " s, two of the tactile controller's frame intervals: one late frame would latch tactile_stale";
+  if (!s.refused("tactile_stale_s") && c.tactile_stale_s <= two_frames_s) {
+    s.fail_here("tactile_stale_s", "must be above " + format(two_frames_s) +
+                                       " s, two of the tactile controller's frame intervals: one late frame would "
+                                       "latch tactile_stale");
   }
-  return {};
 }
 
 }  // namespace
+
 
 ConfigResult parse_config(std::string_view text, const std::string& source_name) {
   toml::table root;
@@ -311,16 +435,21 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
   } catch (const toml::parse_error& e) {
     std::ostringstream s;
     s << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
-    return {std::nullopt, s.str()};
+    return failed({s.str()});
   }
 
   DaemonConfig c;
-  std::string error;
-  Section top(&root, "", source_name, error);
+  Problems problems;
+  Section top(&root, "", source_name, problems);
   {
     Section links = top.section("links");
-    read_link(links.section("joints"), c.joints, LinkRole::joints);
-    read_link(links.section("tactile"), c.tactile, LinkRole::tactile);
+    Section joints = links.section("joints");
+    Section tactile = links.section("tactile");
+    read_link(joints, c.joints, LinkRole::joints);
+    read_link(tactile, c.tactile, LinkRole::tactile);
+    check_interface_name(joints, c.joints);
+    check_interface_name(tactile, c.tactile);
+    check_links_apart(tactile, c.joints, c.tactile);
     links.refuse_unknown();
   }
   {
@@ -340,12 +469,23 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
     c.realtime.heap_reserve_bytes = heap_mb << 20;
     realtime.refuse_unknown();
   }
-  read_params(top.section("params"), c.core);
+  Section params = top.section("params");
+  read_params(params, c.core);
+  check_poses(params, c.core);
   read_tactile(top.section("tactile"), c.core.tactile, c.pad_scale);
   {
     Section faults = top.section("faults");
-    faults.number("joint_link_timeout_s", c.joint_link_timeout_s, positive, "> 0");
-    faults.number("tactile_stale_s", c.tactile_stale_s, positive, "> 0");
+    // At most 5 s: a dead link is noticed only after the hand has held still unwatched that long
+    // (a loaded test machine needs a few seconds; a hand 1 s and 0.25 s).
+    faults.number("joint_link_timeout_s", c.joint_link_timeout_s, above(0, 5), "in (0, 5]");
+    faults.number("tactile_stale_s", c.tactile_stale_s, above(0, 5), "in (0, 5]");
+    check_faults(faults, c);
+    if (!faults.refused("joint_link_timeout_s") && !params.refused("max_input_age_s") &&
+        c.core.params.max_input_age_s > c.joint_link_timeout_s) {
+      params.fail_here("max_input_age_s", "must be at most faults.joint_link_timeout_s (" +
+                                              format(c.joint_link_timeout_s) +
+                                              " s): a reading older than a link taken for dead is never acted on");
+    }
     faults.refuse_unknown();
   }
   {
@@ -360,25 +500,61 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
                   "from 1 to 1000");
     c.socket_control_group = c.socket_group;
     if (socket.given("control_group")) socket.text("control_group", c.socket_control_group, true);
+    // The daemon binds it unless systemd passes the socket: sun_path holds 107 bytes and a NUL.
+    if (!socket.refused("path") && c.socket_path.size() >= sizeof(sockaddr_un::sun_path)) {
+      socket.fail_here("path", "is " + std::to_string(c.socket_path.size()) +
+                                   " bytes long; a Unix socket path has at most " +
+                                   std::to_string(sizeof(sockaddr_un::sun_path) - 1));
+    }
     socket.refuse_unknown();
   }
   top.refuse_unknown();
-  if (!error.empty()) return {std::nullopt, error};
 
-  // What no single key can say: relations between them, as the core defines them.
-  if (const char* problem = first_config_error(c.core)) return {std::nullopt, source_name + ": " + problem};
-  if (const std::string problem = first_faults_error(c); !problem.empty()) {
-    return {std::nullopt, source_name + ": " + problem};
+  // What no single key can say, as the core defines it: the last guard, once every key is right
+  // (it names only its first problem, and without a line).
+  if (problems.errors.empty()) {
+    if (const char* problem = first_config_error(c.core)) problems.errors.push_back(source_name + ": " + problem);
   }
-  return {c, {}};
+  if (!problems.errors.empty()) return failed(std::move(problems.errors));
+  ConfigResult result{c, {}, {}, std::move(problems.places)};
+  return result;
 }
 
 ConfigResult load_config(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    return failed({path + ": cannot read the configuration file (" + std::strerror(errno) + ")"});
+  }
+  // A directory opens and reads as empty, which would be every default: refused by name.
+  if (!S_ISREG(st.st_mode)) {
+    return failed({path + ": is " + (S_ISDIR(st.st_mode) ? "a directory" : "not a regular file") +
+                   ", not a configuration file"});
+  }
   std::ifstream in(path);
-  if (!in) return {std::nullopt, path + ": cannot read the configuration file"};
+  if (!in) return failed({path + ": cannot read the configuration file"});
   std::ostringstream text;
   text << in.rdbuf();
   return parse_config(text.str(), path);
+}
+
+std::vector<std::string> check_for_start(const ConfigResult& loaded) {
+  std::vector<std::string> errors;
+  if (!loaded.config) return errors;
+  const DaemonConfig& c = *loaded.config;
+  const auto at = [&](const char* key) {
+    const auto it = loaded.places.find(key);
+    return it == loaded.places.end() ? std::string() : it->second + ": ";
+  };
+  // The groups the daemon looks up at start: the socket's (unless systemd passes the socket) and
+  // the one that may control.
+  if (const GroupLookup g = look_up_group(c.socket_group, "socket.group"); !g.error.empty()) {
+    errors.push_back(at("socket.group") + g.error);
+  }
+  if (const GroupLookup g = look_up_group(c.socket_control_group, "socket.control_group"); !g.error.empty()) {
+    errors.push_back(at(loaded.places.count("socket.control_group") ? "socket.control_group" : "socket.group") +
+                     g.error);
+  }
+  return errors;
 }
 
 }  // namespace sdh::daemon

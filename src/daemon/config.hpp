@@ -11,8 +11,10 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace sdh::daemon {
 
@@ -76,12 +78,22 @@ struct DaemonConfig {
 
 struct ConfigResult {
   std::optional<DaemonConfig> config;
-  std::string error;  ///< "FILE:LINE:COLUMN: key: reason" when config is empty
+  /// When config is empty: every problem found, one a line, each "FILE:LINE:COLUMN: key:
+  /// reason" where it has a place in the file ("FILE: reason" otherwise).
+  std::string error;
+  std::vector<std::string> errors;  ///< the same, one per element
+  /// Where each key given was, "FILE:LINE:COLUMN", by its dotted name.
+  std::map<std::string, std::string> places;
 };
 
 /// Reads and checks a configuration file. Keys left out keep the defaults above.
 ConfigResult load_config(const std::string& path);
 /// The same, from text; `source_name` stands for the file in messages.
 ConfigResult parse_config(std::string_view text, const std::string& source_name);
+
+/// What the daemon checks at start beyond the file itself and `--check-config` checks too: the
+/// socket's group and the control group exist. Each problem with the key's place; empty when
+/// all is well.
+std::vector<std::string> check_for_start(const ConfigResult& loaded);
 
 }  // namespace sdh::daemon

@@ -5,7 +5,7 @@
 //   sdh-teleopd [--config FILE] [--check-config]
 //
 // Exit status: 0 after SIGTERM or SIGINT, 1 when something at start-up fails (the log says what),
-// 2 for a bad command line or configuration.
+// 2 for a bad command line or configuration (every problem listed, with its place in the file).
 #include "bitrate_check.hpp"
 #include "command_server.hpp"
 #include "config.hpp"
@@ -30,6 +30,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace {
 
@@ -175,9 +176,13 @@ bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifi
 }
 
 int run(const Arguments& args) {
+  // Exit 2 for every configuration error, those found in the file and those found beside it (a
+  // missing group), all listed at once, with --check-config and at start alike: the unit does not
+  // restart the daemon on it (RestartPreventExitStatus=2), since only an edit fixes it.
   const ConfigResult loaded = load_config(args.config_path);
-  if (!loaded.config) {
-    std::fprintf(stderr, "sdh-teleopd: %s\n", loaded.error.c_str());
+  std::vector<std::string> errors = loaded.config ? check_for_start(loaded) : loaded.errors;
+  if (!errors.empty()) {
+    for (const std::string& error : errors) std::fprintf(stderr, "sdh-teleopd: %s\n", error.c_str());
     return 2;
   }
   if (args.check_only) {
@@ -202,9 +207,9 @@ int run(const Arguments& args) {
   limits.max_accepts_per_s = config.socket_max_accepts_per_s;
   if (!config.socket_control_group.empty()) {
     const GroupLookup control = look_up_group(config.socket_control_group, "socket.control_group");
-    if (!control.gid) {
+    if (!control.gid) {  // checked above; a group removed since
       journal_log(LogPriority::err, control.error);
-      return 1;
+      return 2;
     }
     // Root may always; anyone else by the groups it had when it connected.
     limits.may_control = [gid = *control.gid](const PeerCredentials& peer) { return peer.uid == 0 || in_group(peer, gid); };

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <string>
 
@@ -148,7 +149,7 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
   } cases[] = {
       {"[params]\ndesird_force_n = 2.0\n", "bad.toml:2:1: params.desird_force_n: is not a known setting"},
       {"[params]\ndesired_force_n = \"two\"\n", "bad.toml:2:19: params.desired_force_n: must be a number"},
-      {"[params]\ndesired_force_n = -2.0\n", "bad.toml:2:19: params.desired_force_n: must be > 0 (got -2)"},
+      {"[params]\ndesired_force_n = -2.0\n", "bad.toml:2:19: params.desired_force_n: must be from 0.2 to 10 (got -2)"},
       {"[params]\nturn_step_deg = 7\n", "params.turn_step_deg: must be in (0, 5] (got 7)"},
       {"[params]\nopen_pose_deg = [10]\n", "params.open_pose_deg: must be [proximal_deg, distal_deg]"},
       {"[params]\nclosed_pose_deg = [10, 95]\n", "params.closed_pose_deg: angles must be within ±90 degrees"},
@@ -191,9 +192,11 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
       {"[params]\nmin_force_n = 2.5\n", "bad.toml: params.min_force_n must be > 0 and below params.desired_force_n"},
       {"[params]\nlost_force_n = 1.6\n", "params.lost_force_n must be >= 0 and below params.min_force_n"},
       {"[faults]\njoint_link_timeout_s = 0.5\n",
-       "bad.toml: faults.joint_link_timeout_s must be above 0.6 s, what the joint link takes to recover from one lost reply"},
+       "bad.toml:2:24: faults.joint_link_timeout_s: must be above 0.6 s, what the joint link takes to recover from one "
+       "lost reply"},
       {"[faults]\ntactile_stale_s = 0.05\n",
-       "bad.toml: faults.tactile_stale_s must be above 0.0666667 s, two of the tactile controller's frame intervals"},
+       "bad.toml:2:19: faults.tactile_stale_s: must be above 0.0666667 s, two of the tactile controller's frame "
+       "intervals"},
       {"[tactile]\npad_scale = 1.2\n", "bad.toml:2:13: tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
       {"[tactile]\npad_scale = [1.2]\n", "tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
       {"[tactile]\npad_scale = [1.2, 1.0, 1.0]\n", "tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
@@ -244,5 +247,135 @@ TEST_CASE("each pad's force scale is read, integers too, the bounds included", "
 TEST_CASE("a file that cannot be read is named", "[config]") {
   const ConfigResult r = load_config("/nonexistent/sdh-teleopd.toml");
   CHECK_FALSE(r.config);
-  CHECK(r.error == "/nonexistent/sdh-teleopd.toml: cannot read the configuration file");
+  CHECK(r.error == "/nonexistent/sdh-teleopd.toml: cannot read the configuration file (No such file or directory)");
+}
+
+namespace {
+
+/// The text with the tactile port the tests do not care about, parsed.
+ConfigResult parse(std::string text) {
+  if (text.find("[links.tactile]") == std::string::npos) text += "\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n";
+  return parse_config(text, "bad.toml");
+}
+
+}  // namespace
+
+TEST_CASE("every safety value has a lower and an upper bound, each named with its place", "[config]") {
+  const struct {
+    const char* text;
+    const char* expected;
+  } cases[] = {
+      {"[params]\nfriction_coefficient = 100\n",
+       "bad.toml:2:24: params.friction_coefficient: must be from 0.05 to 1 (got 100)"},
+      {"[params]\nfriction_coefficient = 0.01\n", "params.friction_coefficient: must be from 0.05 to 1 (got 0.01)"},
+      {"[params]\nmax_input_age_s = 1000\n", "bad.toml:2:19: params.max_input_age_s: must be from 0.05 to 5 (got 1000)"},
+      {"[params]\nmax_input_age_s = 0.01\n", "params.max_input_age_s: must be from 0.05 to 5 (got 0.01)"},
+      {"[params]\nlost_after_s = 0\n", "bad.toml:2:16: params.lost_after_s: must be from 0.1 to 2 (got 0)"},
+      {"[params]\nlost_after_s = 30\n", "params.lost_after_s: must be from 0.1 to 2 (got 30)"},
+      {"[params]\nlost_force_n = 0\n", "params.lost_force_n: must be from 0.05 to 10 (got 0)"},
+      {"[faults]\njoint_link_timeout_s = 1e9\n",
+       "bad.toml:2:24: faults.joint_link_timeout_s: must be in (0, 5] (got 1e+09)"},
+      {"[faults]\ntactile_stale_s = 1e9\n", "faults.tactile_stale_s: must be in (0, 5] (got 1e+09)"},
+      {"[params]\ndesired_force_n = 50\n", "params.desired_force_n: must be from 0.2 to 10 (got 50)"},
+      {"[params]\nmax_force_n = 40\n", "params.max_force_n: must be from 0.3 to 15 (got 40)"},
+      {"[params]\nmax_grip_force_n = 100\n", "params.max_grip_force_n: must be from 0.3 to 20 (got 100)"},
+      {"[params]\ncarry_force_n = 30\n", "params.carry_force_n: must be from 0 to 20 (got 30)"},
+      {"[params]\nmax_squeeze_mm = 40\n", "params.max_squeeze_mm: must be in (0, 15] (got 40)"},
+      {"[params]\nclose_timeout_s = 1e6\n", "params.close_timeout_s: must be in (0, 60] (got 1e+06)"},
+      {"[params]\nmove_timeout_s = 100\n", "params.move_timeout_s: must be in (0, 10] (got 100)"},
+      {"[params]\ndistance_step_mm = 20\n", "params.distance_step_mm: must be in (0, 5] (got 20)"},
+      {"[socket]\nidle_timeout_s = 1\n", "bad.toml:2:18: socket.idle_timeout_s: must be from 5 to 3600 (got 1)"},
+      {"[socket]\nmax_clients = 0\n", "socket.max_clients: must be from 1 to 1024 (got 0)"},
+      {"[socket]\nmax_accepts_per_s = 1e6\n", "socket.max_accepts_per_s: must be from 1 to 1000 (got 1e+06)"},
+  };
+  for (const auto& c : cases) {
+    const ConfigResult r = parse(c.text);
+    INFO(c.text << " -> " << r.error);
+    CHECK_FALSE(r.config);
+    CHECK(r.error.find(c.expected) != std::string::npos);
+  }
+  // The bounds themselves are taken.
+  const ConfigResult edges = parse(
+      "[params]\nfriction_coefficient = 1\nlost_after_s = 0.1\nmax_input_age_s = 1.0\n"
+      "[faults]\njoint_link_timeout_s = 5\ntactile_stale_s = 5\n[socket]\nidle_timeout_s = 5\nmax_clients = 1\n");
+  INFO(edges.error);
+  CHECK(edges.config);
+}
+
+TEST_CASE("what no single key can say is cross-checked, with the place of the key", "[config]") {
+  const struct {
+    const char* text;
+    const char* expected;
+  } cases[] = {
+      {"[params]\nopen_pose_deg = [12.0, -2.0]\nclosed_pose_deg = [-15.0, 25.0]\n",
+       "bad.toml:3:19: params.closed_pose_deg: must put the fingertips closer together than open_pose_deg, by 5 mm at "
+       "least"},
+      {"[params]\nclosed_pose_deg = [-15.0, 25.0]\n", "are the two swapped?"},
+      {"[links.tactile]\ntransport = \"can\"\nhost_to_hand_id = 0x02A\nhand_to_host_id = 0x02D\n",
+       "bad.toml:3:19: links.tactile.host_to_hand_id: uses CAN ID 0x2A on can0 as the joint link does"},
+      {"[links.tactile]\ntransport = \"can\"\nhost_to_hand_id = 0x030\nhand_to_host_id = 0x02B\n",
+       "links.tactile.hand_to_host_id: uses CAN ID 0x2B on can0 as the joint link does"},
+      {"[links.joints]\ntransport = \"tcp\"\nport = 13000\n[links.tactile]\ntransport = \"tcp\"\n",
+       "links.tactile.port: is the joint link's too (192.168.1.42:13000)"},
+      {"[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/ttyUSB0\"\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n",
+       "bad.toml:5:10: links.tactile.device: is the joint link's too (/dev/ttyUSB0)"},
+      {"[links.joints]\ninterface = \"can0/../x\"\n", "bad.toml:2:13: links.joints.interface: 'can0/../x' is no network "
+                                                      "interface name"},
+      {"[links.joints]\ninterface = \"a_very_long_can_name\"\n", "links.joints.interface: 'a_very_long_can_name' is no"},
+      {"[params]\nmax_input_age_s = 2\n",
+       "bad.toml:2:19: params.max_input_age_s: must be at most faults.joint_link_timeout_s (1 s)"},
+      {"[socket]\npath = \"/run/sdh-teleop/a-socket-path-far-too-long-for-sun-path-xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx.sock\"\n",
+       "bad.toml:2:8: socket.path: is 112 bytes long; a Unix socket path has at most 107"},
+  };
+  for (const auto& c : cases) {
+    const ConfigResult r = parse(c.text);
+    INFO(c.text << " -> " << r.error);
+    CHECK_FALSE(r.config);
+    CHECK(r.error.find(c.expected) != std::string::npos);
+  }
+  // Different interfaces, or one on CAN and one on TCP, share nothing.
+  const ConfigResult apart = parse(
+      "[links.tactile]\ntransport = \"can\"\ninterface = \"can1\"\nhost_to_hand_id = 0x02A\nhand_to_host_id = 0x02B\n");
+  INFO(apart.error);
+  CHECK(apart.config);
+}
+
+TEST_CASE("every problem of a file is listed at once, each with file:line", "[config]") {
+  const ConfigResult r = parse(
+      "[params]\nfriction_coefficient = 100\nlost_after_s = 0\nmax_input_age_s = 1000\n"
+      "[faults]\njoint_link_timeout_s = 1e9\n[socket]\nidle_timeout_s = 0\ncolour = \"red\"\n");
+  REQUIRE_FALSE(r.config);
+  INFO(r.error);
+  REQUIRE(r.errors.size() == 6);
+  CHECK(r.errors[0].rfind("bad.toml:2:24: params.friction_coefficient:", 0) == 0);
+  CHECK(r.errors[1].rfind("bad.toml:3:16: params.lost_after_s:", 0) == 0);
+  CHECK(r.errors[2].rfind("bad.toml:4:19: params.max_input_age_s:", 0) == 0);
+  CHECK(r.errors[3].rfind("bad.toml:6:24: faults.joint_link_timeout_s:", 0) == 0);
+  CHECK(r.errors[4].rfind("bad.toml:8:18: socket.idle_timeout_s:", 0) == 0);
+  CHECK(r.errors[5] == "bad.toml:9:1: socket.colour: is not a known setting");
+  CHECK(std::count(r.error.begin(), r.error.end(), '\n') == 5);
+}
+
+TEST_CASE("the configuration must be a regular file: a directory is an error", "[config]") {
+  const ConfigResult r = load_config(SDH_CONFIG_DIR);
+  CHECK_FALSE(r.config);
+  CHECK(r.error == std::string(SDH_CONFIG_DIR) + ": is a directory, not a configuration file");
+}
+
+TEST_CASE("the checks made at start: the socket's group and the control group exist, named with their place",
+          "[config]") {
+  const ConfigResult fine = parse("[socket]\ngroup = \"root\"\n");
+  REQUIRE(fine.config);
+  CHECK(check_for_start(fine).empty());
+  CHECK(fine.config->socket_control_group == "root");  // left out: the socket's group
+  const ConfigResult missing = parse("[socket]\ngroup = \"no-such-group-sdh\"\ncontrol_group = \"no-such-either\"\n");
+  REQUIRE(missing.config);
+  const auto errors = check_for_start(missing);
+  REQUIRE(errors.size() == 2);
+  CHECK(errors[0].rfind("bad.toml:2:9: socket group 'no-such-group-sdh' does not exist (socket.group", 0) == 0);
+  CHECK(errors[1].rfind("bad.toml:3:17: group 'no-such-either' does not exist (socket.control_group", 0) == 0);
+  const ConfigResult everyone = parse("[socket]\ngroup = \"\"\n");
+  REQUIRE(everyone.config);
+  CHECK(everyone.config->socket_control_group.empty());
+  CHECK(check_for_start(everyone).empty());
 }
