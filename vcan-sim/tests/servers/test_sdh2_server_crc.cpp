@@ -82,7 +82,7 @@ TEST_CASE("sdh2 server on RS-232 answers binary requests with the CRC16, ASCII a
   // (the fake plant's angles until a move).
   CHECK(rig.exchange(hex("83 03 00 dc 1e")) ==
         hex("83 20 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041 4e 5a"));
-  CHECK(rig.exchange(ascii("ver\r\n")) == ascii("VER=0.0.3.1\r\n"));
+  CHECK(rig.exchange(ascii("ver\r\n")) == ascii("VER=0.0.3.3\r\n"));
   CHECK(rig.server.parser_counters().crc_errors == 0);
 }
 
@@ -138,7 +138,7 @@ TEST_CASE("the host's exchange with the CRC16 against the server on a pseudo-ter
   REQUIRE(results.size() == 3);
   for (const auto& r : results) CHECK(r.outcome == sdh::sdh2::Outcome::completed);
   CHECK(results[1].reply.values[1] == Approx(-10));  // the fake plant moves only with m
-  CHECK(results[2].reply.text_view() == "0.0.3.1");
+  CHECK(results[2].reply.text_view() == "0.0.3.3");
   CHECK(exchange.parser_counters().crc_errors == 0);
   CHECK(server.parser_counters().crc_errors == 0);
   CHECK(server.parser_counters().binary_requests == 2);
