@@ -204,7 +204,7 @@ std::optional<ControlTick::CoreRequest> ControlTick::take_requests() {
         OperatorReply r = reply_to(*request);
         const Command command = request->verb == Verb::close ? Command::close : Command::open;
         // With the axes off, the axes can be prepared only on a link that is up and with no
-        // fault latched (a latched one holds everything back, even the open joint_limit allows).
+        // fault latched (with the axes off the hand holds nothing to let go of).
         const bool axes_ready = joint_link_.axes() == AxesState::ready;
         const bool can_prepare = faults_.empty() && joint_link_.phase() == LinkPhase::up;
         if (!ready_ || !may_step(command) || (!axes_ready && !can_prepare)) {
@@ -301,10 +301,16 @@ void ControlTick::answer_clear(const OperatorRequest& request) {
 
 bool ControlTick::may_step(Command command) const {
   if (faults_.empty()) return true;
-  // A finger past its limit can only be brought back by opening, which stays within the limits.
-  FaultSet only_limit;
-  only_limit.add(Fault::joint_limit);
-  return faults_ == only_limit && (command == Command::open || core_.state() == State::open);
+  // Whatever is latched, the operator can let go of the object while the joint link can carry the
+  // open targets: a silent tactile controller, a refused request or a finger past its limit
+  // (opening stays within the limits) must not leave an object held with no way to release it.
+  // Nothing else moves until clear.
+  const bool releasing = command == Command::open || core_.state() == State::open;
+  return releasing && joint_link_carries();
+}
+
+bool ControlTick::joint_link_carries() const {
+  return joint_link_.phase() == LinkPhase::up && !causes_.has(Fault::hand_link_timeout) && !causes_.has(Fault::bus_off);
 }
 
 OperatorReply ControlTick::reply_to(const OperatorRequest& request) const {

@@ -102,9 +102,11 @@ class ControlTick {
   void reply(const OperatorReply& reply);
   OperatorReply reply_to(const OperatorRequest& request) const;
   void cancel_turns();
-  /// Whether the core may step with `command`: no fault latched, or only joint_limit while
-  /// opening.
+  /// Whether the core may step with `command`: no fault latched, or opening (asked for, or under
+  /// way) while the joint link carries targets.
   bool may_step(Command command) const;
+  /// The joint link is up, and neither silent nor on a controller in bus-off now.
+  bool joint_link_carries() const;
   void publish(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile);
   void report();
 

@@ -15,6 +15,17 @@ const char* to_string(Fault fault) {
   return "unknown";
 }
 
+const char* cause_of(Fault fault) {
+  switch (fault) {
+    case Fault::hand_link_timeout: return "no joint reading for joint_link_timeout_s";
+    case Fault::tactile_stale: return "no tactile frame for tactile_stale_s";
+    case Fault::bus_off: return "a CAN controller is bus-off";
+    case Fault::hand_error: return "the joint controller refused a request";
+    case Fault::joint_limit: return "a measured angle is outside the hand's limits";
+  }
+  return "unknown";
+}
+
 std::size_t FaultSet::write_names(std::span<char> out) const {
   if (out.empty()) return 0;
   std::size_t used = 0;

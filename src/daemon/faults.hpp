@@ -21,6 +21,8 @@ enum class Fault : std::uint8_t {
 constexpr std::size_t kFaultCount = 5;
 
 const char* to_string(Fault fault);
+/// What makes the fault present, for an operator who asks why it does not clear.
+const char* cause_of(Fault fault);
 
 /// A set of faults as a bit mask (bit code-1), trivially copyable for the RT queues.
 class FaultSet {

@@ -33,6 +33,16 @@ std::string fault_names(FaultSet faults) {
   return names.data();
 }
 
+std::string fault_causes(FaultSet faults) {
+  std::string text;
+  for (const Fault fault : kAllFaults) {
+    if (!faults.has(fault)) continue;
+    if (!text.empty()) text += ", ";
+    text += std::string(to_string(fault)) + " (" + cause_of(fault) + ")";
+  }
+  return text;
+}
+
 std::string parse_error_reply(const ParseResult& parsed) {
   switch (parsed.error) {
     case CommandError::unknown_command:
@@ -64,13 +74,16 @@ std::string operator_reply(const OperatorReply& r) {
         message += " (the hand answered " + std::string(sdh2::to_string(r.hand_error.command)) + " with E" +
                    std::to_string(static_cast<int>(r.hand_error.code)) + " " + sdh2::to_string(r.hand_error.code) + ")";
       }
-      return err(r.error, message + "; clear once the cause is gone");
+      // Opening is never what is refused while the joint link carries targets (ControlTick).
+      const char* release = r.verb == Verb::open ? "; the joint link cannot carry targets now"
+                                                 : "; open lets go while the joint link carries targets";
+      return err(r.error, message + release + "; clear once the cause is gone");
     }
     case CommandError::queue_full:
       return err(r.error, verb + " " + std::to_string(r.steps) + " does not fit: " + std::to_string(r.queued) +
                               " steps waiting, " + std::to_string(r.max_queued) + " at most");
     case CommandError::refused: return err(r.error, verb + " refused: " + to_string(r.refusal));
-    case CommandError::fault_persists: return err(r.error, "still present: " + fault_names(r.faults));
+    case CommandError::fault_persists: return err(r.error, "still present: " + fault_causes(r.faults));
     case CommandError::not_ready: return err(r.error, verb + " refused: the hand is not up yet");
     default: return err(r.error, verb + ": " + to_string(r.error));
   }

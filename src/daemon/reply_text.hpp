@@ -32,6 +32,8 @@ struct ServerCounters {
 
 /// "tactile_stale,bus_off", or "none".
 std::string fault_names(FaultSet faults);
+/// "name (what makes it present), ...": what `clear` found still there.
+std::string fault_causes(FaultSet faults);
 /// `err CODE message` for a line the parser refused.
 std::string parse_error_reply(const ParseResult& parsed);
 /// The reply to a request the control thread decided.

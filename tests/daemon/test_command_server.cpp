@@ -207,7 +207,7 @@ TEST_CASE("the control thread's refusals become err lines with their codes") {
   REQUIRE(lines.size() == 3);
   CHECK(lines[0] == "err 5 cw 60 does not fit: 45 steps waiting, 50 at most");
   CHECK(lines[1] == "err 6 close refused: already_grasped");
-  CHECK(lines[2] == "err 7 still present: tactile_stale");
+  CHECK(lines[2] == "err 7 still present: tactile_stale (no tactile frame for tactile_stale_s)");
 }
 
 TEST_CASE("commands for the control thread before it runs are answered not_ready") {

@@ -132,15 +132,41 @@ TEST_CASE("a silent joint controller latches hand_link_timeout, the object stays
   CHECK_FALSE(rig.dropped());
 }
 
-TEST_CASE("a silent tactile controller latches tactile_stale and nothing moves") {
+TEST_CASE("a silent tactile controller latches tactile_stale: nothing moves until open, which lets go") {
   ControlRig rig("wood_cylinder");
   grasp(rig);
   rig.tactile_silent = true;
   REQUIRE(rig.run_until(2.0, [&] { return rig.control->faults().has(Fault::tactile_stale); }));
-  CHECK(rig.request(Verb::open).error == CommandError::faulted);
+  CHECK(rig.request(Verb::cw).error == CommandError::faulted);
+  CHECK(rig.request(Verb::close).error == CommandError::faulted);
   rig.run_for(2.0);
   CHECK_FALSE(rig.dropped());
   CHECK(rig.state() == State::grasp);
+  // The joint link still carries targets: the operator can let go of the object.
+  REQUIRE(rig.request(Verb::open).ok);
+  REQUIRE(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
+  CHECK(rig.dropped());  // nobody holds it under the hand
+  CHECK(rig.control->faults().has(Fault::tactile_stale));  // still latched: nothing else moves
+  CHECK(rig.request(Verb::close).error == CommandError::faulted);
+  const OperatorReply clear = rig.request(Verb::clear);
+  CHECK(clear.error == CommandError::fault_persists);
+  CHECK(clear.faults.has(Fault::tactile_stale));
+}
+
+TEST_CASE("with the joint controller silent, open is refused too: nothing could carry it") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  rig.joints_silent = true;
+  REQUIRE(rig.run_until(2.0, [&] { return rig.control->faults().has(Fault::hand_link_timeout); }));
+  CHECK(rig.request(Verb::open).error == CommandError::faulted);
+  rig.run_for(1.0);
+  CHECK_FALSE(rig.dropped());  // the firmware holds its last targets
+  // Back on the line, open lets go before anyone clears.
+  rig.joints_silent = false;
+  REQUIRE(rig.run_until(5.0, [&] { return rig.telemetry().joints_age_s < 0.1; }));
+  REQUIRE(rig.run_until(5.0, [&] { return rig.request(Verb::open).ok; }));
+  REQUIRE(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
+  CHECK(rig.control->faults().has(Fault::hand_link_timeout));
 }
 
 TEST_CASE("a restarted daemon finds the grasp the firmware still holds and resumes it") {
@@ -197,14 +223,17 @@ TEST_CASE("a target the firmware refuses latches hand_error, named in the reply,
   const std::uint64_t moves = rig.sdh2_server.counters().moves;
   rig.run_for(1.0);
   CHECK(rig.sdh2_server.counters().moves == moves);
-  const OperatorReply refused = rig.request(Verb::open);
+  const OperatorReply refused = rig.request(Verb::close);
   CHECK(refused.error == CommandError::faulted);
   CHECK(refused.hand_error.command == sdh2::Command::p);
   CHECK(refused.hand_error.code != sdh2::ReturnCode::ok);
   CHECK(rig.control->joint_link().counters().hand_errors >= 1);
+  // The joint link carries targets: open is taken while the fault is latched.
+  REQUIRE(rig.request(Verb::open).ok);
+  REQUIRE(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
   const OperatorReply clear = rig.request(Verb::clear);
   CHECK(clear.ok);  // the refusal was momentary
-  REQUIRE(rig.request(Verb::open).ok);
+  REQUIRE(rig.request(Verb::close).ok);
 }
 
 TEST_CASE("a measured angle outside the hand's limits latches joint_limit while it lasts") {
