@@ -11,3 +11,8 @@ target_link_libraries(sdh_bus_decoder PUBLIC sdh_transport sdh_sdh2 sdh_dsacon)
 add_executable(sdh-candump sdh_candump_main.cpp)
 target_link_libraries(sdh-candump PRIVATE sdh_bus_decoder)
 add_subdirectory(robustness)
+
+# The main job's operator session in lockstep with every tick's telemetry, for scripts/pace.
+find_package(CLI11 REQUIRED CONFIG)
+add_executable(sdh-pace-session pace/pace_session_main.cpp)
+target_link_libraries(sdh-pace-session PRIVATE sdh_lockstep CLI11::CLI11)

@@ -71,7 +71,8 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
     if (const std::optional<Command> turn = turns_.pop()) in.command = *turn;
   }
 
-  if (ready_ && may_step(in.command)) {
+  const bool stepping = ready_ && may_step(in.command);
+  if (stepping) {
     if (fresh_core_) {
       // A new core (start-up, or a clear): it takes over a grasp the firmware holds.
       fresh_core_ = false;
@@ -99,6 +100,7 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
     }
     reply(r);
   }
+  track_pace(now_s, stepping && (in.command == Command::turn_cw || in.command == Command::turn_ccw));
   publish(in, now_s, joints, tactile);
   if (++ticks_since_report_ >= static_cast<std::uint64_t>(config_.loop_rate_hz / kReportsPerSecond)) {
     ticks_since_report_ = 0;
@@ -321,6 +323,23 @@ void ControlTick::reply(const OperatorReply& r) {
 
 void ControlTick::cancel_turns() { counters_.steps_cancelled += static_cast<std::uint64_t>(turns_.cancel()); }
 
+void ControlTick::track_pace(double now_s, bool turn_taken) {
+  PaceInputs p;
+  p.now_s = now_s;
+  p.turn_taken = turn_taken;
+  p.event = last_out_.event;
+  p.in_grasp = core_.state() == State::grasp;
+  const TargetsProgress& targets = joint_link_.progress();
+  p.targets_set = targets.set;
+  p.targets_sent = targets.sent;
+  p.sent_s = targets.sent_s;
+  p.targets_moved = targets.moved;
+  p.moved_s = targets.moved_s;
+  p.move_end_s = targets.move_end_s;
+  p.frame_s = tactile_link_.has_contacts() ? tactile_link_.contacts_s() : -1.0;
+  pace_.update(p);
+}
+
 void ControlTick::publish(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile) {
   telemetry_ = make_telemetry(counters_.ticks, in, last_out_, turns_.steps());
   telemetry_.time_s = now_s;
@@ -334,6 +353,7 @@ void ControlTick::publish(const Inputs& in, double now_s, const LinkIo& joints, 
   telemetry_.tactile_link_errno = tactile.last_errno;
   telemetry_.joints_age_s = in.joints_age_s;
   telemetry_.tactile_age_s = in.tactile_age_s;
+  telemetry_.pace = pace_.latest();
   if (!queues_.telemetry.try_push(telemetry_)) ++counters_.telemetry_dropped;
 }
 

@@ -31,6 +31,7 @@
 #include "control_messages.hpp"
 #include "faults.hpp"
 #include "joint_link.hpp"
+#include "pace.hpp"
 #include "tactile_link.hpp"
 #include "turn_queue.hpp"
 
@@ -106,6 +107,8 @@ class ControlTick {
   /// opening.
   bool may_step(Command command) const;
   void publish(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile);
+  /// Follows the latest turn step through its stages; `turn_taken`: the core stepped with one.
+  void track_pace(double now_s, bool turn_taken);
   void report();
 
   DaemonConfig config_;
@@ -129,6 +132,7 @@ class ControlTick {
   Command after_axes_ = Command::none;
 
   Outputs last_out_{};
+  PaceTracker pace_;
   Telemetry telemetry_{};
   std::uint64_t ticks_since_report_ = 0;
   ControlCounters counters_{};

@@ -49,6 +49,7 @@ JointLink::JointLink(const JointLinkConfig& config) : config_(config), exchange_
 void JointLink::set_targets(const OpposedJoints& targets) {
   wanted_ = targets;
   have_wanted_ = true;
+  ++progress_.set;
 }
 
 void JointLink::hold() {
@@ -89,10 +90,18 @@ void JointLink::poll(double now_s, link::ByteChannel& channel) {
   // poll() hands back one result per call; a tick takes the few a burst of replies may decide.
   for (int i = 0; i < 4; ++i) {
     const std::optional<sdh2::Result> result = exchange_.poll(now_s, channel);
+    note_targets_sent();
     if (!result) break;
     on_result(*result, now_s);
   }
   if (phase_ == LinkPhase::up && exchange_.idle()) submit_cycle(now_s);
+}
+
+void JointLink::note_targets_sent() {
+  if (sending_generation_ > progress_.sent && exchange_.outstanding_tag() == kTagTargets) {
+    progress_.sent = sending_generation_;
+    progress_.sent_s = exchange_.sent_s();
+  }
 }
 
 void JointLink::begin_bringup() {
@@ -245,6 +254,9 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
       have_sent_ = true;
       ++counters_.target_writes;
       take_move_duration(result.reply, now_s);
+      progress_.moved = sending_generation_;
+      progress_.moved_s = now_s;
+      progress_.move_end_s = move_end_s_;
       break;
     case kTagPosition:
       if (all_values(result.reply)) {
@@ -284,6 +296,7 @@ void JointLink::submit_cycle(double now_s) {
   }
   if (axes_ == AxesState::ready && have_wanted_ && (!have_sent_ || !same(wanted_, sent_)) && now_s >= move_end_s_) {
     sending_ = wanted_;
+    sending_generation_ = progress_.set;
     axes_deg_from_planar(sending_, command_deg_);
     exchange_.submit(sdh2::binary_write_request(Command::p, command_deg_, kTagTargets));
   }

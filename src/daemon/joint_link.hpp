@@ -65,6 +65,19 @@ struct JointLinkCounters {
   std::uint64_t implausible_durations = 0;
 };
 
+/// How far the core's targets have come on their way to the hand, on the caller's clock: each
+/// set_targets() is a generation, numbered from 1; the newest generation whose `p` was put on
+/// the line, and the newest whose `m` was answered, with when the move it started ends. A
+/// generation replaced in the mailbox before it went out is never sent: a later one is.
+struct TargetsProgress {
+  std::uint64_t set = 0;        ///< generations handed to set_targets()
+  std::uint64_t sent = 0;       ///< the generation of the last `p` of targets put on the line
+  double sent_s = 0.0;          ///< when that `p` was handed to the channel
+  std::uint64_t moved = 0;      ///< the generation of the last `m` the hand answered
+  double moved_s = 0.0;         ///< when that reply arrived: the hand has the targets and moves
+  double move_end_s = 0.0;      ///< when that move ends, by the duration `m` answered
+};
+
 /// Longer than any move the daemon commands: the base's 90° at its 20 °/s take 4.5 s, a finger
 /// crosses its 180° range at 60 °/s in 3 s.
 constexpr double kLongestMove_s = 10.0;
@@ -113,6 +126,7 @@ class JointLink {
   std::optional<HandError> take_hand_error();
 
   const JointLinkCounters& counters() const { return counters_; }
+  const TargetsProgress& progress() const { return progress_; }
   const sdh2::Exchange& exchange() const { return exchange_; }
 
  private:
@@ -130,6 +144,8 @@ class JointLink {
   void submit_cycle(double now_s);
   /// `m`'s answer: when the move it started ends.
   void take_move_duration(const sdh2::Reply& reply, double now_s);
+  /// After each exchange poll: a `p` of targets that has just gone on the line.
+  void note_targets_sent();
   /// The base's angle at the last reading is the opposed posture's.
   bool base_opposed() const;
 
@@ -156,6 +172,7 @@ class JointLink {
   OpposedJoints wanted_{};
   bool have_wanted_ = false;
   OpposedJoints sending_{};  ///< the targets of the `p` + `m` on the line
+  std::uint64_t sending_generation_ = 0;  ///< their generation (TargetsProgress)
   OpposedJoints sent_{};     ///< the targets of the last `m` the firmware took
   bool have_sent_ = false;
   double move_end_s_ = 0.0;  ///< when the move the last `m` started ends
@@ -165,6 +182,7 @@ class JointLink {
   double reading_s_ = 0.0;
   std::optional<HandError> hand_error_;
   JointLinkCounters counters_{};
+  TargetsProgress progress_{};
 };
 
 }  // namespace sdh::daemon

@@ -305,6 +305,34 @@ TEST_CASE("on a slow joint link a turn step ends after the hand has carried it o
   CHECK_FALSE(rig.dropped());
 }
 
+TEST_CASE("each turn step's stages in the telemetry follow one another, as the hand carried it out") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  rig.run_for(1.0);
+  const double tick_s = 1.0 / rig.config.loop_rate_hz;
+  for (int press = 0; press < 3; ++press) {
+    INFO("press " << press);
+    const std::uint64_t step = rig.telemetry().pace.step;
+    const std::uint64_t moves = rig.sdh2_server.counters().moves;
+    REQUIRE(rig.request(Verb::ccw).ok);
+    REQUIRE(turns_done(rig, 5.0));
+    const StepPace& pace = rig.telemetry().pace;
+    CHECK(pace.step == step + 1);
+    REQUIRE_FALSE(pace.refused);
+    CHECK(rig.sdh2_server.counters().moves == moves + 1);  // the one `m` that carried the step out
+    CHECK(pace.planned_s >= pace.taken_s);
+    CHECK(pace.sent_s >= pace.planned_s);
+    // `p` and `m`, each answered after the emulator's latency.
+    CHECK(pace.answered_s - pace.sent_s >= 2 * 0.004);
+    CHECK(pace.move_end_s > pace.answered_s);
+    CHECK(pace.move_end_s - pace.answered_s < 0.5);
+    CHECK(pace.frame_s >= pace.move_end_s);
+    CHECK(pace.frame_s - pace.move_end_s < 0.1);  // 30 frames a second
+    CHECK(pace.ready_s >= pace.answered_s + rig.config.core.params.settle_time_s - tick_s);
+    CHECK(pace.ready_s == Approx(rig.telemetry().time_s).margin(tick_s));
+  }
+}
+
 TEST_CASE("a firmware that answers m with an absurd duration is counted and does not hold motion back") {
   // Believed, M=100000 would keep every later target from going out: closing would stall, and
   // neither a turn nor open would reach the hand.
