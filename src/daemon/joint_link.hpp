@@ -15,10 +15,11 @@
 // that reset may have lost its settings). Commands the firmware implements in binary go in
 // binary, the rest in ASCII, as Schunk's library sends them, so a real hand answers everything.
 //
-// Once up, at most one cycle is on the line: `pos`, or `p` + `pos` when the axes are ready and the
-// targets have changed since they were last sent, with `m` only once the firmware has taken that
-// `p`. Targets are a mailbox: only the latest is ever sent, so a slow link delays motion but
-// never replays stale targets; hold() and every bring-up empty it, so nothing waiting goes out
+// Once up, at most one request is on the line, and each leaves as soon as the reply before it
+// has come: `pos`, or when the axes are ready and the targets have changed since they were last
+// sent, `p`, then `m` once the firmware has taken that `p`, then `pos` again. A refusal holds
+// targets back until the caller has taken it (take_hand_error). Targets are a mailbox: only the
+// latest is ever sent, so a slow link delays motion but never replays stale targets; hold() and every bring-up empty it, so nothing waiting goes out
 // after a fault or a reconnect, not even the `m` of a `p` that was on the line when hold() came.
 
 #include "link_phase.hpp"
@@ -56,6 +57,7 @@ struct HandError {
 
 struct JointLinkCounters {
   std::uint64_t bringups = 0;       ///< bring-ups started (the first and every reconnect)
+  std::uint64_t exchanges = 0;      ///< requests answered by the hand (refusals included)
   std::uint64_t readings = 0;       ///< `pos` replies taken
   std::uint64_t target_writes = 0;  ///< `p` + `m` cycles completed
   std::uint64_t hand_errors = 0;    ///< requests the firmware refused
@@ -89,8 +91,12 @@ class JointLink {
  public:
   explicit JointLink(const JointLinkConfig& config = {});
 
-  /// One tick: handles replies, starts the next request. `now_s` is monotonic.
-  void poll(double now_s, link::ByteChannel& channel);
+  /// Handles replies and puts the requests they lead to on the line, then (with `start_cycle`)
+  /// the next cycle when the line is free. `now_s` is monotonic. Called at the control tick and
+  /// between ticks at the link's service rate, so that each request leaves as soon as the reply
+  /// before it has come; the control tick calls it first without `start_cycle`, so that targets
+  /// the core computes then find the line free.
+  void poll(double now_s, link::ByteChannel& channel, bool start_cycle = true);
 
   /// The latest targets for the four modelled axes; sent when the link is up and they differ from
   /// what was sent last. The other axes keep what the firmware held at bring-up (the base at 90°).

@@ -166,6 +166,7 @@ std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
   w.key("after_axes"), w.string(to_string(t.after_axes));
   w.key("joints_age_s"), w.number(t.joints_age_s);
   w.key("tactile_age_s"), w.number(t.tactile_age_s);
+  w.key("joint_exchanges_per_s"), w.number(t.joint_exchanges_per_s);
   w.key("pace"), w.raw("{\"step\":"), w.integer(t.pace.step);
   w.raw(",\"refused\":"), w.boolean(t.pace.refused);
   w.raw(",\"taken_s\":"), w.number(t.pace.taken_s);

@@ -59,6 +59,8 @@ struct Telemetry {
   int tactile_link_errno = 0;
   double joints_age_s = 0.0;     ///< age of the joint reading; infinite before the first
   double tactile_age_s = 0.0;    ///< age of the tactile frame; infinite before the first
+  /// Requests the joint link's hand answered per second, over the latest loop report's interval.
+  double joint_exchanges_per_s = 0.0;
   StepPace pace{};               ///< the latest turn step's way through its stages (pace.hpp)
 };
 

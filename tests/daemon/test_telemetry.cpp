@@ -53,7 +53,7 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
         "\"along_mm\":[-0.800,-0.900]},\"grip_raise_n\":0.500,\"force_band_n\":[6.000,8.000],"
         "\"orientation_uncertainty_deg\":0.750,\"orientation_trusted\":true,\"queued_steps\":3,"
         "\"faults\":[],\"joint_link\":\"down\",\"tactile_link\":\"down\",\"axes\":\"off\",\"after_axes\":\"none\","
-        "\"joints_age_s\":0.000,\"tactile_age_s\":0.000,\"pace\":{\"step\":0,\"refused\":false,\"taken_s\":null,"
+        "\"joints_age_s\":0.000,\"tactile_age_s\":0.000,\"joint_exchanges_per_s\":0.000,\"pace\":{\"step\":0,\"refused\":false,\"taken_s\":null,"
         "\"planned_s\":null,\"sent_s\":null,\"answered_s\":null,\"move_end_s\":null,\"frame_s\":null,"
         "\"ready_s\":null}}\n");
 }
@@ -116,6 +116,7 @@ TEST_CASE("the longest record fits kMaxJsonBytes", "[telemetry]") {
   t.grip_raise_n = t.orientation_uncertainty_deg = -1e15;
   t.force_band_n.fill(-1e15);
   t.orientation_trusted = false;
+  t.joint_exchanges_per_s = -1e15;
   t.pace = StepPace{.step = std::numeric_limits<std::uint64_t>::max(), .refused = true, .taken_s = -1e15,
                     .planned_s = -1e15, .sent_s = -1e15, .answered_s = -1e15, .move_end_s = -1e15,
                     .frame_s = -1e15, .ready_s = -1e15};
