@@ -388,7 +388,6 @@ void ControlTick::report(double now_s) {
   }
   last_report_s_ = now_s;
   last_report_exchanges_ = r.joint_link.exchanges;
-
   r.joint_retries = joint_link_.exchange().counters().retries;
   r.joint_timeouts = joint_link_.exchange().counters().timeouts;
   r.joint_crc_refusals = joint_link_.exchange().counters().crc_refusals;
