@@ -337,13 +337,7 @@ void ControlTick::track_pace(double now_s, bool turn_taken) {
   p.turn_taken = turn_taken;
   p.event = last_out_.event;
   p.in_grasp = core_.state() == State::grasp;
-  const TargetsProgress& targets = joint_link_.progress();
-  p.targets_set = targets.set;
-  p.targets_sent = targets.sent;
-  p.sent_s = targets.sent_s;
-  p.targets_moved = targets.moved;
-  p.moved_s = targets.moved_s;
-  p.move_end_s = targets.move_end_s;
+  p.targets = joint_link_.progress();
   p.frame_s = tactile_link_.has_contacts() ? tactile_link_.contacts_s() : -1.0;
   pace_.update(p);
 }

@@ -23,6 +23,7 @@
 // after a fault or a reconnect, not even the `m` of a `p` that was on the line when hold() came.
 
 #include "link_phase.hpp"
+#include "pace.hpp"
 
 #include "sdh/link/byte_channel.hpp"
 #include "sdh/link/sdh2_exchange.hpp"
@@ -65,19 +66,6 @@ struct JointLinkCounters {
   /// `m` replies whose duration was no time at all (negative, not finite) or longer than any
   /// move the daemon commands: the next targets did not wait for them.
   std::uint64_t implausible_durations = 0;
-};
-
-/// How far the core's targets have come on their way to the hand, on the caller's clock: each
-/// set_targets() is a generation, numbered from 1; the newest generation whose `p` was put on
-/// the line, and the newest whose `m` was answered, with when the move it started ends. A
-/// generation replaced in the mailbox before it went out is never sent: a later one is.
-struct TargetsProgress {
-  std::uint64_t set = 0;        ///< generations handed to set_targets()
-  std::uint64_t sent = 0;       ///< the generation of the last `p` of targets put on the line
-  double sent_s = 0.0;          ///< when that `p` was handed to the channel
-  std::uint64_t moved = 0;      ///< the generation of the last `m` the hand answered
-  double moved_s = 0.0;         ///< when that reply arrived: the hand has the targets and moves
-  double move_end_s = 0.0;      ///< when that move ends, by the duration `m` answered
 };
 
 /// Longer than any move the daemon commands: the base's 90° at its 20 °/s take 4.5 s, a finger

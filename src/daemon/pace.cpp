@@ -16,7 +16,7 @@ void PaceTracker::update(const PaceInputs& in) {
   if (std::isnan(pace_.planned_s)) {
     if (in.event == Event::turn_started) {
       pace_.planned_s = in.now_s;
-      generation_ = in.targets_set;  // the targets this step handed to the joint link
+      generation_ = in.targets.set;  // the targets this step handed to the joint link
     } else if (in.event == Event::turn_refused) {
       pace_.refused = true;
       pace_.planned_s = pace_.ready_s = in.now_s;
@@ -24,10 +24,10 @@ void PaceTracker::update(const PaceInputs& in) {
   }
   if (generation_ == 0) return;
   // A later generation on the line carries this step's targets too: they were replaced by it.
-  if (std::isnan(pace_.sent_s) && in.targets_sent >= generation_) pace_.sent_s = in.sent_s;
-  if (std::isnan(pace_.answered_s) && in.targets_moved >= generation_) {
-    pace_.answered_s = in.moved_s;
-    pace_.move_end_s = in.move_end_s;
+  if (std::isnan(pace_.sent_s) && in.targets.sent >= generation_) pace_.sent_s = in.targets.sent_s;
+  if (std::isnan(pace_.answered_s) && in.targets.moved >= generation_) {
+    pace_.answered_s = in.targets.moved_s;
+    pace_.move_end_s = in.targets.move_end_s;
   }
   if (std::isnan(pace_.frame_s) && !std::isnan(pace_.move_end_s) && in.frame_s >= pace_.move_end_s) {
     pace_.frame_s = in.frame_s;

@@ -29,6 +29,19 @@ struct StepPace {
   double ready_s = kNotYet;      ///< the core back in S_grasp, ready for the next step
 };
 
+/// How far the core's targets have come on their way to the hand, on the caller's clock: each
+/// JointLink::set_targets() is a generation, numbered from 1; the newest generation whose `p`
+/// went on the line, and the newest whose `m` was answered, with when the move it started ends.
+/// A generation replaced in the mailbox before it went out is never sent: a later one is.
+struct TargetsProgress {
+  std::uint64_t set = 0;        ///< generations handed to JointLink::set_targets()
+  std::uint64_t sent = 0;       ///< the generation of the last `p` of targets put on the line
+  double sent_s = 0.0;          ///< when that `p` was handed to the channel
+  std::uint64_t moved = 0;      ///< the generation of the last `m` the hand answered
+  double moved_s = 0.0;         ///< when that reply arrived: the hand has the targets and moves
+  double move_end_s = 0.0;      ///< when that move ends, by the duration `m` answered
+};
+
 /// What the tracker looks at each tick, gathered by the control tick.
 struct PaceInputs {
   double now_s = 0.0;
@@ -37,13 +50,8 @@ struct PaceInputs {
   /// The core's event and state after this tick's step.
   Event event = Event::none;
   bool in_grasp = false;
-  /// The joint link's TargetsProgress: generations set, sent and moved, with their times.
-  std::uint64_t targets_set = 0;
-  std::uint64_t targets_sent = 0;
-  double sent_s = 0.0;
-  std::uint64_t targets_moved = 0;
-  double moved_s = 0.0;
-  double move_end_s = 0.0;
+  /// The joint link's: which targets went on the line and which the hand moved to.
+  TargetsProgress targets{};
   /// The newest tactile frame's arrival; negative before the first.
   double frame_s = -1.0;
 };

@@ -22,7 +22,7 @@ PaceInputs at(double now_s) {
 TEST_CASE("a turn step's stages, each at its first sign", "[pace]") {
   PaceTracker tracker;
   PaceInputs in = at(1.00);
-  in.targets_set = in.targets_sent = in.targets_moved = 3;  // force adjustments before
+  in.targets.set = in.targets.sent = in.targets.moved = 3;  // force adjustments before
   in.frame_s = 0.98;
   tracker.update(in);
   CHECK(tracker.latest().step == 0);  // no step yet: nothing to follow
@@ -36,8 +36,8 @@ TEST_CASE("a turn step's stages, each at its first sign", "[pace]") {
   in = at(1.01);  // planned: its targets are generation 4
   in.event = Event::turn_started;
   in.in_grasp = false;
-  in.targets_set = 4;
-  in.targets_sent = in.targets_moved = 3;
+  in.targets.set = 4;
+  in.targets.sent = in.targets.moved = 3;
   in.frame_s = 0.98;
   tracker.update(in);
   CHECK(tracker.latest().planned_s == 1.01);
@@ -45,16 +45,16 @@ TEST_CASE("a turn step's stages, each at its first sign", "[pace]") {
 
   in.now_s = 1.02;
   in.event = Event::none;
-  in.targets_sent = 4;
-  in.sent_s = 1.015;
+  in.targets.sent = 4;
+  in.targets.sent_s = 1.015;
   tracker.update(in);
   CHECK(tracker.latest().sent_s == 1.015);
   CHECK(std::isnan(tracker.latest().answered_s));
 
   in.now_s = 1.03;
-  in.targets_moved = 4;
-  in.moved_s = 1.027;
-  in.move_end_s = 1.052;
+  in.targets.moved = 4;
+  in.targets.moved_s = 1.027;
+  in.targets.move_end_s = 1.052;
   in.frame_s = 1.031;  // a frame during the move is not the one after it
   tracker.update(in);
   CHECK(tracker.latest().answered_s == 1.027);
@@ -94,11 +94,11 @@ TEST_CASE("a refused step is planned and ready at once, with nothing sent", "[pa
   tracker.update(in);
   in = at(2.01);
   in.event = Event::turn_refused;
-  in.targets_set = 5;  // a force adjustment with the refusal is not the step's
+  in.targets.set = 5;  // a force adjustment with the refusal is not the step's
   tracker.update(in);
   in = at(2.02);
-  in.targets_set = in.targets_sent = in.targets_moved = 5;
-  in.sent_s = in.moved_s = 2.015;
+  in.targets.set = in.targets.sent = in.targets.moved = 5;
+  in.targets.sent_s = in.targets.moved_s = 2.015;
   tracker.update(in);
   CHECK(tracker.latest().refused);
   CHECK(tracker.latest().planned_s == 2.01);
@@ -115,13 +115,13 @@ TEST_CASE("targets replaced in the mailbox before they went out are sent with th
   in = at(3.01);
   in.event = Event::turn_started;
   in.in_grasp = false;
-  in.targets_set = 2;
+  in.targets.set = 2;
   tracker.update(in);
   in.event = Event::none;
   in.now_s = 3.03;
-  in.targets_set = 3;  // replaced before the link sent generation 2
-  in.targets_sent = 3;
-  in.sent_s = 3.025;
+  in.targets.set = 3;  // replaced before the link sent generation 2
+  in.targets.sent = 3;
+  in.targets.sent_s = 3.025;
   tracker.update(in);
   CHECK(tracker.latest().sent_s == 3.025);
 }
