@@ -462,21 +462,12 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
   }
   if (loosened_for_turn_ && slip_detector_.frames_judged() < kLoosenedFramesJudged) return;
   loosened_for_turn_ = false;
-  // A grip below the band is squeezed before the turn too, a λ per frame that shows the last
-  // squeeze, until it is in the band or at the squeeze limit: the operator's first press comes
-  // as soon as the hand-over lets go, and a 244 g cylinder at μ 0.41, turned at 3.8 N while the
-  // carry grip was still being reached (and squeezed by the step itself), slid out in that step.
-  if (m.force_n < b.min_n && squeeze_mm_ < p.max_squeeze_mm && regulate_force(in, m, out, true)) {
-    out.event = Event::force_adjusted;
-    return;
-  }
   for (int i = 0; i < kFingers; ++i) {
     if (p.enforce_pad_edge && near_side_edge(in.contacts[i].along_mm, in.contacts[i].across_mm))
       return refuse(Refusal::pad_edge);
   }
 
-  // A step only ever squeezes (a grip above the band was loosened above; one below it was
-  // squeezed as far as it would go).
+  // A step only ever squeezes (a grip above the band was loosened above).
   const double squeeze = std::clamp(squeeze_mm_ - std::min(0.0, distance_change(b, m.force_n)), 0.0, p.max_squeeze_mm);
   const double next_distance = m.distance_mm - squeeze;
   if (next_distance <= 0.0) return refuse(Refusal::unreachable);

@@ -281,45 +281,6 @@ TEST_CASE("a grip above the band is loosened before a turn, with the fingers sti
   CHECK(out.squeeze_mm == Approx(squeeze - p.force_band.release_step_mm));
 }
 
-TEST_CASE("a grip below the band is squeezed before a turn, not by it, until the frames show it in the band", "[slip]") {
-  Rig rig;
-  const ManipulationParams& p = rig.config.params;
-  rig.grasp(p.carry_force_n - 2.0);  // the operator presses before the carry grip is reached
-  const double grasped_squeeze = rig.last.squeeze_mm;
-  rig.step(Command::turn_ccw);
-  int squeezes = 0;
-  Outputs out = rig.last;
-  for (int i = 0; i < 100 && squeezes < 2; ++i) {
-    out = rig.step();
-    if (out.event == Event::force_adjusted) {
-      ++squeezes;
-      CHECK(out.state == State::turn_ccw);  // the turn waits
-    }
-    REQUIRE(out.event != Event::turn_started);
-  }
-  REQUIRE(squeezes == 2);
-  CHECK(out.squeeze_mm == Approx(grasped_squeeze + 2 * p.force_band.step_mm));
-  rig.touch(p.carry_force_n + 0.2);  // the frames show the grip in the band
-  for (int i = 0; i < 100 && out.event != Event::turn_started; ++i) out = rig.step();
-  REQUIRE(out.event == Event::turn_started);
-  CHECK(out.squeeze_mm == Approx(grasped_squeeze + 2 * p.force_band.step_mm));  // the step itself did not squeeze
-}
-
-TEST_CASE("at the squeeze limit a grip below the band is turned on as it is", "[slip]") {
-  Rig rig;
-  const ManipulationParams& p = rig.config.params;
-  rig.grasp(p.carry_force_n - 2.0);
-  rig.run_for(5.0);  // a compliant object: the regulator squeezes to the limit and the force stays
-  REQUIRE(rig.last.squeeze_mm == Approx(p.max_squeeze_mm));
-  rig.step(Command::turn_ccw);
-  Outputs out = rig.last;
-  for (int i = 0; i < 100 && out.event != Event::turn_started && out.event != Event::turn_refused; ++i) {
-    out = rig.step();
-    REQUIRE(out.event != Event::force_adjusted);
-  }
-  CHECK(out.event == Event::turn_started);
-}
-
 TEST_CASE("a slide while a grip is loosened for a turn is seen, and the turn is refused", "[slip]") {
   Rig rig(without_carry_grip());
   const ManipulationParams& p = rig.config.params;

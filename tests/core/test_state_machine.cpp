@@ -1,7 +1,5 @@
 // The state machine of Fig. 2 and what the paper leaves open: every (state, command) pair, the
 // events, refusals with reasons, force regulation, loss of the object, bad and stale input.
-// Tests that turn grasp in the configured band without the carry grip: a grip below the band is
-// squeezed before a turn, and the rig's pad forces do not answer a squeeze (test_slip_handling).
 #include "rig.hpp"
 
 #include "sdh/strategy.hpp"
@@ -85,7 +83,7 @@ TEST_CASE("every (state, command) pair has a defined outcome", "[state_machine]"
   };
   static_assert(std::size(table) == 7 * 5);
   for (const Expected& e : table) {
-    Rig rig(without_carry_grip());
+    Rig rig;
     drive_to(rig, e.state);
     // The move state would settle with joints that never change; make them move a little.
     if (e.state == State::move) rig.in.joints[0].proximal_rad += 0.01;
@@ -224,7 +222,7 @@ TEST_CASE("closing ends only when both pads are pressed, not when the mean alone
 
 TEST_CASE("a turn moves the contacts by one step on the circle", "[state_machine]") {
   for (const Command dir : {Command::turn_cw, Command::turn_ccw}) {
-    Rig rig(without_carry_grip());
+    Rig rig;
     rig.grasp(2.2);  // in band: the distance is kept
     const Outputs held = rig.last;
     rig.step(dir);
@@ -255,7 +253,7 @@ TEST_CASE("a turn regulates the force too: below F_min it squeezes by lambda", "
 }
 
 TEST_CASE("moves end when the fingers settle, or after a timeout", "[state_machine]") {
-  Rig rig(without_carry_grip());
+  Rig rig;
   drive_to(rig, State::move);
   // Still moving: no end.
   for (int i = 0; i < 50; ++i) {
@@ -265,7 +263,7 @@ TEST_CASE("moves end when the fingers settle, or after a timeout", "[state_machi
   // Now still: it settles after settle_time.
   Outputs out = rig.run_for(rig.config.params.settle_time_s + 0.02);
   CHECK(out.state == State::grasp);
-  Rig slow(without_carry_grip());
+  Rig slow;
   drive_to(slow, State::move);
   Event ended = Event::none;
   for (int i = 0; i < 400 && slow.core.state() == State::move; ++i) {
@@ -277,7 +275,7 @@ TEST_CASE("moves end when the fingers settle, or after a timeout", "[state_machi
 }
 
 TEST_CASE("a move settles only once the hand has its targets, timed from then", "[state_machine]") {
-  Rig rig(without_carry_grip());
+  Rig rig;
   drive_to(rig, State::move);
   // The link holds the targets back (the hand's last move still under way): the fingers stand
   // still, as they would on their way to the old targets' end, and the move is not over.
@@ -289,7 +287,7 @@ TEST_CASE("a move settles only once the hand has its targets, timed from then", 
   CHECK(rig.last.event == Event::move_done);
   CHECK(waited_s == Approx(rig.config.params.settle_time_s).margin(0.015));
   // Targets that never reach the hand still end the move at its timeout.
-  Rig stuck(without_carry_grip());
+  Rig stuck;
   drive_to(stuck, State::move);
   stuck.in.targets_pending = true;
   Event ended = Event::none;
@@ -298,7 +296,7 @@ TEST_CASE("a move settles only once the hand has its targets, timed from then", 
 }
 
 TEST_CASE("a force adjustment's tactile frames count only from settle_time after the hand has it", "[state_machine]") {
-  Rig rig(without_carry_grip());
+  Rig rig;
   rig.grasp(2.2);
   rig.touch(1.2);  // below F_min: the next regulation squeezes
   for (int i = 0; i < 100 && rig.last.event != Event::force_adjusted; ++i) rig.step();
@@ -307,7 +305,6 @@ TEST_CASE("a force adjustment's tactile frames count only from settle_time after
   // The adjustment waits on the link for a second; frames meanwhile show the force before it.
   rig.in.targets_pending = true;
   for (int i = 0; i < 100; ++i) REQUIRE(rig.step().squeeze_mm == squeeze);
-  rig.touch(2.2);  // in the band: the turn does not squeeze first
   rig.step(Command::turn_ccw);
   REQUIRE(rig.step().state == State::turn_ccw);  // the turn waits for a frame that shows it
   rig.in.targets_pending = false;
@@ -378,7 +375,7 @@ TEST_CASE("a force adjustment waits for a tactile frame that shows the last one'
 }
 
 TEST_CASE("a turn waits for a tactile frame taken since the last move ended", "[state_machine]") {
-  CoreConfig config = without_carry_grip();
+  CoreConfig config;
   config.params.max_input_age_s = 3.0;  // readings this old still count (a slow link)
   Rig rig(config);
   rig.grasp(2.2);
@@ -400,22 +397,17 @@ TEST_CASE("a turn waits for a tactile frame taken since the last move ended", "[
   rig.in.tactile_age_s = 3.5;
   CHECK(rig.step().refusal == Refusal::stale_input);
   CHECK(rig.last.squeeze_mm == squeeze);
-  // A frame taken since: its force acted on once, by a squeeze before the turn.
+  // A frame taken since: turned, its force acted on once.
   rig.in.tactile_age_s = 0.0;
   rig.step(Command::turn_ccw);
-  const Outputs squeezed = rig.step();
-  CHECK(squeezed.event == Event::force_adjusted);
-  CHECK(squeezed.squeeze_mm == Approx(squeeze + 1.0));
-  rig.touch(2.2);  // the frames after it show the grip in the band: turned
-  Outputs turned = squeezed;
-  for (int i = 0; i < 100 && turned.event != Event::turn_started; ++i) turned = rig.step();
+  const Outputs turned = rig.step();
   CHECK(turned.event == Event::turn_started);
   CHECK(turned.squeeze_mm == Approx(squeeze + 1.0));
 }
 
 TEST_CASE("an object lost while holding is reported, and turning stops", "[state_machine]") {
   for (const State from : {State::grasp, State::move}) {
-    Rig rig(without_carry_grip());
+    Rig rig;
     drive_to(rig, from);
     rig.release();
     // A blip shorter than lost_after_s is not a loss.
@@ -513,7 +505,7 @@ TEST_CASE("turn refusals carry their reason", "[state_machine]") {
     }
   }
   SECTION("a joint at its limit") {
-    CoreConfig config = without_carry_grip();
+    CoreConfig config{};
     config.hand.joint_max_rad = deg_to_rad(30.05);
     Rig rig(config);
     // Turning either way flexes one of the distal joints further; they are at 30°.
@@ -527,7 +519,7 @@ TEST_CASE("turn refusals carry their reason", "[state_machine]") {
     }
   }
   SECTION("pads tilted to the edge of the friction cone: both turns refused for friction") {
-    Rig rig(without_carry_grip());
+    Rig rig;
     // Contacts on the flat part, fingertips tilted 21.75° inwards: the pad normals are 21.75°
     // below the horizontal segment, α = 21.80°, and a turn either way tips one past it.
     rig.in.joints = symmetric(-10.0, 31.75);
