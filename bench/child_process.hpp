@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A child process whose standard output and error go to memory files, read once it has ended:
 // the child never blocks on a full pipe while the parent is busy measuring, and the parent

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Cost of the core's step on its three paths, and of reducing two tactile pads to contacts.
 // Run with scripts/bench; figures are reported, never asserted.
 #include "texel_synthesis.hpp"

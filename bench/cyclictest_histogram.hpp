@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // cyclictest's histogram output (`cyclictest -q -h US`, one thread) read back into the loop's
 // own LatencyHistogram, so that both are summarised by the same code:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // cyclictest beside the loop: started with the loop's period, priority, duration and CPU,
 // checked in /proc once its measuring thread runs, and its histogram read back when it ends.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "grasp_turn_tick.hpp"
 
 #include "texel_synthesis.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The body the latency benchmark's loop runs: a control tick doing the daemon's work, until the
 // daemon's own tick exists to take its place. At the DSACON32m's frame rate (30 frames/s) a tick

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The side-by-side table sdh-loop-latency prints: one column per histogram (the loop's wake-up
 // latency, its loop time, cyclictest's latency), percentiles in µs, then the overrun counts and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # sdh-loop-latency: the control loop's latency beside cyclictest's. Cheap to build (no Google
 # Benchmark), so it is built always and its pieces are unit-tested; run it with scripts/latency.
 add_library(sdh_loop_latency STATIC

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-loop-latency: the control loop's wake-up latency and loop time beside cyclictest's latency,
 // measured at the same time with the same period, SCHED_FIFO priority, memory locking and CPU.
 // cyclictest is the reference for what this machine and kernel allow; the loop's wake-up

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The sdh-loop-latency command line, and the cyclictest command line that mirrors it: the same
 // period, priority, duration and CPU, so that both measure the same thing side by side.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What /proc says about another process's real-time settings: each thread's scheduling policy,
 // real-time priority and allowed CPUs, and how much of the process's memory is locked. Used to

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The lockstep emulator's speed: simulated seconds per second of CPU, holding a grasp (the
 // contact-heavy case). The aim is at least 20× real time on one core.
 #include "sim_rig.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The hand links: byte channels over SocketCAN, RS-232 and TCP, and the SDH2 and DSACON32m codecs.
 add_library(sdh_link INTERFACE)
 target_include_directories(sdh_link INTERFACE include)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The DSACON32m tactile controller protocol: target sdh_dsacon.
 add_library(sdh_dsacon STATIC
   src/dsacon_client.cpp

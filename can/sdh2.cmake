@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The SDH2 joint controller protocol: target sdh_sdh2. Allocation-free after construction and
 # exception-free, for the daemon's real-time loop and the emulator alike.
 add_library(sdh_sdh2 STATIC

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Installs sdh-teleopd as a system service: its units, its user and runtime directory, the hand's
 # CAN interface for systemd-networkd, and the default configuration in /etc/sdh-teleop (the path
 # ExecStart= passes). Units, sysusers.d and tmpfiles.d snippets and the .network file go under

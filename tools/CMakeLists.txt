@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The core alone on a scripted session against the quasi-static test plant: every event, and a summary.
 add_executable(sdh-core-scenario core_scenario_main.cpp)
 target_link_libraries(sdh-core-scenario PRIVATE sdh_core sdh_test_support)

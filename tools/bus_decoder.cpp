@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "bus_decoder.hpp"
 
 #include "sdh/link/can_stream.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Turns the frames on an SDH2's CAN bus into the protocol messages they carry, as text: the
 // joint controller's requests and replies, and the tactile controller's, on their ID pairs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One line of a `candump -L` log: "(1700000000.123456) vcan0 02A#851D070000000000".
 

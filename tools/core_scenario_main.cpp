@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs the manipulation core on a scripted operator session against the quasi-static plant and
 // prints what it does: every state change, event and refusal, and a summary.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-candump: what the SDH2's CAN bus says, as protocol messages.
 //
 //   sdh-candump [options] [FILE]          decode a `candump -L` log (FILE, or stdin)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of sdh-loop-latency's pieces: the cyclictest output parser on captured real output, the
 # command lines, /proc reading, child processes, the table, cyclictest run for a second, and the
 # loop body. Included from tests/CMakeLists.txt, where catch_main is defined.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Child processes with captured output: what they print, how they end, and one that will not.
 #include "child_process.hpp"
 

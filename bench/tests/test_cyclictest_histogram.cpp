@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cyclictest's -h output read into a LatencyHistogram: real captured output at 100 Hz and 1 kHz,
 // overflows, and every kind of output that is not what sdh-loop-latency asked cyclictest for.
 #include "cyclictest_histogram.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cyclictest run beside the loop, for real: without privileges (real-time mode ignore, so it
 // stays SCHED_OTHER like the loop), ended by its duration or early, and not installed at all.
 #include "cyclictest_side.hpp"

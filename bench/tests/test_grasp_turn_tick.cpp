@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The latency benchmark's loop body does the daemon's work and allocates nothing while it does:
 // counted over a long session that closes, turns both ways, is refused, and opens, repeatedly.
 #include "allocation_counter.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The side-by-side table: each histogram's figures in its own column, "-" where a column has
 // nothing to say, and percentiles never above the exact maximum.
 #include "latency_table.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sdh-loop-latency command line and the cyclictest command line that mirrors it.
 #include "loop_latency_options.hpp"
 

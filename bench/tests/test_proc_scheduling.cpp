@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading another process's real-time settings from /proc: stat lines and status files as this
 // machine's kernel wrote them for cyclictest's two threads, and the calling thread live.
 #include "proc_scheduling.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/link/can_link_query.hpp"
 
 #include <linux/if_link.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/link/dsacon_packet.hpp"
 
 #include "sdh/link/dsacon_bytes.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The time the channels' retry backoff is measured on: CLOCK_MONOTONIC, which no change of the
 // wall clock moves, in seconds. Private to the transports.

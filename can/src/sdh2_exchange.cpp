@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/link/sdh2_exchange.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/link/tcp_channel.hpp"
 
 #include "monotonic_clock.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The core's states, operator commands, refusal reasons and events, with stable numeric codes.
 // These numbers appear in telemetry, recordings and the command socket: never renumber one,

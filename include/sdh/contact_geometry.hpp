@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Paper eqs (1)–(4): where on the fingertip a contact is, given its barycenter along the pad.
 

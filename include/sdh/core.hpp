@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The manipulation core: one step() per control tick, from the latest readings and the pending
 // operator command to joint targets. Pure: no I/O, no clock (time comes in with the inputs),

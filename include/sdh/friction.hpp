@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // S_G: whether two frictional contacts hold the object (force closure in the plane).
 

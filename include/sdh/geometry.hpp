@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Every dimension of the SDH2 that the manipulation core uses, in one place.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Forward and inverse kinematics of the two opposed fingers, contact point included.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The object's orientation, from joint angles and tactile contacts only (no external measurement).
 

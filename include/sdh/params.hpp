@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Every tunable of the manipulation method, with the paper's operating point as defaults.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The SDH2's seven axes (firmware degrees) and the planar model of the two opposed fingers.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Slip seen with what the hand measures: the pads give normal pressure only (no shear), so a slip
 // shows as contacts that move on the pads when nothing moved the fingers, as a grasp force that

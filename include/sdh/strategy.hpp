@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Paper eqs (15)–(24): the grasp force, the distance between the contacts, and where the
 // contacts should be after the next manipulation step.

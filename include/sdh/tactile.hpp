@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One tactile pad's texel matrix to one contact: which texels touch, how hard, and where.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The operator's client sdh-teleop: the protocol logic in a library for the tests, the ncurses
 # view and main in the program.
 find_package(CLI11 REQUIRED CONFIG)

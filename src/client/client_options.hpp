@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The sdh-teleop command line: which socket, and what to do — one command for a script, watch,
 // record, or the interactive view. Parsing only; nothing is connected here.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // sdh-teleop's exit statuses, for scripts. Stable: documented in --help and in the README
 // ("The operator's client").

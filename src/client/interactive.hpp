@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // sdh-teleop's interactive mode: the full-screen view, the keys as commands, and the
 // connection kept up — lost, it is retried with back-off while the view says so.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The daemon's byte stream cut into lines: one reply or one JSON telemetry line each, ended by
 // `\n` (a `\r` before it dropped), arriving in chunks of any size. The buffer is bounded: a line

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-teleop: the operator's client of sdh-teleopd. One command for scripts, the telemetry as
 // JSON lines or CSV, or with no command the full-screen view driven by keys.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "one_shot.hpp"
 
 #include "exit_status.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // sdh-teleop for scripts: one command and its reply, `watch` (the telemetry lines on stdout)
 // or `record` (the telemetry as CSV). Returns an exit status of exit_status.hpp.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // `sdh-teleop calibrate`: a fingertip pad's force scale from a known weight resting on it
 // (README "Pad calibration"). The hand lies so that the pad faces up, nothing grasped, a mass

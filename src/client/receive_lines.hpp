@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What has arrived from the daemon, read without waiting and cut into lines: the step shared by
 // the one-shot commands and the interactive view once poll() says the socket is readable.

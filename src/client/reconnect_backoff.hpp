@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How long the interactive client waits before its next attempt to reach a daemon that is not
 // there: short at first, so a restarted daemon is picked up at once, then doubling up to a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One line from the daemon, classified: a reply `ok …` or `err CODE message`, a `watch`
 // telemetry line (starts with `{`), or something the protocol does not have. Also whether an

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Pairs the daemon's replies with the commands sent on one connection. The daemon answers every
 // command with exactly one line, in order, so the oldest command still waiting owns the next

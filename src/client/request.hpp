@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The commands the client sends to sdh-teleopd (README, "The command socket"), as values, and
 // each one's line on the wire.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // SIGINT and SIGTERM as a request to stop, for the client's loops that wait on sockets (watch,
 // record, the interactive view). The signals stay blocked except inside wait(), which unblocks

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Telemetry records as CSV for `sdh-teleop record`: a header row naming the columns, then one
 // row per record. Arrays take one column per element (pad_force_n_1, pad_force_n_2,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One `watch` JSON line read back into a record (the fields of README "The command socket").
 // Every field is optional: a daemon older or newer than this client may lack some, and a field

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the interactive view shows and which keys become commands, without any terminal code:
 // fed with the daemon's lines and the connection's ups and downs, it gives the rows to draw

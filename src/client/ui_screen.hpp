@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The interactive view's terminal, with ncurses: taken over full-screen on construction and
 // given back on destruction (so also when an exception unwinds past it), the model's rows drawn

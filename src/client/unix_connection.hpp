@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The client's end of the daemon's command socket: connect to a Unix stream socket by path,
 // write whole lines, read what has arrived. Non-blocking underneath, so the caller's poll loop

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The daemon sdh-teleopd: its command protocol, configuration, telemetry, hand links and the
 # control tick, as a library the program and the tests share.
 find_package(tomlplusplus REQUIRED)

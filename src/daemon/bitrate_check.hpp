@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The joint link's CAN interface checked against the hand's bitrate before the daemon sends on
 // it: a controller at another bitrate never hears the hand, and its error frames disturb the

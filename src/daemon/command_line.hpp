@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The command socket's line protocol, parsed: one command per line, words separated by blanks.
 //

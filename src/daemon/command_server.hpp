@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The command socket's server, on a non-real-time thread: accepts clients on a listening Unix
 // stream socket, reads their lines, answers what it can itself (status, watch, help, bad lines),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // sdh-teleopd's configuration: the TOML file documented field by field in
 // config/sdh-teleopd.toml, read once at start-up into plain structs. Every invalid value is

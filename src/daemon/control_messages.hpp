@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What crosses between the control thread and the socket thread: operator requests in, their
 // replies and a periodic loop report out. All trivially copyable, for the SPSC queues; the

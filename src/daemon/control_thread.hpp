@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The real-time thread: set up for real-time work (rt/realtime_setup.hpp), then a PeriodicLoop at
 // the configured rate whose body services both links, runs one ControlTick and services the links

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The daemon's latched faults, with stable codes (README "The command socket"). A fault latches
 // when its cause appears and stays latched until `clear` finds the cause gone, so an operator

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "fd_description.hpp"
 
 #include <arpa/inet.h>

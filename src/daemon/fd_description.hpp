@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What an open file descriptor is, in words, for start-up errors about descriptors the daemon was
 // handed (systemd's socket activation): "an AF_INET SOCK_STREAM socket listening on

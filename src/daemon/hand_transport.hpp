@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One of the hand's links as the daemon opens it from the configuration: a CAN byte channel on
 // an interface and a pair of IDs, a TCP connection, or a serial port. Opening happens at

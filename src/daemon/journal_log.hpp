@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The daemon's log for its non-real-time threads: one entry per call, with a priority and a few
 // KEY=value fields that journalctl can select on (`journalctl -u sdh-teleopd FAULT=bus_off`).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Cuts a client's byte stream into command lines: `\n` ends a line, a `\r` before it is dropped,
 // and a line longer than kMaxLineBytes is reported once as too long and skipped up to its

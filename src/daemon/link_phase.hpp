@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How far one of the hand's links has come: as the operator sees it in `watch` and `status`.
 

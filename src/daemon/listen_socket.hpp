@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The command socket's listening end: the one systemd passes in (socket activation through
 // sdh-teleopd.socket), or else one made at the configured path. Start-up code: it allocates,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Who is on the other end of a connected Unix socket, as the kernel recorded it when the peer
 // connected (SO_PEERCRED): for the daemon's "client N connected" log line, so that every command

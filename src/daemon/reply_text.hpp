@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The text the command socket sends: `ok …` and `err CODE message` replies, the `status` line and
 // its JSON form, exactly as README "The command socket" documents them. Runs on the socket

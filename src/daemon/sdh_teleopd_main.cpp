@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-teleopd: the service on the hand's control PC. Start-up (configuration, command socket,
 // hand links, real-time thread) and the non-real-time main loop: the command socket, systemd's
 // notifications and watchdog, and the log of what the control thread reports.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Telling systemd how the daemon is doing (sd_notify): READY=1 once it serves, STATUS= lines for
 // `systemctl status`, STOPPING=1 when it shuts down, WATCHDOG=1 keep-alives. Outside systemd

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The daemon's side of the DSACON32m tactile controller: the client's bring-up and push-mode
 // stream, reduced to what the core feels: the contact on each modelled fingertip pad (SDH2

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Turn steps waiting for the core, in the order the operator asked for them: `cw 3` then `ccw 2`
 // runs three clockwise steps, then two counter-clockwise ones. Bounded by a step count fixed at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The rule behind the daemon's WATCHDOG=1: systemd is told the daemon is alive only while its
 // real-time loop is, so a control thread that hangs (a deadlock, a blocking call, a priority

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // sdh-teleop run as a child process for the end-to-end tests: arguments and environment
 // chosen by the test, stdin from /dev/null, stdout and stderr captured, its exit status.

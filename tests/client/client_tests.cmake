@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the operator's client sdh-teleop: its protocol pieces and view model as unit tests,
 # and the program end to end against a scripted fake daemon. Included from tests/CMakeLists.txt,
 # where catch_main is defined.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A scripted stand-in for sdh-teleopd's command socket, for the client's own end-to-end tests
 // only. The real daemon is written alongside this client; these tests pin what the client sends

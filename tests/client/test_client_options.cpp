@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sdh-teleop command line: commands, their arguments, the socket's precedence, usage errors.
 #include "client_options.hpp"
 #include "exit_status.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The client's line splitter: lines in any chunking, CRLF, and the bound on a line's length.
 #include "line_splitter.hpp"
 

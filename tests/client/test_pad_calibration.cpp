@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `sdh-teleop calibrate`'s judgement of the readings: the scale from a steady reading, and no
 // scale, with the reason, from readings that cannot give one.
 #include "pad_calibration.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The interactive client's wait between attempts to reach the daemon.
 #include "reconnect_backoff.hpp"
 

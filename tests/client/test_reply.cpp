@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Replies from the daemon: classified, checked against their command, and matched in order.
 #include "reply.hpp"
 #include "reply_matcher.hpp"

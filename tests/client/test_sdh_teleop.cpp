@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-teleop's one-shot commands end to end: the program run against the scripted fake daemon,
 // checking the exact requests, what is printed, the exit statuses and the record CSV.
 #include "client_process.hpp"

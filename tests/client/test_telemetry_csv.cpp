@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Telemetry to CSV: the header, rows with arrays split into columns, quoting, and the window of
 // `record --seconds`.
 #include "telemetry_csv.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading the daemon's watch lines back: every field, absent fields, nulls and garbage.
 #include "telemetry_record.hpp"
 

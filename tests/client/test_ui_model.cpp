@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the interactive view shows from telemetry and replies, and which keys it sends.
 #include "ui_model.hpp"
 

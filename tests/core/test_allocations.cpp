@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The core never touches the heap once running: counted over a long session of every path.
 #include "allocation_counter.hpp"
 #include "quasi_static_plant.hpp"

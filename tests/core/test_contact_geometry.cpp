@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Paper eqs (1)–(4): barycenter along the pad → contact point, normal, virtual link.
 #include "sdh/contact_geometry.hpp"
 

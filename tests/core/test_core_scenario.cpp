@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A whole operator session on the quasi-static plant: grasp, turn to both limits, alternate,
 // open. The plant is crude (see quasi_static_plant.hpp); the emulator's tests go further.
 #include "scenario.hpp"

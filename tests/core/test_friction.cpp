@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // S_G: the friction check from vectors, cross-checked against eqs (25)-(27) on the flat part.
 #include "sdh/friction.hpp"
 #include "sdh/kinematics.hpp"

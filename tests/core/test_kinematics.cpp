@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Forward and inverse kinematics of the opposed fingers in the firmware's convention.
 #include "sdh/kinematics.hpp"
 

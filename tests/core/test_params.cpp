@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The default configuration is the paper's operating point, and inconsistent values are named.
 #include "sdh/params.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SDH2 axis angles (firmware degrees) to the planar model and back.
 #include "sdh/sdh_axes.hpp"
 

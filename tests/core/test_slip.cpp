@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The slip detector on synthetic pad sequences at the DSACON32m's 30 frames a second: rolling
 // without slip, slip along and across the pads, creep at rest, a falling force, and noise alone,
 // each counted as false positives or false negatives over many seeded runs.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What the core does about the pads' extent and about slips: turns refused near a pad's end,
 // slips reported with their evidence, the grip raised and squeezed, turns held back until the
 // grip is still, and the estimate's uncertainty.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The state machine of Fig. 2 and what the paper leaves open: every (state, command) pair, the
 // events, refusals with reasons, force regulation, loss of the object, bad and stale input.
 // Tests that turn grasp in the configured band without the carry grip: a grip below the band is

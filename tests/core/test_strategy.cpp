@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Eqs (15)-(24): grasp force, distance regulation, next contact points; and the orientation.
 #include "sdh/orientation.hpp"
 #include "sdh/params.hpp"

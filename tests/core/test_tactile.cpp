@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A pad's texel matrix (DSACON32m layout) to one contact.
 #include "sdh/tactile.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A program run by a test: its environment adjusted, its stdin a pipe the test writes to, its
 // stdout and stderr in files, killed if the test ends first. Exits are awaited through a pidfd,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The daemon's control tick against the emulator in lockstep, and its allocation count.
 # Included from tests/CMakeLists.txt, where catch_main is defined.
 set(SDH_DAEMON_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})

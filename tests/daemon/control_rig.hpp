@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The lockstep rig (tests/support/lockstep) for Catch tests: scenarios by their shipped name, and
 // a request that fails the test when no reply comes.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // journal_log on its own, for journal-on-journald: logs one entry and exits.
 //   journal_log_probe PRIORITY MESSAGE [KEY=VALUE ...]     PRIORITY: error|warning|notice|info|debug
 #include "journal_log.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The daemon's command socket set-up on its own, for the socket activation tests
 // (test_socket_activation.cpp): takes its listening socket with ListenSocket::open — from
 // systemd-socket-activate, or made at PATH — says which, accepts one client, reads one line and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The daemon's watchdog wiring on its own, for the test that plays systemd around it
 // (test_watchdog_under_systemd.cpp): a stand-in control thread advances a heartbeat at 100 Hz;
 // the main thread, as the daemon's housekeeping thread would, sends READY=1, asks WatchdogGate

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // systemd's end of sd_notify, for tests: a Unix datagram socket to name in NOTIFY_SOCKET, which
 // receives each message with the sender's credentials as the kernel attests them (SO_PASSCRED),

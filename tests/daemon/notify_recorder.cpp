@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // systemd's notify socket for shell tests: binds PATH and prints each message it receives as one
 // line, "pid=PID READY=1 STATUS=…" (the message's newlines as blanks), until it is killed.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Sets or unsets environment variables for one test and puts them back afterwards, so that tests
 // of code that reads systemd's variables (NOTIFY_SOCKET, WATCHDOG_USEC, LISTEN_FDS, ...) do not

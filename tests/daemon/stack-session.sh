@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Shared by the scripts that run the whole stack as a lab does: sdh-sim (the emulated hand),
 # sdh-teleopd and the client sdh-teleop as separate processes, on TCP or on vcan. Sourced, not
 # run. The sourcing script sets `me` and calls stack_init TRANSPORT SIM DAEMON CLIENT first.

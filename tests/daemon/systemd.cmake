@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the daemon's systemd side (src/daemon) and of its units (systemd/), with systemd's own
 # tools wherever there is one. Included from tests/CMakeLists.txt, where catch_main is defined.
 set(SDH_SYSTEMD_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})

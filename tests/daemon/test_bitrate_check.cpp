@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The joint link's bitrate check on what the kernel may report about an interface: a virtual
 // CAN, a controller at the hand's bitrate or another, one never configured, one off the bus.
 #include "bitrate_check.hpp"

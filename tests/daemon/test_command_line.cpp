@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The command socket's line protocol.
 #include "command_line.hpp"
 

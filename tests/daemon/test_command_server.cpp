@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The command socket's server on a real Unix socket: lines in, replies out in command order,
 // what it answers itself, watch fan-out, bounded lines and buffers. The control thread's side of
 // the queues is played by the test, which answers requests as the control tick would.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The daemon's configuration file: the shipped file is the defaults, and every bad value is
 // refused with its place and reason.
 #include "config.hpp"

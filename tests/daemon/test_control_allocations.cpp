@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The control tick allocates nothing on the heap: over a whole session against the emulated hand
 // (bring-up, close, turns both ways, a fault and its clearing, open), counted around each tick
 // only, since the emulator and the test's own bookkeeping may allocate.

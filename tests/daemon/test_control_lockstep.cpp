@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The control tick against the emulated hand in lockstep: bring-up, the operator's commands,
 // faults and their clearing, and a restart that finds the grasp still held. "Never drops" is the
 // emulator's ground truth, which the daemon never sees.

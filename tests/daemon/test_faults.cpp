@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The latched fault set and its names.
 #include "faults.hpp"
 

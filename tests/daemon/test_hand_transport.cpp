@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The daemon's links as the configuration opens them: a serial port by its path, described for
 // the journal, and a path that is no port refused at start-up with the link's name.
 #include "hand_transport.hpp"

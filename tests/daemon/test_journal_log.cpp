@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // journal_log: the stderr line, the journal field names, and the JOURNAL_STREAM check that
 // decides between the two. Entries reaching a real journald are checked by journal-on-journald.
 #include "journal_log.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The command socket made at a path (no socket activation): a stale file is replaced, a live
 // one refused, and the new one is non-blocking, close-on-exec, mode 0660 and in its group.
 #include "listen_socket.hpp"

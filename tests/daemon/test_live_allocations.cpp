@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The real-time thread allocates nothing on the heap while it runs against a live emulated hand:
 // sdh-sim as its own process on TCP loopback, the daemon's ControlThread on the wall clock, and the
 // operator's requests pushed into its queue. Counting covers the whole process during the window,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pad calibration end to end, in lockstep: the emulator plays a fingertip pad whose true
 // scale differs from the configured one and a known weight resting on it, the daemon's control
 // tick reads it, and `sdh-teleop calibrate`'s own code (PadCalibration) takes the daemon's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // SO_PEERCRED: who is on the other end of a Unix socket, with the user's name.
 #include "peer_credentials.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ServiceNotifier against a socket that plays systemd's end, in this process: what each call
 // sends, what the watchdog request is made of, and the "not under systemd" answers.
 #include "service_notifier.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The command socket under systemd's socket activation, with systemd's own launcher
 // (systemd-socket-activate -l ...) in front of listen_socket_probe: the socket it passes is
 // taken and its client answered with the client's credentials; a socket of the wrong kind,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The telemetry record and its JSON line.
 #include "telemetry.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The turn steps waiting for the core: order, bound, cancel.
 #include "turn_queue.hpp"
 

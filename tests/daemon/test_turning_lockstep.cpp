@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The paper's Examples 1–7 against the emulated hand in lockstep: each shipped object is grasped
 // where the pads happen to meet it, turned counter-clockwise until the controller refuses, pushed
 // on at that limit, turned clockwise to the other limit, turned back and forth, and released. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The units, the sysusers and tmpfiles snippets and the default configuration name the same
 // socket, group, user and directory, and the unit's limits allow what the configuration asks:
 // a change to one that the others do not follow fails here rather than on the hand's PC.

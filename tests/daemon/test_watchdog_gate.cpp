@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // WatchdogGate: WATCHDOG=1 only while the control loop's heartbeat advances, and never more
 // often than the ping interval.
 #include "watchdog_gate.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The test plays systemd for notifier_probe (the notifier and the watchdog gate wired as the
 // daemon wires them): a notify socket named in NOTIFY_SOCKET, WATCHDOG_USEC and WATCHDOG_PID set
 // as for a unit with WatchdogSec=. While the probe's heartbeat advances WATCHDOG=1 keeps coming;

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The main job's session driver, summary and figures (tools/demo) on a short real session over
 # TCP (no guest, beside other tests), and the paper's examples on the whole stack on vcan.
 # Included from tests/CMakeLists.txt.

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: Apache-2.0
 """check-examples on made-up recordings: a session that meets every assertion passes, and each
 assertion, broken alone, fails it with its own message. The vcan examples only ever show it
 passing; this is what shows each of its checks can fail.

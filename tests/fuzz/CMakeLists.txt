@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # libFuzzer targets (clang only). Built with -DSDH_FUZZ=ON and CXX=clang++; scripts/fuzz runs
 # each for a bounded time. Every target aborts on a broken invariant; ASan and UBSan catch the rest.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: CAN frames of arbitrary lengths and contents reassembled into a stream, and
 // the stream cut into frames again, must carry exactly the same bytes.
 #include "sdh/link/can_stream.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: arbitrary bytes, cut into chunks chosen by the input, through the DSACON32m
 // packet parser, the frame decoder and the host client. Checks that the packets do not depend on
 // the chunking, that every pushed byte is accounted for, and that decoded frames re-encode to

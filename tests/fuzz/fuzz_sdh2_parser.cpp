@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: arbitrary bytes, cut into chunks the input itself chooses, into the host's
 // reply parser, the hand's request parser and the host's exchange (as the hand's output). Every
 // reply and request returned must have possible fields, every byte and line must be accounted

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Byte strings for the link tests, written the way the protocol references write them.
 

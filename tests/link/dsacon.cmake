@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the DSACON32m codec.
 add_executable(dsacon_tests
   link/test_dsacon_client.cpp

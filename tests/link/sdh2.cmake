@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the SDH2 codec.
 add_executable(sdh2_tests
   link/test_sdh2_commands.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-candump's decoding, over a log written from the references: the SDH2 reference's worked
 // example, its ASCII replies and errors, the DSACON32m stop-push packet and a one-texel frame.
 #include "bus_decoder.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The fixed-capacity byte FIFO under every link.
 #include "sdh/link/byte_queue.hpp"
 

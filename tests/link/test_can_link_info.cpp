@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The rtnetlink link parser on messages built here byte by byte, as the kernel lays them out
 // (linux/rtnetlink.h, linux/can/netlink.h): no kernel, no CAN needed.
 #include "sdh/link/can_link_info.hpp"

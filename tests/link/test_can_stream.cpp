@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The byte stream ↔ CAN frames rule, without a bus.
 #include "sdh/link/can_stream.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reading `candump -L` logs, as sdh-candump does.
 #include "candump_log.hpp"
 

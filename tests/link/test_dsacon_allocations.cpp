@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The DSACON32m library never touches the heap once constructed: counted around every call into
 // it, through a troubled bring-up and a streaming session, and through the codecs.
 #include "allocation_counter.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The host-side bring-up and streaming client against a scripted fake DSACON32m on a MemoryPipe.
 #include "sdh/link/dsacon_client.hpp"
 

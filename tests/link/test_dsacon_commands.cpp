@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Request packets, byte for byte as written by hand from the protocol reference and the library's
 // layouts (CRCs computed independently with python3), and their payload decoders.
 #include "sdh/link/dsacon_commands.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The DSACON32m checksum, against values computed outside this code base (python3, from the
 // reference's rule).
 #include "sdh/link/dsacon_crc.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A scripted fake DSACON32m on the hand end of a MemoryPipe, and a rig that ticks it with a
 // Client: for the client's tests and its allocation test.

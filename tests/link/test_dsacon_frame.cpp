@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Full-frame payloads: raw and run-length encoded texels, the sensor layout, and the encoder the
 // emulator uses. Byte strings written by hand from the protocol reference.
 #include "sdh/link/dsacon_frame.hpp"

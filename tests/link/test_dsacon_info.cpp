@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Reply payloads: controller, sensor and matrix info, sensitivity and threshold readings, plain
 // acknowledges, and the error code names. Byte strings written by hand from the field lists.
 #include "sdh/link/dsacon_info.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // DSACON32m packet framing: the encoder and the incremental parser, against packets written by
 // hand from the protocol reference (CRCs computed independently with python3).
 #include "sdh/link/dsacon_packet.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Helpers for the DSACON32m tests: hex byte strings, and feeding a parser in different chunkings.
 

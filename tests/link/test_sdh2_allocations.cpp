@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SDH2 codec never touches the heap once constructed: counted over a session with a hand
 // that answers, drops, refuses and garbles, and over a parser fed bad input of every kind.
 #include "allocation_counter.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SDH2's command codes, names and return codes, against the numbers in Schunk's headers.
 #include "sdh/link/sdh2_commands.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SDH2's binary messages on RS-232: the CRC16 against a checksum worked out by hand from its
 // definition, the table against the bit-by-bit definition, and the encoders and both parsers with
 // the CRC on (good, bad, in every chunking) and off (CAN and TCP, unchanged).

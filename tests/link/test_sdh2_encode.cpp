@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Host → hand requests against bytes written by hand from the protocol reference.
 #include "sdh/link/sdh2_encode.hpp"
 

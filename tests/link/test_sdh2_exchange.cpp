@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The host's request/response tracker against a scripted hand on the other end of a MemoryPipe.
 // The hand reads requests with the hand-side parser and answers with bytes written by hand.
 #include "sdh/link/sdh2_exchange.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Hand → host replies against bytes written by hand from the protocol reference.
 #include "sdh/link/sdh2_hand_encode.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The hand-side request parser, against requests written by hand from the protocol reference.
 #include "sdh/link/sdh2_hand_parser.hpp"
 

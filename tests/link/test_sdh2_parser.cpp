@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The host's reply parser, against replies written by hand from the protocol reference, in
 // every chunking, and against every kind of bad input.
 #include "sdh/link/sdh2_parser.hpp"

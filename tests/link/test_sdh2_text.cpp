@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Numbers and command-line parts of the SDH2's ASCII lines.
 #include "sdh/link/sdh2_text.hpp"
 

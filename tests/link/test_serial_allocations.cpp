@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The serial channel never touches the heap once open: counted over a stream both ways, an
 // adapter that goes away, the attempts to open it while it is gone, and its return.
 #include "allocation_counter.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The byte channel over RS-232, on pseudo-terminals: the port's settings, transfer both ways,
 // a device that goes away and comes back through the same by-id style link, and the paths that
 // are refused at start-up or retried.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The byte channel over TCP: non-blocking connect, transfer, loss of the peer and reconnection.
 #include "sdh/link/tcp_channel.hpp"
 

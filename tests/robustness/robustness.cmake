@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A fixed set of the randomized robustness episodes, and the control experiment without the
 # friction check. Included from tests/CMakeLists.txt, where catch_main is defined.
 add_executable(robustness_tests ${CMAKE_CURRENT_LIST_DIR}/test_robustness.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robustness figures' CI share: fixed sets of the seeded randomized episodes (scripts/robustness
 // runs thousands), judged by the emulator's ground truth. On the v1 draw, the set every grasped
 // object of which stays held whatever the operator presses; on the wide draw, held episodes of its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Real-time support: the SPSC queue across threads, histogram percentiles, the periodic loop's
 // overrun policy, and real-time set-up in each mode and under a locked-memory limit.
 #include "sdh/rt/latency_histogram.hpp"

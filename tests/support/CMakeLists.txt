@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # A quasi-static plant, a scripted operator and texel synthesis, shared by the core's tests, the
 # scenario tool and the benchmarks. A test fixture, not the emulator (that is vcan-sim/).
 add_library(sdh_test_support STATIC quasi_static_plant.cpp scenario.cpp texel_synthesis.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Counts heap allocations made by this process while counting is on. Linking
 // allocation_counter.cpp replaces the global operator new family and malloc, calloc, realloc,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Linked into every allocation-counting test binary: proves the counter sees C and C++
 // allocations alike, so that a zero count elsewhere in the binary means something.
 #include "allocation_counter.hpp"

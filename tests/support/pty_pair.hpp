@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A pseudo-terminal standing in for a USB-serial adapter in the serial channel's tests: the
 // channel opens the slave by path, the test plays the hand on the master. Closing the master

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "quasi_static_plant.hpp"
 
 #include "sdh/friction.hpp"

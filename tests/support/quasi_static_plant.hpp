@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A quasi-static stand-in for two fingers and a rigid slab, for testing the core's sequencing.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // An operator session on the quasi-static plant: the core and the plant stepped together at a
 // fixed rate, the operator pressing each key once the core is ready for it.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Services a byte channel over a real descriptor until something holds, for the channels' tests.
 

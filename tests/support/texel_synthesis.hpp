@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Renders a contact onto a pad's texels, for tests and benchmarks of the tactile path.
 

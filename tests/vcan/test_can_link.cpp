@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The CAN transport on the real kernel CAN stack (vcan0), checked with can-utils where the
 // bytes on the bus matter. Runs through tests/vcan/run-in-vcan.
 #include "sdh/link/can_byte_channel.hpp"

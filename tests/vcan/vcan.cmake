@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests that need a real SocketCAN interface run through tests/vcan/run-in-vcan: directly on
 # vcan0 when the host kernel has CAN, otherwise inside a user-mode Linux guest. Included from
 # tests/CMakeLists.txt.

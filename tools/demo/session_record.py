@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The files of a recorded operator session (run-stack's OUT_DIR), as plot-session and the tests
 that judge a session read them.
 

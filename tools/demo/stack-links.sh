@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # How a stack of sdh-sim and sdh-teleopd is wired, on TCP or on vcan: shared by run-stack and the
 # stack tests (tests/daemon/stack-session.sh). Sourced, not run.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Seeded randomized episodes on the lockstep rig and the robustness figures; shared by
 # sdh-robustness (scripts/robustness) and its ctest tests.
 add_library(sdh_robustness STATIC episode_plan.cpp episode.cpp figures.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One robustness episode on the lockstep rig: the object is handed over, grasped, and turned by
 // the plan's presses, each once the previous one has finished; the emulator's ground truth,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One randomized robustness episode, drawn from a seed: the object between the pads (its kind,
 // size, mass, true friction and where it is handed over), the emulator's hand-over, and the

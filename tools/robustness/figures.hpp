@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The robustness figures from a set of episodes: falls with their 95% upper bound, the
 // orientation estimate's error, refusals by reason and the rotation reached per object family.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robustness figures: seeded randomized episodes on the daemon and the emulator in lockstep,
 // run in parallel, summarised; then the control experiment, the same episodes with the friction
 // check, the pad-edge bound and slip handling off. Exits 1 when an object fell in the main run.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The hand emulator's physics and sensors: MuJoCo for the two opposed fingers and the object,
 # the SDH2 pose controller, DSACON32m texel synthesis, ground truth. Used in lockstep by tests
 # and served over the hand's protocols by vcan-sim/servers/.

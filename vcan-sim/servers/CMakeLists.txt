@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The emulated hand's protocol servers: the SDH2 firmware and the DSACON32m, each answering a
 # ByteChannel on behalf of a plant the physics implements, plus the TCP listening end, the
 # pseudo-terminal end and the fault-injecting decorators. Allocation-free after construction and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The hand emulator assembled: the physics behind the protocol servers' plant interfaces, and
 # the sdh-sim program that runs them live on CAN or TCP.
 add_library(sdh_sim_plants STATIC

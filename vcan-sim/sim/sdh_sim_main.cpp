@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-sim: the hand emulator live. Physics steps at 1 kHz on the wall clock, paced by
 // clock_nanosleep on absolute CLOCK_MONOTONIC deadlines (so sleeping never accumulates drift),
 // and both protocol servers are polled every millisecond on the same clock.

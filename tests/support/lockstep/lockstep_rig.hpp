@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The daemon's control tick against the whole emulator in one process and on one simulated
 // clock: MuJoCo physics, both plants and both protocol servers, each link on a MemoryPipe. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/sim/dsacon_server.hpp"
 
 #include "sdh/link/dsacon_codes.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/sim/pty_channel.hpp"
 
 #include <fcntl.h>

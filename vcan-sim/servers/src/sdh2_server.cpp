@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/sim/sdh2_server.hpp"
 
 #include "sdh/link/sdh2_hand_encode.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/sim/tcp_listen_channel.hpp"
 
 #include <arpa/inet.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sdh/sim/simulator_joint_plant.hpp"
 
 #include "sdh/geometry.hpp"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The emulator's physics and sensor tests; included from tests/CMakeLists.txt, where catch_main
 # is defined.
 set(SIM_TEST_DIR ${CMAKE_SOURCE_DIR}/vcan-sim/tests/physics)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Shared by the emulator's tests: the shipped scenarios and grasps placed by geometry.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The emulator's hand agrees with the core's geometry: a contact MuJoCo finds on a pad is where
 // sdh::forward_contact puts that pad point for the same joint angles.
 

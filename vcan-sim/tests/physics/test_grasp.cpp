@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The emulator's validity as a grasp: holding, dropping, slipping outside the friction cone,
 // and a bounded force when the fingers are commanded into the object.
 

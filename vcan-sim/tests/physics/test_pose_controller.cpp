@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SDH2 pose controller's coordinated moves, alone and driving the simulated fingers.
 
 #include "sim_rig.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Scenario files: the shipped ones load, bad ones are refused with file, key and reason.
 
 #include "sim_rig.hpp"

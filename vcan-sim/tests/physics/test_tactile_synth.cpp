@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Texel synthesis: what process_pad() reads back from the synthesised frames.
 
 #include "sim_rig.hpp"

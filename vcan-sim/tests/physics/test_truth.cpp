@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Ground truth: contacts, slip and the fall, and its JSON line. (The simulator's speed is a
 // benchmark: bench/sim_bench.cpp.)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Plants for the servers' tests: they record what the server asked of them and report fixed,
 // recognisable measurements, with no physics at all.

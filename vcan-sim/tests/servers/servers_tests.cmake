@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the emulator's protocol servers. Included from tests/CMakeLists.txt, where catch_main
 # and sdh_add_vcan_test() are defined.
 set(SDH_SERVERS_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A host session against the servers, for every transport: the daemon's side (sdh2::Exchange,
 // dsacon::Client) and the emulator's side ticked together on one simulated or real clock.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The servers and the fault decorator never touch the heap once constructed: counted over a
 // bring-up and session of each protocol, with faults, refusals and pushed frames.
 #include "allocation_counter.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The error frames of a bus fault window: which are due when, and a refused one due again.
 #include "sdh/sim/can_error_window.hpp"
 

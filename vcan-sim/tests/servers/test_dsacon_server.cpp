@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The DSACON32m server's packets, byte for byte where the reference fixes them
 // (/work/shared/reference/dsacon32m-protocol.md; CRCs computed with its rule), on a MemoryPipe.
 #include "sdh/sim/dsacon_server.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Each fault of the FaultChannel does what it names, and the host's Exchange recovers from
 // dropped and corrupted bytes on the way to and from the SDH2 server.
 #include "sdh/sim/fault_channel.hpp"

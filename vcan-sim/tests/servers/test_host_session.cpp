@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The host's own protocol code, sdh2::Exchange and dsacon::Client, against the servers on a
 // MemoryPipe with fake plants: the bring-up Schunk's library does, then a session.
 #include "sdh/link/memory_channel.hpp"

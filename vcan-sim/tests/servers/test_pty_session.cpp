@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The emulator's pseudo-terminal end, with the daemon's own SerialByteChannel opening the link as
 // it would a USB-serial adapter's by-id path: the tactile session, a peer that comes and goes (the
 // SDH2 server's `ver` answering), and an adapter unplugged and plugged in again.

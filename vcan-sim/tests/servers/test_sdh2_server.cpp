@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SDH2 firmware server's replies, byte for byte, against strings written from the protocol
 // reference (docs: /work/shared/reference/sdh2-protocol.md), on a MemoryPipe.
 #include "sdh/sim/sdh2_server.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The SDH2 firmware server on RS-232, where binary messages carry a CRC16: its replies byte for
 // byte on a MemoryPipe, a request with a bad CRC refused as the firmware's crc_error and not
 // acted on, and the daemon's own Exchange against it through a pseudo-terminal opened by the

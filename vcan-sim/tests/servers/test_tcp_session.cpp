@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The servers behind the emulator's TCP listening end on loopback, with the daemon's own
 // TcpByteChannel as the client: the same sessions as on the MemoryPipe, on a real clock.
 #include "sdh/link/tcp_channel.hpp"

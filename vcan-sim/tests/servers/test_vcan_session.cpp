@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The servers on the real kernel CAN stack: CanByteChannel on both ends of each stream, the
 // SDH2's own IDs (0x02A/0x02B) and the tactile stream's (0x02C/0x02D), and error frames written
 // onto the bus. Runs through tests/vcan/run-in-vcan, which sets SDH_VCAN_INTERFACE.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "live_sim.hpp"
 
 #include <fcntl.h>

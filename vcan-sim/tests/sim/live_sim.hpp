@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // sdh-sim as a child process, for the tests of the live program: its output goes to a file in
 // a temporary directory of its own, which the test watches for the lines it waits for; it is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the assembled emulator: the plants over the real physics in lockstep, the sdh-sim
 # command line, and sdh-sim live on vcan and TCP. Included from tests/CMakeLists.txt, where
 # catch_main and sdh_add_vcan_test() are defined.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-sim live on TCP loopback, its tactile controller seen by the daemon's own DSACON32m
 // client: a short --tactile-boot-s lets it stream within a second, and --tactile-dropout stops
 // the pushed frames for its window, after which they resume.

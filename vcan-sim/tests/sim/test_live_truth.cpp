@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-sim live on TCP loopback with --truth-socket: a reader gets well-formed JSON lines with a
 // growing time, and sees the object released into a grasp the daemon's own SDH2 exchange
 // commands, then dropped when the fingers open; a reader that never reads loses lines without

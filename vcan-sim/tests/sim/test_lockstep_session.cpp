@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The host's own protocol code (sdh2::Exchange, dsacon::Client) on a MemoryPipe against the
 // servers over the REAL simulator, all in lockstep on one simulated 1 kHz clock: a move the
 // fingers finish, and a pinch whose pads send frames.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Schunk's SDHLibrary-CPP, as the emulator must answer it, without the library: transcripts of
 // its demo programs run against sdh-sim over TCP (recorded once by scripts/sdhlibrary-demos
 // --record; format in tools/sdhlibrary/transcript-proxy) are replayed here in lockstep, request

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sdh-sim command line: defaults, every flag, and the errors that make it exit 2.
 #include "sdh/sim/sim_options.hpp"
 

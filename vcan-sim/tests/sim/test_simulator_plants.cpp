@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The plants' own conversions and refusals, directly on the simulator: degrees to radians and
 // back, power off, the velocity controllers the physics lacks, the tactile timestamps.
 #include "sdh/sim/simulator_joint_plant.hpp"

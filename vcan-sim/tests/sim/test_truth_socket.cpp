@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The truth socket: every reader gets every line whole, a reader that does not read loses whole
 // lines without holding up the others, readers that go are noticed, and the socket file is
 // claimed and released with care.

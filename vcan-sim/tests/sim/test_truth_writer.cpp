@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The truth writer thread: what the loop pushes reaches the file and the socket's readers in
 // order and whole; a full queue loses samples, counted; stop() writes what is still queued.
 #include "sdh/sim/truth_writer.hpp"

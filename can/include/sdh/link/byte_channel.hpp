@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A non-blocking byte stream to one of the hand's controllers (the SDH2 joint controller or
 // the DSACON32m tactile controller), whatever carries it: CAN frames on a pair of IDs, TCP, or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A fixed-capacity FIFO of bytes for one thread: what a link has received and not yet parsed,
 // or has to send and not yet sent. Never allocates after construction; full means full.

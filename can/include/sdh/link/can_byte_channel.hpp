@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A byte stream over a pair of CAN IDs, as the SDH2 carries its protocol: outgoing bytes cut
 // into classic frames of up to 8 bytes on one ID, incoming frames on the other concatenated.

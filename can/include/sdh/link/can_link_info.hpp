@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the kernel says about a CAN network interface in its rtnetlink reply to RTM_GETLINK: the
 // link's kind (IFLA_LINKINFO → IFLA_INFO_KIND: "can" for a real controller, "vcan" or "vxcan"

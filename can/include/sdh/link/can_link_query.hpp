@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Asks the kernel over rtnetlink (RTM_GETLINK) what a CAN interface is: kind, bitrate, state.
 // Blocking for at most a second, and allocating: for start-up, never for the real-time loop.

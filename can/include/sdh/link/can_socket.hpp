@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A SocketCAN raw socket for a real-time loop: non-blocking, filtered to the IDs in use, error
 // frames decoded into the bus state, send pressure counted instead of waited on, and the

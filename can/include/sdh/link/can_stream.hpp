@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How a byte stream maps onto CAN frames and back: the SDH2's rule, kept apart from the socket
 // so that it can be tested and fuzzed without a bus.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Little-endian field access for the DSACON32m's packets: every multi-byte field on the wire is
 // little-endian, floats are IEEE-754 binary32. Callers check lengths before reading.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The host side of the DSACON32m link: brings the controller up the way Schunk's library does,
 // then keeps the latest tactile frame. Non-blocking, driven by the caller's tick; no allocation,

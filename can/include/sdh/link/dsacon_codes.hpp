@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The DSACON32m's command ids and error codes, as Schunk's SDHLibrary-CPP (sdh/dsa.cpp, dsa.h)
 // names them after Weiss Robotics' "DSACON32 Command Set Reference Manual".

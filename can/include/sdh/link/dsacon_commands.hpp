@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Requests from the host, as whole packets ready to send, and their payload decoders (for the
 // emulator). Layouts as Schunk's library sends them (sdh/dsa.cpp).

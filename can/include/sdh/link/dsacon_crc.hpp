@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The DSACON32m's packet checksum. A table built from the CRC-CCITT polynomial 0x1021 in
 // MSB-first form, but applied with a right-shifting (LSB-first) update: an unusual mix, and the

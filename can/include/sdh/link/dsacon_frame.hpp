@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The payload of a full frame (command 0x00), pushed by the controller while acquisition runs:
 //

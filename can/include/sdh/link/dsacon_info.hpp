@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Reply payloads: the controller, sensor and matrix descriptions, the sensitivity and threshold
 // readings, and the plain acknowledge. Every reply starts with a u16 error code. Decoders insist

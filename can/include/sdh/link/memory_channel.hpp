@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Two ByteChannels joined back to back in memory: what one end sends, the other receives.
 // For tests of the protocol layers, and for running the emulator in-process.

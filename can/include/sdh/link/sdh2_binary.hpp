@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The layout of the SDH2's binary messages, from the packed structs of Schunk's library
 // (sdhserial.cpp):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The SDH2 joint controller's vocabulary: its commands with their binary codes and ASCII names,
 // its return / error codes, and the few enumerations its values stand for. Numbers are the

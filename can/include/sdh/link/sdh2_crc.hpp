@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The CRC16 the SDH2 appends to its binary messages on RS-232 (CAN and TCP carry none). Schunk's
 // library says it is the DSACON32m's checksum (crc.h: the SDH's class is the DSACON32m's, kept

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Host → hand requests, written into a caller's buffer. Each returns the bytes written, or 0 when
 // they do not fit or the request cannot be made (an axis out of range, a value that is not a

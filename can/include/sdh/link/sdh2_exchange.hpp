@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The host's request/response tracker for the SDH2 joint controller. Requests wait in a fixed
 // queue; one at a time goes on the line and its reply is matched: a binary reply by its command

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Cuts the SDH2's byte stream, where ASCII lines and binary messages share one channel, into
 // whole lines and whole binary messages, and throws away everything else, counted.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Hand → host replies, for the emulator and for tests, written into a caller's buffer. Each
 // returns the bytes written, or 0 when they do not fit or the reply cannot be made. Lines end in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The hand's side of the SDH2 link, for the emulator and for tests: the host's requests, from
 // bytes in any chunking to typed values. ASCII command lines `name[(axis)][=v,…]` in any case,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The host's side of the SDH2 link: the hand's replies, from bytes in any chunking to typed
 // values. Binary responses, ASCII `NAME=values` lines and `E<n>` errors share the stream; `@`

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Numbers and words of the SDH2's ASCII lines, written and read without allocation.
 

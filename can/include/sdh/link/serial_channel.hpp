@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The same byte stream over RS-232, as a real hand is wired: the DSACON32m tactile controller
 // and the SDH2 joint controller each have a serial port, usually reached through a USB-serial

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The same byte stream over TCP, as SDH2 firmware ≥ 0.0.3.2 serves both its joint controller
 // (port 23 by default) and its tactile controller (port 13000). Non-blocking connect, and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A latency histogram in preallocated bins, as cyclictest keeps them: 1 µs bins up to a limit,
 // everything beyond in an overflow bin, and the exact maximum. Recording is O(1) and never

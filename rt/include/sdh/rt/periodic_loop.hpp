@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A fixed-rate loop on CLOCK_MONOTONIC absolute deadlines (clock_nanosleep TIMER_ABSTIME), as
 // cyclictest measures it: the body runs once per period; how late each wake-up was and how long

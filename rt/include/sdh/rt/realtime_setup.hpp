@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Making the calling thread fit for real-time work, and saying what could not be done.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A bounded single-producer single-consumer queue between the real-time thread and one other
 // thread: fixed capacity chosen at compile time, no allocation, no locks, never blocks.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The MuJoCo model (MJCF text) of the two opposed fingers and the scenario's object.
 //

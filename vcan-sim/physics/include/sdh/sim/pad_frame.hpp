@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Where the pads are on the links, in the links' MuJoCo body frames, and how a point on a pad
 // maps to the DSACON32m's along/across coordinates. Shared by the MJCF generator (which builds

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The SDH2 firmware's axis controllers as the host sees them. In pose mode: per-axis targets,
 // and a move command that starts a coordinated move so that every axis arrives at the same

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What is between the fingers: one rigid object, loaded from a scenario TOML file.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The hand emulator in lockstep: two opposed SDH2 fingers and one object in MuJoCo, driven like
 // the firmware's pose controller, read out as joint angles and DSACON32m frames, with the

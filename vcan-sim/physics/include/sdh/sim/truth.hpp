@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What really happens in the emulator, for tests and logs; never sent to the daemon.
 

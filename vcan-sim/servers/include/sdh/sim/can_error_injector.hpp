@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Writes CAN error frames onto a bus, as a controller reports a degrading bus: every raw socket
 // on the interface that asked for error frames (the daemon's CanSocket does) sees them and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A CAN bus fault over a time window, as the error frames a controller's driver reports: on the
 // way in, one frame per state it passes (warning, then passive, then bus-off, as its error

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Replies waiting for their moment: a controller answers a few milliseconds after the request,
 // and the emulator must not block to imitate that. Messages go in with the time they are due and

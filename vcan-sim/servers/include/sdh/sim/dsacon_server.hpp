@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The emulated DSACON32m tactile controller: answers the host's packets on a ByteChannel and,
 // while acquisition runs, pushes the TactilePlant's latest frame about 30 times a second,

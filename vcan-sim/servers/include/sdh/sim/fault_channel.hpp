@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Fault injection as a ByteChannel decorator: wraps any channel (either end of a link) and
 // damages the bytes passing through at seeded, per-byte rates: drops, duplicates, corrupts, or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A small seeded generator for fault injection: the same seed gives the same faults, so that a
 // failing test can be rerun exactly. SplitMix64 (public domain, Steele, Lea and Flood 2014).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the SDH2 firmware server needs from the emulated hand's joints: the seven axes as the
 // firmware sees them, angles in degrees at this boundary (the firmware's convention: 0° straight

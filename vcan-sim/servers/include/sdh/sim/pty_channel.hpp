@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The emulator's end of a serial link: the master of a pseudo-terminal, as a ByteChannel, with a
 // symbolic link to its slave where the daemon's configuration names a device, the way udev's

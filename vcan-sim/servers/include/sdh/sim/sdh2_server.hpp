@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The emulated SDH2 joint controller's firmware: reads the host's requests from a ByteChannel
 // (the hand's end), acts on a JointPlant and answers as the firmware does, ASCII and binary on

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the DSACON32m server needs from the emulated tactile pads: the latest frame of all six
 // matrices, in the controller's texel order (dsacon_frame.hpp: matrix by matrix, each row by

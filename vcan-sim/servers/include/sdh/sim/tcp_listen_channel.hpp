@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The emulator's end of a TCP link: a non-blocking listening socket that serves one client at a
 // time as a ByteChannel, so that the daemon's TcpByteChannel or Schunk's own client software can

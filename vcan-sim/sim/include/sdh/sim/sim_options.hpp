@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The sdh-sim command line: which scenario, which transport, where the ground truth goes, how
 // long to run and which faults to inject. Parsing only; nothing is opened here.

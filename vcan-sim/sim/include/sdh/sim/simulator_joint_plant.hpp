@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The SDH2 firmware server's JointPlant over the MuJoCo Simulator: degrees at the server's
 // boundary, radians in the physics.

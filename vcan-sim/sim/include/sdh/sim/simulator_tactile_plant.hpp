@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The DSACON32m server's TactilePlant over the MuJoCo Simulator's synthesised frames.
 //

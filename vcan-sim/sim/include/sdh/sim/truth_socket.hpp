@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The ground truth's Unix stream socket: sdh-sim listens on a path and sends the truth lines to
 // every connected reader. Never blocks: a reader whose socket buffer is full loses whole lines

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Ground truth off the paced loop: the loop hands each sample to a fixed-capacity SPSC queue
 // (no allocation, no system call, never blocks) and a writer thread formats the JSON lines and
