@@ -3,7 +3,8 @@
 # CAN interface for systemd-networkd, and the default configuration in /etc/sdh-teleop (the path
 # ExecStart= passes). Units, sysusers.d and tmpfiles.d snippets and the .network file go under
 # PREFIX/lib, where systemd looks for both /usr and /usr/local.
-# Component "service": `cmake --install BUILD --component service`.
+# Component "service": `cmake --install BUILD --component service`; the client, the tools and the
+# emulator are the components client, tools and sim.
 include(GNUInstallDirs)
 
 # The unit names the daemon's path, which depends on the prefix given at install time

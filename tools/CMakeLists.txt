@@ -12,3 +12,7 @@ target_link_libraries(sdh_bus_decoder PUBLIC sdh_transport sdh_sdh2 sdh_dsacon)
 add_executable(sdh-candump sdh_candump_main.cpp)
 target_link_libraries(sdh-candump PRIVATE sdh_bus_decoder)
 add_subdirectory(robustness)
+
+# Component "tools": `cmake --install BUILD --component tools`, for whoever looks at a hand's bus.
+include(GNUInstallDirs)
+install(TARGETS sdh-candump RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)

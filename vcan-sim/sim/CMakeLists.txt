@@ -18,3 +18,10 @@ target_include_directories(sdh_sim_options PUBLIC include)
 
 add_executable(sdh-sim sdh_sim_main.cpp)
 target_link_libraries(sdh-sim PRIVATE sdh_sim_plants sdh_sim_options sdh_sim_truth_out)
+
+# Component "sim": `cmake --install BUILD --component sim`, the emulator with the shipped
+# scenarios (each one file, naming nothing else) in PREFIX/share/sdh-teleop/scenarios.
+include(GNUInstallDirs)
+install(TARGETS sdh-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT sim)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/vcan-sim/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sdh-teleop/scenarios
+        COMPONENT sim FILES_MATCHING PATTERN "*.toml")
