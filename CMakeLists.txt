@@ -40,6 +40,12 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# The project's version for the programs' --version: sdh/version.hpp, generated from the
+# project() line above, through the sdh_version target.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/sdh/version.hpp @ONLY)
+add_library(sdh_version INTERFACE)
+target_include_directories(sdh_version INTERFACE ${PROJECT_BINARY_DIR}/generated)
+
 # The manipulation core: pure, allocation-free, exception-free.
 add_library(sdh_core STATIC
   src/core/codes.cpp

@@ -9,6 +9,7 @@
 
 #include "bus_decoder.hpp"
 #include "candump_log.hpp"
+#include "sdh/version.hpp"
 
 #include <poll.h>
 
@@ -27,15 +28,17 @@ namespace {
 
 volatile std::sig_atomic_t interrupted = 0;
 
+/// The usage, to stdout for --help (status 0), to stderr after what was wrong otherwise (status 2).
 int usage(const char* complaint) {
   if (complaint != nullptr) std::fprintf(stderr, "sdh-candump: %s\n", complaint);
-  std::fprintf(stderr,
+  std::fprintf(complaint == nullptr ? stdout : stderr,
                "usage: sdh-candump [--joint-ids HOST,HAND] [--tactile-ids HOST,HAND] [FILE | --interface IF]\n"
+               "       sdh-candump --help | --version\n"
                "  FILE               a candump -L log (default: standard input)\n"
                "  --interface IF     decode live traffic on IF until Ctrl-C\n"
                "  --joint-ids        CAN IDs of the SDH2 joint controller stream (default 02A,02B)\n"
                "  --tactile-ids      CAN IDs of the tactile controller stream (default 02C,02D)\n");
-  return 2;
+  return complaint == nullptr ? 0 : 2;
 }
 
 bool parse_ids(const char* text, link::CanStreamIds& ids) {
@@ -123,17 +126,25 @@ int main(int argc, char** argv) {
   std::string interface, file;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") return usage(nullptr), 0;
+    if (arg == "--help" || arg == "-h") return usage(nullptr);
+    if (arg == "--version") {
+      std::printf("sdh-candump %s\n", kVersion);
+      return 0;
+    }
     if ((arg == "--joint-ids" || arg == "--tactile-ids") && i + 1 < argc) {
       if (!parse_ids(argv[++i], arg == "--joint-ids" ? joints : tactile)) {
         return usage((arg + ": '" + argv[i] + "' is not two different 11-bit hex IDs like 02A,02B").c_str());
       }
     } else if ((arg == "--interface" || arg == "-i") && i + 1 < argc) {
       interface = argv[++i];
+    } else if (arg == "--joint-ids" || arg == "--tactile-ids" || arg == "--interface" || arg == "-i") {
+      return usage((arg + " needs a value").c_str());
     } else if (!arg.empty() && arg[0] != '-' && file.empty()) {
       file = arg;
     } else {
-      return usage(("unknown argument '" + arg + "'").c_str());
+      return usage((arg.size() > 1 && arg[0] == '-' ? "unknown option '" + arg + "'"
+                                                   : "unexpected argument '" + arg + "'")
+                       .c_str());
     }
   }
   if (!interface.empty() && !file.empty()) return usage("give a FILE or --interface, not both");

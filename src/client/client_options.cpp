@@ -4,6 +4,8 @@
 #include "exit_status.hpp"
 #include "unix_connection.hpp"
 
+#include "sdh/version.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <sstream>
@@ -42,6 +44,7 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
                      kDefaultSocketPath + ")");
   app.add_option("--timeout", o.timeout_s, "seconds to wait for a reply (default 5)")
       ->check(CLI::PositiveNumber);
+  app.set_version_flag("--version", std::string("sdh-teleop ") + kVersion, "print the version and exit");
   app.require_subcommand(0, 1);
   app.fallthrough();  // --socket and --timeout after the command too
   app.footer(kFooter);

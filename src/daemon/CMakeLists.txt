@@ -18,6 +18,7 @@ target_link_libraries(sdh_daemon PRIVATE PkgConfig::LIBSYSTEMD)
 
 # The program.
 include(GNUInstallDirs)
+find_package(CLI11 REQUIRED CONFIG)
 add_executable(sdh-teleopd sdh_teleopd_main.cpp)
-target_link_libraries(sdh-teleopd PRIVATE sdh_daemon)
+target_link_libraries(sdh-teleopd PRIVATE sdh_daemon CLI11::CLI11 sdh_version)
 install(TARGETS sdh-teleopd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT service)

@@ -3,7 +3,7 @@
 // hand links, real-time thread) and the non-real-time main loop: the command socket, systemd's
 // notifications and watchdog, and the log of what the control thread reports.
 //
-//   sdh-teleopd [--config FILE] [--check-config]
+//   sdh-teleopd [--config FILE] [--check-config] | --help | --version
 //
 // Exit status: 0 after SIGTERM or SIGINT, 1 when something at start-up fails (the log says what),
 // 2 for a bad command line or configuration (every problem listed, with its place in the file).
@@ -20,6 +20,9 @@
 #include "watchdog_gate.hpp"
 
 #include "sdh/rt/periodic_loop.hpp"
+#include "sdh/version.hpp"
+
+#include <CLI/CLI.hpp>
 
 #include <signal.h>
 #include <sys/signalfd.h>
@@ -28,6 +31,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <span>
 #include <string>
 #include <string_view>
@@ -39,10 +43,6 @@ using namespace sdh;
 using namespace sdh::daemon;
 
 constexpr const char* kDefaultConfig = "/etc/sdh-teleop/sdh-teleopd.toml";
-constexpr const char* kUsage =
-    "usage: sdh-teleopd [--config FILE] [--check-config]\n"
-    "  --config FILE    the configuration (default /etc/sdh-teleop/sdh-teleopd.toml)\n"
-    "  --check-config   check the configuration, print what is wrong, and exit\n";
 /// How long the main loop sleeps at most: the socket's latency, and how often queues drain.
 constexpr int kPollMs = 5;
 /// A missing interface or unresolvable host is tried again this often.
@@ -57,17 +57,32 @@ struct Arguments {
   bool check_only = false;
 };
 
-std::optional<Arguments> parse_arguments(int argc, char** argv) {
+/// The arguments, or none after --help or --version (printed to stdout, status 0 in `status`) or
+/// a usage error (printed to stderr with what was wrong, status 2).
+std::optional<Arguments> parse_arguments(int argc, char** argv, int& status) {
   Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "--config" && i + 1 < argc) {
-      a.config_path = argv[++i];
-    } else if (arg == "--check-config") {
-      a.check_only = true;
+  CLI::App app{"The SDH2 teleoperation daemon: the hand's links, the manipulation core at a fixed rate, and the "
+               "command socket for sdh-teleop.",
+               "sdh-teleopd"};
+  app.add_option("--config", a.config_path, std::string("the configuration (default ") + kDefaultConfig + ")")
+      ->type_name("FILE");
+  app.add_flag("--check-config", a.check_only, "check the configuration, print what is wrong, and exit");
+  app.footer(
+      "Exit status: 0 after SIGTERM or SIGINT, 1 when something at start-up fails (the log says what), 2 for a bad "
+      "command line or configuration (every problem listed, with its place in the file).");
+  app.set_version_flag("--version", std::string("sdh-teleopd ") + sdh::kVersion, "print the version and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    std::ostringstream out;
+    std::ostringstream err;
+    status = app.exit(e, out, err) == 0 ? 0 : 2;
+    if (status == 0) {
+      std::fputs(out.str().c_str(), stdout);
     } else {
-      return std::nullopt;
+      std::fprintf(stderr, "sdh-teleopd: %s", err.str().c_str());
     }
+    return std::nullopt;
   }
   return a;
 }
@@ -290,10 +305,8 @@ int run(const Arguments& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::optional<Arguments> args = parse_arguments(argc, argv);
-  if (!args) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
+  int status = 0;
+  const std::optional<Arguments> args = parse_arguments(argc, argv, status);
+  if (!args) return status;
   return run(*args);
 }

@@ -4,6 +4,8 @@
 #include "exit_status.hpp"
 #include "unix_connection.hpp"
 
+#include "sdh/version.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -110,4 +112,15 @@ TEST_CASE("usage errors exit 2 with a message, --help exits 0 with the exit stat
   CHECK(help.message.find("4  the connection was lost") != std::string::npos);
   CHECK(help.message.find("record") != std::string::npos);
   CHECK(help.message.find("7  calibrate: the readings give no scale") != std::string::npos);
+  CHECK(help.message.find("--version") != std::string::npos);
+}
+
+TEST_CASE("the version exits 0 with the project's, an unknown option is named", "[client][options]") {
+  const ParsedOptions version = parse({"--version"});
+  CHECK_FALSE(version.options);
+  CHECK(version.exit_status == kExitOk);
+  CHECK(version.message == std::string("sdh-teleop ") + sdh::kVersion + "\n");
+  const ParsedOptions bogus = parse({"--bogus"});
+  CHECK(bogus.exit_status == kExitUsage);
+  CHECK(bogus.message.find("--bogus") != std::string::npos);
 }

@@ -17,7 +17,7 @@ add_library(sdh_sim_options STATIC src/sim_options.cpp)
 target_include_directories(sdh_sim_options PUBLIC include)
 
 add_executable(sdh-sim sdh_sim_main.cpp)
-target_link_libraries(sdh-sim PRIVATE sdh_sim_plants sdh_sim_options sdh_sim_truth_out)
+target_link_libraries(sdh-sim PRIVATE sdh_sim_plants sdh_sim_options sdh_sim_truth_out sdh_version)
 
 # Component "sim": `cmake --install BUILD --component sim`, the emulator with the shipped
 # scenarios (each one file, naming nothing else) in PREFIX/share/sdh-teleop/scenarios.

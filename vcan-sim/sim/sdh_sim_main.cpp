@@ -23,6 +23,7 @@
 #include "sdh/sim/simulator_tactile_plant.hpp"
 #include "sdh/sim/tcp_listen_channel.hpp"
 #include "sdh/sim/truth_writer.hpp"
+#include "sdh/version.hpp"
 
 #include <array>
 #include <cmath>
@@ -438,6 +439,10 @@ int run(const SimOptions& options) {
 int main(int argc, char** argv) {
   const ParsedOptions parsed = parse_sim_options(std::vector<std::string>(argv + 1, argv + argc));
   if (!parsed.options) {
+    if (parsed.version) {
+      std::printf("sdh-sim %s\n", sdh::kVersion);
+      return 0;
+    }
     if (parsed.error.empty()) {
       std::fputs(kSimUsage, stdout);
       return 0;

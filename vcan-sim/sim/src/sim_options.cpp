@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sdh/sim/sim_options.hpp"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <string_view>
@@ -17,6 +19,7 @@ const char* const kSimUsage =
     "               [--tactile-boot-s S] [--tactile-dropout START,END] [--tactile-drop-rate P]\n"
     "               [--error-frames warning|passive|bus-off,START,END] [--unpowered] [--base-deg DEG]\n"
     "               [--pad-scale FINGER=FACTOR] [--pad-load FINGER=NEWTONS]\n"
+    "       sdh-sim --help | --version\n"
     "  Emulates an SDH2 with its DSACON32m: MuJoCo physics at 1 kHz on the wall clock, the SDH2\n"
     "  stream on CAN 0x02A/0x02B and the tactile stream on 0x02C/0x02D of IFACE (default vcan0),\n"
     "  or with --tcp on 127.0.0.1 ports 2323 and 13000 (port 0: a free one, printed at start-up).\n"
@@ -98,6 +101,15 @@ bool parse_pad_value(std::string_view text, double min, double max, std::array<d
 
 ParsedOptions failure(std::string message) { return {std::nullopt, std::move(message)}; }
 
+/// The options that take a value, so that an unknown one is named as such rather than as one
+/// missing its value.
+constexpr std::array<std::string_view, 24> kValueOptions{
+    "--scenario",       "--interface",     "--sdh2-port",      "--tactile-port",  "--tactile-pty",
+    "--joints-pty",     "--truth",         "--truth-socket",   "--truth-rate",    "--seconds",
+    "--drop-rate",      "--duplicate-rate", "--corrupt-rate",  "--delay-rate",    "--delay-ms",
+    "--silence",        "--fault-seed",    "--tactile-boot-s", "--tactile-dropout", "--tactile-drop-rate",
+    "--error-frames",   "--base-deg",      "--pad-scale",      "--pad-load"};
+
 }  // namespace
 
 ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
@@ -106,6 +118,7 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& flag = args[i];
     if (flag == "--help" || flag == "-h") return {std::nullopt, ""};
+    if (flag == "--version") return {std::nullopt, "", true};
     if (flag == "--tcp") {
       o.transport = Transport::tcp;
       continue;
@@ -117,6 +130,9 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
     if (flag == "--unpowered") {
       o.unpowered = true;
       continue;
+    }
+    if (std::find(kValueOptions.begin(), kValueOptions.end(), flag) == kValueOptions.end()) {
+      return failure("unknown option " + flag);
     }
     if (i + 1 >= args.size()) return failure(flag + " needs a value");
     const std::string& value = args[++i];

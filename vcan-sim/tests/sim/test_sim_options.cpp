@@ -131,6 +131,10 @@ TEST_CASE("sdh-sim options refuse what cannot be run") {
   CHECK(parse_sim_options({}).error == "--scenario is required");
   CHECK(parse_sim_options({"--scenario"}).error == "--scenario needs a value");
   CHECK(parse_sim_options({"--scenario", "a", "--bogus", "1"}).error == "unknown option --bogus");
+  // An unknown option last, or without a value, is named as unknown, not as one missing its value.
+  CHECK(parse_sim_options({"--bogus"}).error == "unknown option --bogus");
+  CHECK(parse_sim_options({"--scenario", "a", "--bogus"}).error == "unknown option --bogus");
+  CHECK(parse_sim_options({"--scenario", "a", "--seconds"}).error == "--seconds needs a value");
   CHECK(parse_sim_options({"--scenario", "a", "--sdh2-port", "70000"}).error == "bad value for --sdh2-port: '70000'");
   CHECK(parse_sim_options({"--scenario", "a", "--seconds", "-1"}).error == "bad value for --seconds: '-1'");
   CHECK(parse_sim_options({"--scenario", "a", "--drop-rate", "2"}).error == "bad value for --drop-rate: '2'");
@@ -156,4 +160,9 @@ TEST_CASE("sdh-sim options refuse what cannot be run") {
   const ParsedOptions help = parse_sim_options({"--help"});
   CHECK_FALSE(help.options);
   CHECK(help.error.empty());
+  CHECK_FALSE(help.version);
+  const ParsedOptions version = parse_sim_options({"--version"});
+  CHECK_FALSE(version.options);
+  CHECK(version.error.empty());
+  CHECK(version.version);
 }

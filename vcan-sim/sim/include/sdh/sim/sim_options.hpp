@@ -73,8 +73,9 @@ struct SimOptions {
 };
 
 struct ParsedOptions {
-  std::optional<SimOptions> options;  ///< absent on an error or --help
-  std::string error;                  ///< empty with --help
+  std::optional<SimOptions> options;  ///< absent on an error, --help or --version
+  std::string error;                  ///< empty with --help and --version
+  bool version = false;               ///< --version: print the version, not the usage
 };
 
 /// `args` without the program name.
