@@ -7,6 +7,7 @@
 //                  [--no-friction-check] [--no-pad-edge] [--no-slip-handling] [--verbose]
 
 #include "figures.hpp"
+#include "sdh/version.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -89,7 +90,9 @@ int main(int argc, char** argv) {
   int control_episodes = 100;
   bool verbose = false;
   Draw draw = Draw::wide;
-  CLI::App app{"Seeded randomized grasp-and-turn episodes on the emulated hand, and the robustness figures"};
+  CLI::App app{"Seeded randomized grasp-and-turn episodes on the emulated hand, and the robustness figures",
+               "sdh-robustness"};
+  app.set_version_flag("--version", std::string("sdh-robustness ") + sdh::kVersion, "print the version and exit");
   app.add_option("--episodes", episodes, "episodes with the friction check on")->check(CLI::Range(1, 1000000));
   app.add_option("--first", first, "the first episode's index, to look at one again")->check(CLI::NonNegativeNumber);
   app.add_option("--seed", seed, "the episode set: the same seed draws the same episodes");
