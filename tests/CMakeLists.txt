@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
@@ -78,3 +79,4 @@ include(daemon/control.cmake)
 include(client/client_tests.cmake)
 include(robustness/robustness.cmake)
 include(demo/demo.cmake)
+include(cli/cli.cmake)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The core alone on a scripted session against the quasi-static test plant: every event, and a summary.
 add_executable(sdh-core-scenario core_scenario_main.cpp)
 target_link_libraries(sdh-core-scenario PRIVATE sdh_core sdh_test_support)
@@ -9,10 +10,14 @@ target_link_libraries(sdh_bus_decoder PUBLIC sdh_transport sdh_sdh2 sdh_dsacon)
 
 # What the SDH2's CAN bus says, from a candump log or live.
 add_executable(sdh-candump sdh_candump_main.cpp)
-target_link_libraries(sdh-candump PRIVATE sdh_bus_decoder)
+target_link_libraries(sdh-candump PRIVATE sdh_bus_decoder sdh_version)
 add_subdirectory(robustness)
 
 # The main job's operator session in lockstep with every tick's telemetry, for scripts/pace.
 find_package(CLI11 REQUIRED CONFIG)
 add_executable(sdh-pace-session pace/pace_session_main.cpp)
 target_link_libraries(sdh-pace-session PRIVATE sdh_lockstep CLI11::CLI11)
+
+# Component "tools": `cmake --install BUILD --component tools`, for whoever looks at a hand's bus.
+include(GNUInstallDirs)
+install(TARGETS sdh-candump RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)

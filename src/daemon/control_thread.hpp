@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The real-time thread: set up for real-time work (rt/realtime_setup.hpp), then a PeriodicLoop
 // that wakes every kLinkServicePeriod_s (or at the configured rate, when that is faster). At each

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Tests of the operator's client sdh-teleop: its protocol pieces and view model as unit tests,
 # and the program end to end against a scripted fake daemon. Included from tests/CMakeLists.txt,
 # where catch_main is defined.
@@ -14,7 +15,7 @@ add_executable(client_tests
   ${SDH_CLIENT_TEST_DIR}/test_telemetry_record.cpp
   ${SDH_CLIENT_TEST_DIR}/test_ui_model.cpp
 )
-target_link_libraries(client_tests PRIVATE sdh_client catch_main)
+target_link_libraries(client_tests PRIVATE sdh_client sdh_version catch_main)
 catch_discover_tests(client_tests TEST_PREFIX "client: ")
 
 add_executable(client_e2e_tests

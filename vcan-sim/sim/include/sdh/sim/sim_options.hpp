@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The sdh-sim command line: which scenario, which transport, where the ground truth goes, how
 // long to run and which faults to inject. Parsing only; nothing is opened here.
@@ -72,8 +73,9 @@ struct SimOptions {
 };
 
 struct ParsedOptions {
-  std::optional<SimOptions> options;  ///< absent on an error or --help
-  std::string error;                  ///< empty with --help
+  std::optional<SimOptions> options;  ///< absent on an error, --help or --version
+  std::string error;                  ///< empty with --help and --version
+  bool version = false;               ///< --version: print the version, not the usage
 };
 
 /// `args` without the program name.
