@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "control_tick.hpp"
 
 #include "sdh/sdh_axes.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One control tick of sdh-teleopd, everything the real-time thread does: service both hand links,
 // latch faults, take the operator's requests, run the core, hand its targets to the joint link,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The daemon's side of the SDH2 joint controller: brings the hand up, then keeps a fresh reading
 // of the seven axes and carries the core's joint targets to the firmware. Driven once per control

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How long a turn step takes on its way through the daemon and the hand, stage by stage: when
 // the core took it, planned it, when its targets' `p` went on the line, when the hand answered

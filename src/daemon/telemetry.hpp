@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One tick's telemetry as the real-time thread publishes it (a trivially copyable record for an
 // SPSC queue), and its JSON line for `watch` clients and recordings, written by a non-real-time

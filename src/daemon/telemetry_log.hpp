@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The journal's view of the control thread: what an operator reading `journalctl -u sdh-teleopd`
 // needs to know happened, taken from every telemetry record the socket thread drains. Faults

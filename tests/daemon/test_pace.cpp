@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A turn step followed through its stages by the pace tracker.
 #include "pace.hpp"
 

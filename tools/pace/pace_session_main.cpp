@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sdh-pace-session: the main job's operator session on the emulated hand in lockstep (the
 // daemon's control tick against the whole emulator on one simulated clock, no bus): close, turn
 // counter-clockwise until five presses in a row are refused at a limit, clockwise the same way,
