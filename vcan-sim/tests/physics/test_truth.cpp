@@ -74,12 +74,19 @@ TEST_CASE("The sustained force follows the force with a 10 ms time constant, ign
   // The most the pads bear, step by step and sustained, over the closing and the hold.
   double peak_n = 0.0;
   double sustained_peak_n = 0.0;
+  bool touched = false;
   for (int i = 0; i < 1500; ++i) {
     sim.step(0.001);
-    peak_n = std::max(peak_n, sim.truth().pads[1].normal_force_n);
-    sustained_peak_n = std::max(sustained_peak_n, sim.truth().pads[1].sustained_force_n);
-    CHECK(sim.truth().pads[1].sustained_force_n >= 0.0);
+    const PadTruth& pad = sim.truth().pads[1];
+    peak_n = std::max(peak_n, pad.normal_force_n);
+    sustained_peak_n = std::max(sustained_peak_n, pad.sustained_force_n);
+    CHECK(pad.sustained_force_n >= 0.0);
+    if (!touched && pad.normal_force_n > 0.5) {
+      touched = true;
+      CHECK(pad.sustained_force_n < pad.normal_force_n);  // the touch shows in it late
+    }
   }
+  REQUIRE(touched);
   CHECK(sustained_peak_n <= peak_n);
   CHECK(sustained_peak_n > 0.5 * sim.truth().pads[1].normal_force_n);
 }
