@@ -13,6 +13,11 @@ add_executable(sdh-candump sdh_candump_main.cpp)
 target_link_libraries(sdh-candump PRIVATE sdh_bus_decoder sdh_version)
 add_subdirectory(robustness)
 
+# The main job's operator session in lockstep with every tick's telemetry, for scripts/pace.
+find_package(CLI11 REQUIRED CONFIG)
+add_executable(sdh-pace-session pace/pace_session_main.cpp)
+target_link_libraries(sdh-pace-session PRIVATE sdh_lockstep CLI11::CLI11)
+
 # Component "tools": `cmake --install BUILD --component tools`, for whoever looks at a hand's bus.
 include(GNUInstallDirs)
 install(TARGETS sdh-candump RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)

@@ -103,6 +103,11 @@ bool Exchange::submit(const Request& request) {
 
 bool Exchange::idle() const { return phase_ == Phase::idle && queued_ == 0 && !resync_requested_; }
 
+std::optional<std::uint32_t> Exchange::outstanding_tag() const {
+  if (phase_ != Phase::awaiting) return std::nullopt;
+  return current_.tag;
+}
+
 std::optional<Result> Exchange::poll(double now_s, link::ByteChannel& channel) {
   std::optional<Result> result;
   // A requested resync starts before anything is read, so stale input is drained, not parsed.
@@ -228,6 +233,7 @@ void Exchange::send_current(double now_s) {
   ++attempts_;
   load(std::span(current_.bytes).first(current_.size));
   phase_ = Phase::awaiting;
+  sent_s_ = now_s;
   deadline_s_ = now_s + timeout_of(current_);
 }
 

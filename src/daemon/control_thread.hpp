@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
-// The real-time thread: set up for real-time work (rt/realtime_setup.hpp), then a PeriodicLoop at
-// the configured rate whose body services both links, runs one ControlTick and services the links
-// again so that what the tick sent leaves at once. Each tick advances a heartbeat that the
+// The real-time thread: set up for real-time work (rt/realtime_setup.hpp), then a PeriodicLoop
+// that wakes every kLinkServicePeriod_s (or at the configured rate, when that is faster). At each
+// control tick, at the configured rate on deadlines of its own, its body services both links,
+// runs one ControlTick and services the links again so that what the tick sent leaves at once;
+// on the wake-ups between ticks it serves only the joint link (ControlTick::serve_links), so that
+// each request follows the reply before it within a millisecond. The loop reports give the
+// ticks' wake-up latency, loop time and overruns. Each tick advances a heartbeat that the
 // watchdog reads from another thread. Nothing in the loop allocates, locks or blocks.
 
 #include "control_tick.hpp"
@@ -41,7 +45,9 @@ class ControlThread {
   ControlTick& tick_;
   HandTransport& joints_;
   HandTransport& tactile_;
-  rt::PeriodicLoop loop_;
+  std::int64_t tick_period_ns_;
+  rt::PeriodicLoop loop_;   ///< the thread's wake-ups
+  rt::PeriodicLoop ticks_;  ///< the control ticks' deadlines and statistics, kept on loop_'s wake-ups
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> heartbeat_{0};

@@ -54,7 +54,8 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
   // A controller in bus-off is known before anything goes out: nothing waiting may follow it,
   // not even the `m` of a `p` whose reply this poll takes.
   if (joints.bus_off || tactile.bus_off) joint_link_.hold();
-  joint_link_.poll(now_s, joints.channel);
+  // Replies only: a cycle started now would hold back the targets the core computes below.
+  joint_link_.poll(now_s, joints.channel, /*start_cycle=*/false);
   tactile_link_.poll(now_s, tactile.channel);
   const std::optional<HandError> hand_refusal = joint_link_.take_hand_error();
   if (hand_refusal) last_hand_error_ = *hand_refusal;
@@ -72,7 +73,8 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
     if (const std::optional<Command> turn = turns_.pop()) in.command = *turn;
   }
 
-  if (ready_ && may_step(in.command)) {
+  const bool stepping = ready_ && may_step(in.command);
+  if (stepping) {
     if (fresh_core_) {
       // A new core (start-up, or a clear): it takes over a grasp the firmware holds.
       fresh_core_ = false;
@@ -100,11 +102,19 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
     }
     reply(r);
   }
+  // The targets computed now leave now when the line is free, else as soon as it is.
+  joint_link_.poll(now_s, joints.channel);
+  track_pace(now_s, stepping && (in.command == Command::turn_cw || in.command == Command::turn_ccw));
   publish(in, now_s, joints, tactile);
   if (++ticks_since_report_ >= static_cast<std::uint64_t>(config_.loop_rate_hz / kReportsPerSecond)) {
     ticks_since_report_ = 0;
-    report();
+    report(now_s);
   }
+}
+
+void ControlTick::serve_links(double now_s, LinkIo joints, LinkIo tactile) {
+  if (joints.bus_off || tactile.bus_off) joint_link_.hold();
+  joint_link_.poll(now_s, joints.channel);
 }
 
 Inputs ControlTick::make_inputs(double now_s) const {
@@ -328,6 +338,17 @@ void ControlTick::reply(const OperatorReply& r) {
 
 void ControlTick::cancel_turns() { counters_.steps_cancelled += static_cast<std::uint64_t>(turns_.cancel()); }
 
+void ControlTick::track_pace(double now_s, bool turn_taken) {
+  PaceInputs p;
+  p.now_s = now_s;
+  p.turn_taken = turn_taken;
+  p.event = last_out_.event;
+  p.in_grasp = core_.state() == State::grasp;
+  p.targets = joint_link_.progress();
+  p.frame_s = tactile_link_.has_contacts() ? tactile_link_.contacts_s() : -1.0;
+  pace_.update(p);
+}
+
 void ControlTick::publish(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile) {
   telemetry_ = make_telemetry(counters_.ticks, in, last_out_, turns_.steps());
   telemetry_.time_s = now_s;
@@ -341,10 +362,12 @@ void ControlTick::publish(const Inputs& in, double now_s, const LinkIo& joints, 
   telemetry_.tactile_link_errno = tactile.last_errno;
   telemetry_.joints_age_s = in.joints_age_s;
   telemetry_.tactile_age_s = in.tactile_age_s;
+  telemetry_.pace = pace_.latest();
+  telemetry_.joint_exchanges_per_s = exchanges_per_s_;
   if (!queues_.telemetry.try_push(telemetry_)) ++counters_.telemetry_dropped;
 }
 
-void ControlTick::report() {
+void ControlTick::report(double now_s) {
   LoopReport r;
   r.rate_hz = config_.loop_rate_hz;
   if (loop_stats_ != nullptr) {
@@ -360,6 +383,12 @@ void ControlTick::report() {
   }
   r.telemetry_dropped = counters_.telemetry_dropped;
   r.joint_link = joint_link_.counters();
+  if (now_s > last_report_s_) {
+    exchanges_per_s_ =
+        static_cast<double>(r.joint_link.exchanges - last_report_exchanges_) / (now_s - last_report_s_);
+  }
+  last_report_s_ = now_s;
+  last_report_exchanges_ = r.joint_link.exchanges;
   r.joint_retries = joint_link_.exchange().counters().retries;
   r.joint_timeouts = joint_link_.exchange().counters().timeouts;
   r.joint_crc_refusals = joint_link_.exchange().counters().crc_refusals;

@@ -32,6 +32,7 @@
 #include "control_messages.hpp"
 #include "faults.hpp"
 #include "joint_link.hpp"
+#include "pace.hpp"
 #include "tactile_link.hpp"
 #include "turn_queue.hpp"
 
@@ -52,6 +53,11 @@ struct LinkIo {
   int last_errno = 0;
 };
 
+/// How often the real-time thread serves the joint link between control ticks (ControlThread,
+/// and the lockstep rig alike): an SDH2 answers in 3–6 ms, so a request that waited for the next
+/// 10 ms tick would leave the line idle most of the time.
+constexpr double kLinkServicePeriod_s = 0.001;
+
 struct ControlCounters {
   std::uint64_t ticks = 0;
   std::uint64_t core_steps = 0;
@@ -70,6 +76,11 @@ class ControlTick {
   void report_loop(const rt::LoopStats* stats) { loop_stats_ = stats; }
 
   void run(double now_s, LinkIo joints, LinkIo tactile);
+  /// Between ticks, every kLinkServicePeriod_s: the joint link's replies taken and its next
+  /// request put on the line, so that its exchanges follow one another as fast as the hand
+  /// answers rather than one a tick. Nothing else: the core, the faults, the operator's requests
+  /// and the tactile link wait for the tick. Allocation-free, non-blocking.
+  void serve_links(double now_s, LinkIo joints, LinkIo tactile);
 
   const Core& core() const { return core_; }
   FaultSet faults() const { return faults_; }
@@ -109,7 +120,9 @@ class ControlTick {
   /// The joint link is up, and neither silent nor on a controller in bus-off now.
   bool joint_link_carries() const;
   void publish(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile);
-  void report();
+  /// Follows the latest turn step through its stages; `turn_taken`: the core stepped with one.
+  void track_pace(double now_s, bool turn_taken);
+  void report(double now_s);
 
   DaemonConfig config_;
   ControlQueues& queues_;
@@ -132,8 +145,12 @@ class ControlTick {
   Command after_axes_ = Command::none;
 
   Outputs last_out_{};
+  PaceTracker pace_;
   Telemetry telemetry_{};
   std::uint64_t ticks_since_report_ = 0;
+  double last_report_s_ = 0.0;
+  std::uint64_t last_report_exchanges_ = 0;
+  double exchanges_per_s_ = 0.0;  ///< the joint link's, over the last report's interval
   ControlCounters counters_{};
 };
 

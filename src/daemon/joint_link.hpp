@@ -16,13 +16,15 @@
 // that reset may have lost its settings). Commands the firmware implements in binary go in
 // binary, the rest in ASCII, as Schunk's library sends them, so a real hand answers everything.
 //
-// Once up, at most one cycle is on the line: `pos`, or `p` + `pos` when the axes are ready and the
-// targets have changed since they were last sent, with `m` only once the firmware has taken that
-// `p`. Targets are a mailbox: only the latest is ever sent, so a slow link delays motion but
-// never replays stale targets; hold() and every bring-up empty it, so nothing waiting goes out
+// Once up, at most one request is on the line, and each leaves as soon as the reply before it
+// has come: `pos`, or when the axes are ready and the targets have changed since they were last
+// sent, `p`, then `m` once the firmware has taken that `p`, then `pos` again. A refusal holds
+// targets back until the caller has taken it (take_hand_error). Targets are a mailbox: only the
+// latest is ever sent, so a slow link delays motion but never replays stale targets; hold() and every bring-up empty it, so nothing waiting goes out
 // after a fault or a reconnect, not even the `m` of a `p` that was on the line when hold() came.
 
 #include "link_phase.hpp"
+#include "pace.hpp"
 
 #include "sdh/link/byte_channel.hpp"
 #include "sdh/link/sdh2_exchange.hpp"
@@ -57,6 +59,7 @@ struct HandError {
 
 struct JointLinkCounters {
   std::uint64_t bringups = 0;       ///< bring-ups started (the first and every reconnect)
+  std::uint64_t exchanges = 0;      ///< requests answered by the hand (refusals included)
   std::uint64_t readings = 0;       ///< `pos` replies taken
   std::uint64_t target_writes = 0;  ///< `p` + `m` cycles completed
   std::uint64_t hand_errors = 0;    ///< requests the firmware refused
@@ -77,8 +80,12 @@ class JointLink {
  public:
   explicit JointLink(const JointLinkConfig& config = {});
 
-  /// One tick: handles replies, starts the next request. `now_s` is monotonic.
-  void poll(double now_s, link::ByteChannel& channel);
+  /// Handles replies and puts the requests they lead to on the line, then (with `start_cycle`)
+  /// the next cycle when the line is free. `now_s` is monotonic. Called at the control tick and
+  /// between ticks at the link's service rate, so that each request leaves as soon as the reply
+  /// before it has come; the control tick calls it first without `start_cycle`, so that targets
+  /// the core computes then find the line free.
+  void poll(double now_s, link::ByteChannel& channel, bool start_cycle = true);
 
   /// The latest targets for the four modelled axes; sent when the link is up and they differ from
   /// what was sent last. The other axes keep what the firmware held at bring-up (the base at 90°).
@@ -114,6 +121,7 @@ class JointLink {
   std::optional<HandError> take_hand_error();
 
   const JointLinkCounters& counters() const { return counters_; }
+  const TargetsProgress& progress() const { return progress_; }
   const sdh2::Exchange& exchange() const { return exchange_; }
 
  private:
@@ -131,6 +139,8 @@ class JointLink {
   void submit_cycle(double now_s);
   /// `m`'s answer: when the move it started ends.
   void take_move_duration(const sdh2::Reply& reply, double now_s);
+  /// After each exchange poll: a `p` of targets that has just gone on the line.
+  void note_targets_sent();
   /// The base's angle at the last reading is the opposed posture's.
   bool base_opposed() const;
 
@@ -157,6 +167,7 @@ class JointLink {
   OpposedJoints wanted_{};
   bool have_wanted_ = false;
   OpposedJoints sending_{};  ///< the targets of the `p` + `m` on the line
+  std::uint64_t sending_generation_ = 0;  ///< their generation (TargetsProgress)
   OpposedJoints sent_{};     ///< the targets of the last `m` the firmware took
   bool have_sent_ = false;
   double move_end_s_ = 0.0;  ///< when the move the last `m` started ends
@@ -166,6 +177,7 @@ class JointLink {
   double reading_s_ = 0.0;
   std::optional<HandError> hand_error_;
   JointLinkCounters counters_{};
+  TargetsProgress progress_{};
 };
 
 }  // namespace sdh::daemon

@@ -143,7 +143,8 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        number("p50", loop.wakeup_p50_us) + "," + number("p99", loop.wakeup_p99_us) + "," +
        number("max", loop.wakeup_max_us) + "},\"loop_us\":{" + number("p50", loop.loop_p50_us) + "," +
        number("p99", loop.loop_p99_us) + "," + number("max", loop.loop_max_us) + "}}";
-  s += ",\"counters\":{" + field("joint_readings", loop.joint_link.readings) + "," +
+  s += ",\"counters\":{" + field("joint_exchanges", loop.joint_link.exchanges) + "," +
+       field("joint_readings", loop.joint_link.readings) + "," +
        field("joint_target_writes", loop.joint_link.target_writes) + "," +
        field("joint_bringups", loop.joint_link.bringups) + "," + field("joint_hand_errors", loop.joint_link.hand_errors) +
        "," + field("joint_failed_requests", loop.joint_link.failed_requests) + "," +

@@ -167,6 +167,17 @@ std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
   w.key("after_axes"), w.string(to_string(t.after_axes));
   w.key("joints_age_s"), w.number(t.joints_age_s);
   w.key("tactile_age_s"), w.number(t.tactile_age_s);
+  w.key("joint_exchanges_per_s"), w.number(t.joint_exchanges_per_s);
+  w.key("pace"), w.raw("{\"step\":"), w.integer(t.pace.step);
+  w.raw(",\"refused\":"), w.boolean(t.pace.refused);
+  w.raw(",\"taken_s\":"), w.number(t.pace.taken_s);
+  w.raw(",\"planned_s\":"), w.number(t.pace.planned_s);
+  w.raw(",\"sent_s\":"), w.number(t.pace.sent_s);
+  w.raw(",\"answered_s\":"), w.number(t.pace.answered_s);
+  w.raw(",\"move_end_s\":"), w.number(t.pace.move_end_s);
+  w.raw(",\"frame_s\":"), w.number(t.pace.frame_s);
+  w.raw(",\"ready_s\":"), w.number(t.pace.ready_s);
+  w.raw("}");
   return w.finish();
 }
 

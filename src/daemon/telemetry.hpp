@@ -6,6 +6,7 @@
 
 #include "faults.hpp"
 #include "link_phase.hpp"
+#include "pace.hpp"
 
 #include "sdh/codes.hpp"
 #include "sdh/core.hpp"
@@ -59,6 +60,9 @@ struct Telemetry {
   int tactile_link_errno = 0;
   double joints_age_s = 0.0;     ///< age of the joint reading; infinite before the first
   double tactile_age_s = 0.0;    ///< age of the tactile frame; infinite before the first
+  /// Requests the joint link's hand answered per second, over the latest loop report's interval.
+  double joint_exchanges_per_s = 0.0;
+  StepPace pace{};               ///< the latest turn step's way through its stages (pace.hpp)
 };
 
 /// Fills a record from the core's inputs and outputs of one tick.
@@ -67,6 +71,6 @@ Telemetry make_telemetry(std::uint64_t tick, const Inputs& in, const Outputs& ou
 /// Writes `t` as one JSON object and a newline into `out`; returns the bytes written, or 0 when
 /// `out` is too small (kMaxJsonBytes always suffices). Allocation-free.
 std::size_t write_json_line(const Telemetry& t, std::span<char> out);
-constexpr std::size_t kMaxJsonBytes = 1536;
+constexpr std::size_t kMaxJsonBytes = 2048;
 
 }  // namespace sdh::daemon

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// The control tick allocates nothing on the heap: over a whole session against the emulated hand
-// (bring-up, close, turns both ways, a fault and its clearing, open), counted around each tick
-// only, since the emulator and the test's own bookkeeping may allocate.
+// The control tick allocates nothing on the heap, nor does the links' service between ticks: over
+// a whole session against the emulated hand (bring-up, close, turns both ways, a fault and its
+// clearing, open), counted around each tick and each service only, since the emulator and the
+// test's own bookkeeping may allocate.
 #include "allocation_counter.hpp"
 #include "control_rig.hpp"
 
@@ -17,6 +18,12 @@ TEST_CASE("the control tick makes no heap allocation over a whole session") {
   rig.after_tick = [&] {
     allocations += sdh::test::stop_counting_allocations();
     ++ticks;
+  };
+  int services = 0;
+  rig.before_service = [] { sdh::test::start_counting_allocations(); };
+  rig.after_service = [&] {
+    allocations += sdh::test::stop_counting_allocations();
+    ++services;
   };
   REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
   REQUIRE(rig.request(Verb::close).ok);
@@ -35,5 +42,6 @@ TEST_CASE("the control tick makes no heap allocation over a whole session") {
   REQUIRE(rig.request(Verb::open).ok);
   rig.run_for(3.0);
   CHECK(ticks > 1000);  // about 15 s at 100 Hz
+  CHECK(services > 9 * 1000);  // and the joint link's service between ticks, every millisecond
   CHECK(allocations == 0);
 }

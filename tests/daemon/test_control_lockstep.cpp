@@ -311,15 +311,17 @@ TEST_CASE("with only joint_limit latched, open brings the fingers back and clear
 }
 
 TEST_CASE("on a slow joint link a turn step ends after the hand has carried it out, not before it began") {
-  // Each request answered after 50 ms: a turn's `p`, and then its `m` behind a `pos` on the line,
-  // reach the hand 0.15–0.2 s after the core set the targets, as long as settle_time_s. Timed
-  // from the targets, each step "settled" on fingers that had not begun to move: the object had
-  // not turned when the next step was planned.
+  // Each request answered after 50 ms: a turn's `p`, and then its `m`, reach the hand 0.05–0.1 s
+  // after the core set the targets, and `m`'s reply comes 0.1 s after them, near settle_time_s.
+  // Timed from the targets, each step "settled" on fingers that had not begun to move: the object
+  // had not turned when the next step was planned. The presses wait until the cylinder has
+  // stopped rolling into the grasp (up to 11 s after the close: see the creep test below), or
+  // its roll would be taken for the step's.
   sim::Sdh2ServerConfig firmware;
   firmware.reply_latency_s = 0.05;
   ControlRig rig("wood_cylinder", {}, firmware);
   grasp(rig);
-  rig.run_for(1.0);
+  rig.run_for(12.0);
   const double step_deg = rad_to_deg(rig.config.core.params.turn_step_rad);
   const auto angle_deg = [&] { return rad_to_deg(rig.simulator.truth().object_angle_rad); };
   const auto moves = [&] { return rig.count(Event::move_done) + rig.count(Event::move_timeout); };
@@ -333,6 +335,66 @@ TEST_CASE("on a slow joint link a turn step ends after the hand has carried it o
     CHECK(angle_deg() - before_deg > 0.5 * step_deg);
   }
   CHECK_FALSE(rig.dropped());
+}
+
+TEST_CASE("each turn step's stages in the telemetry follow one another, as the hand carried it out") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  rig.run_for(1.0);
+  const double tick_s = 1.0 / rig.config.loop_rate_hz;
+  for (int press = 0; press < 3; ++press) {
+    INFO("press " << press);
+    const std::uint64_t step = rig.telemetry().pace.step;
+    const std::uint64_t moves = rig.sdh2_server.counters().moves;
+    REQUIRE(rig.request(Verb::ccw).ok);
+    REQUIRE(turns_done(rig, 5.0));
+    const StepPace& pace = rig.telemetry().pace;
+    CHECK(pace.step == step + 1);
+    REQUIRE_FALSE(pace.refused);
+    CHECK(rig.sdh2_server.counters().moves == moves + 1);  // the one `m` that carried the step out
+    CHECK(pace.planned_s >= pace.taken_s);
+    CHECK(pace.sent_s >= pace.planned_s);
+    // `p` and `m`, each answered after the emulator's latency.
+    CHECK(pace.answered_s - pace.sent_s >= 2 * 0.004);
+    CHECK(pace.move_end_s > pace.answered_s);
+    CHECK(pace.move_end_s - pace.answered_s < 0.5);
+    CHECK(pace.frame_s >= pace.move_end_s);
+    CHECK(pace.frame_s - pace.move_end_s < 0.1);  // 30 frames a second
+    CHECK(pace.ready_s >= pace.answered_s + rig.config.core.params.settle_time_s - tick_s);
+    CHECK(pace.ready_s == Approx(rig.telemetry().time_s).margin(tick_s));
+  }
+}
+
+TEST_CASE("the joint link exchanges as fast as the hand answers, and a step's targets leave at once") {
+  // The emulator answers 4 ms after a request arrives, on its 1 ms ticks: with each request sent
+  // as soon as the reply before it has come (the link served every millisecond between ticks), an
+  // exchange takes 5–6 ms, near the ~160 a second Schunk measured on CAN. One request a tick,
+  // or one every other tick, as before, gave 100 or 50.
+  ControlRig rig("wood_block");
+  grasp(rig);
+  rig.run_for(1.0);
+  const std::uint64_t before = rig.control->joint_link().counters().exchanges;
+  const std::uint64_t served_before = rig.sdh2_server.counters().requests;
+  rig.run_for(2.0);
+  const double per_s = static_cast<double>(rig.control->joint_link().counters().exchanges - before) / 2.0;
+  CHECK(per_s >= 150.0);
+  CHECK(rig.telemetry().joint_exchanges_per_s >= 150.0);
+  // Every request the hand received was answered and taken: one at a time, none given up.
+  CHECK(rig.sdh2_server.counters().requests - served_before == Approx(2.0 * per_s).margin(1.0));
+  CHECK(rig.control->joint_link().counters().failed_requests == 0);
+  CHECK(rig.control->joint_link().exchange().counters().timeouts == 0);
+
+  for (int press = 0; press < 3; ++press) {
+    INFO("press " << press);
+    REQUIRE(rig.request(press % 2 == 0 ? Verb::ccw : Verb::cw).ok);
+    REQUIRE(turns_done(rig, 5.0));
+    const StepPace& pace = rig.telemetry().pace;
+    REQUIRE_FALSE(pace.refused);
+    // The `p` leaves in the tick that planned it, behind at most the one request on the line.
+    CHECK(pace.sent_s - pace.planned_s <= 0.0065);
+    // `p` and `m` back to back.
+    CHECK(pace.answered_s - pace.sent_s <= 0.0135);
+  }
 }
 
 TEST_CASE("a firmware that answers m with an absurd duration is counted and does not hold motion back") {
@@ -366,13 +428,16 @@ TEST_CASE("every shipped object grasped by the daemon and held 10 s stays put: t
     grasp(rig);
     // In the carry grip (or as near it as max_squeeze_mm lets the targets press: the plastic
     // cylinder gives 4.5 N there), once the contacts have settled: the wood cylinder, grasped near
-    // the pads' joint ends, rolled on by 0.28° over 6 s at 0.05°/s after the grip changed, and
-    // then stayed (measured; the estimate does not see it, the truth does).
+    // the pads' joint ends, rolls into the grasp at about 0.25°/s after the grip changed and then
+    // stays (measured; the estimate does not see it, the truth does). With the joint link's
+    // targets reaching the hand within a few milliseconds the close overshoots less, the grip
+    // starts at the carry band's bottom (5.9 mm of squeeze, 6.0 N, where it was 6 mm and 6.2 N),
+    // and the cylinder rolled 2.3° in 11 s before it stayed (1.8° in 8 s before).
     const ManipulationParams& p = rig.config.core.params;
     REQUIRE(rig.run_until(10.0, [&] {
       return rig.telemetry().grasp_force_n > p.carry_force_n || rig.telemetry().squeeze_mm >= p.max_squeeze_mm;
     }));
-    rig.run_for(7.0);
+    rig.run_for(12.0);
     const sim::GroundTruth held = rig.simulator.truth();
     rig.run_for(10.0);
     const sim::GroundTruth later = rig.simulator.truth();

@@ -54,7 +54,22 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
         "\"along_mm\":[-0.800,-0.900]},\"grip_raise_n\":0.500,\"force_band_n\":[6.000,8.000],"
         "\"orientation_uncertainty_deg\":0.750,\"orientation_trusted\":true,\"queued_steps\":3,"
         "\"faults\":[],\"joint_link\":\"down\",\"tactile_link\":\"down\",\"axes\":\"off\",\"after_axes\":\"none\","
-        "\"joints_age_s\":0.000,\"tactile_age_s\":0.000}\n");
+        "\"joints_age_s\":0.000,\"tactile_age_s\":0.000,\"joint_exchanges_per_s\":0.000,\"pace\":{\"step\":0,\"refused\":false,\"taken_s\":null,"
+        "\"planned_s\":null,\"sent_s\":null,\"answered_s\":null,\"move_end_s\":null,\"frame_s\":null,"
+        "\"ready_s\":null}}\n");
+}
+
+TEST_CASE("a turn step's stages in the JSON line", "[telemetry]") {
+  Telemetry t;
+  t.pace = StepPace{.step = 7, .refused = false, .taken_s = 10.0, .planned_s = 10.01, .sent_s = 10.0105,
+                    .answered_s = 10.021, .move_end_s = 10.046, .frame_s = 10.05, .ready_s = StepPace::kNotYet};
+  std::array<char, kMaxJsonBytes> buffer{};
+  const std::size_t n = write_json_line(t, buffer);
+  REQUIRE(n > 0);
+  CHECK_THAT(std::string(buffer.data(), n),
+             Catch::Matchers::EndsWith(
+                 "\"pace\":{\"step\":7,\"refused\":false,\"taken_s\":10.000,\"planned_s\":10.010,\"sent_s\":10.011,"
+                 "\"answered_s\":10.021,\"move_end_s\":10.046,\"frame_s\":10.050,\"ready_s\":null}}\n"));
 }
 
 TEST_CASE("latched faults, link phases and missing readings in the JSON line", "[telemetry]") {
@@ -76,7 +91,7 @@ TEST_CASE("latched faults, link phases and missing readings in the JSON line", "
   CHECK_THAT(line, Catch::Matchers::Contains(
                        "\"faults\":[\"hand_link_timeout\",\"tactile_stale\"],\"joint_link\":\"up\","
                        "\"tactile_link\":\"bringup\",\"axes\":\"powering\",\"after_axes\":\"close\","
-                       "\"joints_age_s\":0.012,\"tactile_age_s\":null}"));
+                       "\"joints_age_s\":0.012,\"tactile_age_s\":null,"));
 }
 
 TEST_CASE("the longest record fits kMaxJsonBytes", "[telemetry]") {
@@ -102,6 +117,10 @@ TEST_CASE("the longest record fits kMaxJsonBytes", "[telemetry]") {
   t.grip_raise_n = t.orientation_uncertainty_deg = -1e15;
   t.force_band_n.fill(-1e15);
   t.orientation_trusted = false;
+  t.joint_exchanges_per_s = -1e15;
+  t.pace = StepPace{.step = std::numeric_limits<std::uint64_t>::max(), .refused = true, .taken_s = -1e15,
+                    .planned_s = -1e15, .sent_s = -1e15, .answered_s = -1e15, .move_end_s = -1e15,
+                    .frame_s = -1e15, .ready_s = -1e15};
   std::array<char, kMaxJsonBytes> buffer{};
   CHECK(write_json_line(t, buffer) > 0);
 }

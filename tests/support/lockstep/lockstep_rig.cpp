@@ -30,12 +30,20 @@ void LockstepRig::step() {
   simulator.step(kPhysicsStep_s);
   if (!joints_silent) sdh2_server.poll(now_s, sdh2_pipe.hand());
   if (!tactile_silent) dsacon_server.poll(now_s, tactile_pipe.hand());
+  const daemon::LinkIo joints_io{sdh2_pipe.host(), joints_bus_off};
+  const daemon::LinkIo tactile_io{tactile_pipe.host(), false};
   if (now_s + 1e-9 >= next_tick_s) {
     if (before_tick) before_tick();
-    control->run(now_s, daemon::LinkIo{sdh2_pipe.host(), joints_bus_off}, daemon::LinkIo{tactile_pipe.host(), false});
+    control->run(now_s, joints_io, tactile_io);
     if (after_tick) after_tick();
     next_tick_s += 1.0 / config.loop_rate_hz;
     drain();
+  } else {
+    // Between ticks the joint link is served, as the control thread does every millisecond (the
+    // physics step).
+    if (before_service) before_service();
+    control->serve_links(now_s, joints_io, tactile_io);
+    if (after_service) after_service();
   }
   now_s += kPhysicsStep_s;
 }

@@ -31,7 +31,8 @@ struct LockstepRig {
   explicit LockstepRig(const sim::Scenario& scenario, daemon::DaemonConfig daemon_config = {},
                        const sim::Sdh2ServerConfig& firmware = {}, const sim::SimConfig& sim_config = {});
 
-  /// One physics millisecond, the servers unless silenced, and the control tick when it is due.
+  /// One physics millisecond, the servers unless silenced, and the control tick when it is due,
+  /// or else the joint link's service between ticks (the physics step is kLinkServicePeriod_s).
   void step();
 
   /// Steps until `done()` or `timeout_s` of simulated time; returns whether done() came true.
@@ -74,6 +75,9 @@ struct LockstepRig {
   /// Called around each control tick (the allocation test counts there).
   std::function<void()> before_tick;
   std::function<void()> after_tick;
+  /// Called around each service of the links between ticks.
+  std::function<void()> before_service;
+  std::function<void()> after_service;
   std::array<int, 16> events{};  ///< telemetry records seen, by event code
 };
 

@@ -123,6 +123,10 @@ class Exchange {
   /// Nothing queued, outstanding, draining or about to resync.
   bool idle() const;
   std::size_t queued() const { return queued_; }
+  /// The tag of the request on the line (its reply awaited), if any, and when its latest attempt
+  /// was handed to the channel.
+  std::optional<std::uint32_t> outstanding_tag() const;
+  double sent_s() const { return sent_s_; }
 
   const ExchangeCounters& counters() const { return counters_; }
   ReplyCounters parser_counters() const { return parser_.counters(); }
@@ -161,6 +165,7 @@ class Exchange {
   Request current_{};
   std::uint8_t attempts_ = 0;
   double deadline_s_ = 0.0;
+  double sent_s_ = 0.0;
   bool retry_after_drain_ = false;
   bool resync_requested_ = false;
 

@@ -39,11 +39,9 @@ class PeriodicLoop {
     while (!stop.load(std::memory_order_relaxed)) {
       sleep_until(deadline);
       const std::int64_t woke = monotonic_ns();
-      stats_.wakeup_latency.record(woke - deadline);
       body(woke);
       const std::int64_t done = monotonic_ns();
-      stats_.loop_time.record(done - woke);
-      ++stats_.cycles;
+      record(deadline, woke, done);
       deadline = next_deadline(deadline, done);
     }
   }
@@ -51,6 +49,15 @@ class PeriodicLoop {
   /// The deadline after `deadline` once the body finished at `now_ns`, following the overrun
   /// policy above; updates the overrun counters.
   std::int64_t next_deadline(std::int64_t deadline, std::int64_t now_ns);
+
+  /// One cycle due at `deadline_ns` that woke at `woke_ns` and ended at `done_ns`, into the
+  /// statistics: what run() does each period, and what a slower rate kept on the wake-ups of a
+  /// faster loop does for its own cycles, with next_deadline() for its deadlines.
+  void record(std::int64_t deadline_ns, std::int64_t woke_ns, std::int64_t done_ns) {
+    stats_.wakeup_latency.record(woke_ns - deadline_ns);
+    stats_.loop_time.record(done_ns - woke_ns);
+    ++stats_.cycles;
+  }
 
   std::int64_t period_ns() const { return period_ns_; }
   /// Only for the thread running the loop, or after it has stopped.
