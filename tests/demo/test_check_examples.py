@@ -149,7 +149,8 @@ class CheckExamples(unittest.TestCase):
 
     def test_an_alternating_press_the_object_did_not_follow(self):
         self.recording.press("alternating", 2)["truth_deg"] = -0.8
-        self.assert_fails("alternating press 20 (ccw) was not followed: turned, the object turned +0.200° its way")
+        self.assert_fails("alternating press 20 (ccw) was not followed: turned, the object turned +0.200° its way, "
+                          "under a third of the 1.000° an executed press turned it at the median")
 
     def test_an_estimate_two_degrees_off(self):
         self.recording.press("leave_limit", 0)["orientation_deg"] = 0.0
