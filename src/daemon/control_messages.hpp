@@ -58,6 +58,9 @@ struct LoopReport {
   std::uint16_t joint_last_bad_crc_carried = 0;
   std::uint16_t joint_last_bad_crc_computed = 0;
   std::uint64_t joint_crc_refusals = 0;
+  /// Joint readings not believed (JointReadingGate), and the latest of them.
+  std::uint64_t joint_readings_rejected = 0;
+  RejectedReading joint_last_rejected{};
   std::uint64_t tactile_frames = 0;
   std::uint64_t tactile_invalid_frames = 0;
   std::uint64_t tactile_restarts = 0;

@@ -150,6 +150,9 @@ FaultSet ControlTick::present_causes(double now_s, const LinkIo& joints, const L
   if (tactile_link_.has_contacts() && now_s - tactile_link_.contacts_s() > config_.tactile_stale_s) {
     causes.add(Fault::tactile_stale);
   }
+  if (2 * joint_link_.reading_gate().rejected_in_window() > kRejectionWindow) {
+    causes.add(Fault::joint_readings_implausible);
+  }
   if (hand_refused) causes.add(Fault::hand_error);  // momentary: latched now, and clear finds it gone
   if (ready_ && joint_link_.angles_deg()) {
     const SdhAxesDeg& angles = *joint_link_.angles_deg();
@@ -396,6 +399,8 @@ void ControlTick::report(double now_s) {
   r.joint_crc_errors = replies.crc_errors;
   r.joint_last_bad_crc_carried = replies.frames.last_bad_crc_carried;
   r.joint_last_bad_crc_computed = replies.frames.last_bad_crc_computed;
+  r.joint_readings_rejected = joint_link_.reading_gate().rejected();
+  if (joint_link_.reading_gate().last_rejection()) r.joint_last_rejected = *joint_link_.reading_gate().last_rejection();
   r.tactile_frames = tactile_link_.counters().frames;
   r.tactile_invalid_frames = tactile_link_.client().counters().invalid_frames;
   r.tactile_restarts = tactile_link_.counters().restarts;

@@ -12,6 +12,7 @@ const char* to_string(Fault fault) {
     case Fault::bus_off: return "bus_off";
     case Fault::hand_error: return "hand_error";
     case Fault::joint_limit: return "joint_limit";
+    case Fault::joint_readings_implausible: return "joint_readings_implausible";
   }
   return "unknown";
 }
@@ -23,6 +24,8 @@ const char* cause_of(Fault fault) {
     case Fault::bus_off: return "a CAN controller is bus-off";
     case Fault::hand_error: return "the joint controller refused a request";
     case Fault::joint_limit: return "a measured angle is outside the hand's limits";
+    case Fault::joint_readings_implausible:
+      return "most of the latest joint readings moved further than the hand can between two readings";
   }
   return "unknown";
 }

@@ -18,8 +18,10 @@ enum class Fault : std::uint8_t {
   bus_off = 3,            ///< a link's CAN controller went bus-off
   hand_error = 4,         ///< the joint controller refused a request (E<n>)
   joint_limit = 5,        ///< a measured angle outside p_min/p_max
+  /// most of the latest joint readings disagreed with the one before them (JointReadingGate)
+  joint_readings_implausible = 6,
 };
-constexpr std::size_t kFaultCount = 5;
+constexpr std::size_t kFaultCount = 6;
 
 const char* to_string(Fault fault);
 /// What makes the fault present, for an operator who asks why it does not clear.
@@ -50,6 +52,7 @@ class FaultSet {
 
 /// Every fault in code order, for iterating.
 constexpr Fault kAllFaults[kFaultCount] = {Fault::hand_link_timeout, Fault::tactile_stale, Fault::bus_off,
-                                           Fault::hand_error, Fault::joint_limit};
+                                           Fault::hand_error, Fault::joint_limit,
+                                           Fault::joint_readings_implausible};
 
 }  // namespace sdh::daemon

@@ -162,6 +162,7 @@ void JointLink::submit_step() {
         const double wanted = a == kBaseRotationAxis ? config_.base_velocity_deg_s : config_.finger_velocity_deg_s;
         values[a] = std::min(wanted, velocity_limits_deg_s_[a]);
       }
+      move_velocities_deg_s_ = values;
       exchange_.submit(sdh2::binary_write_request(Command::v, values, tag));
       return;
     case Step::accelerations:
@@ -221,10 +222,15 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
   if (result.tag >= kTagBringup) {
     if (phase_ != LinkPhase::bringup || result.tag != kTagBringup + static_cast<std::uint32_t>(step_)) return;
     if (result.outcome != Outcome::completed || !take_bringup_reply(result.reply)) return bringup_failed(now_s);
-    if (step_ == Step::position) reading_s_ = now_s;
+    if (step_ == Step::position) {
+      reading_s_ = now_s;
+      reading_gate_.restart();
+      reading_gate_.take(*angles_deg_, now_s, JointReadingGate::Motion{});
+    }
     step_ = static_cast<Step>(static_cast<std::uint8_t>(step_) + 1);
     if (step_ == Step::done) {
       phase_ = LinkPhase::up;
+      moved_command_deg_ = command_deg_;
       // A hand found working (powered, opposed) is left so: a grasp it holds goes on at once.
       axes_ = all_powered_ && base_opposed() ? AxesState::ready : AxesState::off;
     } else {
@@ -251,6 +257,7 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
       break;
     case kTagBaseTargets: exchange_.submit(sdh2::ascii_read_request(Command::m, kTagBaseMove)); break;
     case kTagBaseMove:
+      moved_command_deg_ = command_deg_;
       // Ready once the base's move has ended (submit_cycle): a close that started meanwhile would
       // time out with its targets held back behind the move.
       take_move_duration(result.reply, now_s);
@@ -262,6 +269,7 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
       if (have_wanted_) exchange_.submit(sdh2::ascii_read_request(Command::m, kTagMove));
       break;
     case kTagMove:
+      moved_command_deg_ = command_deg_;
       sent_ = sending_;
       have_sent_ = true;
       ++counters_.target_writes;
@@ -271,14 +279,25 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
       progress_.move_end_s = move_end_s_;
       break;
     case kTagPosition:
-      if (all_values(result.reply)) {
-        angles_deg_ = axes_of(result.reply);
-        reading_s_ = now_s;
-        ++counters_.readings;
-      }
+      if (all_values(result.reply)) take_reading(axes_of(result.reply), now_s);
       break;
     default: break;
   }
+}
+
+void JointLink::take_reading(const SdhAxesDeg& angles, double now_s) {
+  if (!reading_gate_.take(angles, now_s, possible_motion(now_s))) return;
+  angles_deg_ = angles;
+  reading_s_ = now_s;
+  ++counters_.readings;
+}
+
+JointReadingGate::Motion JointLink::possible_motion(double now_s) const {
+  // A move's end by `m` is the firmware's plan; the fingers reach it a little later.
+  constexpr double kMoveEndAllowance_s = 0.2;
+  const bool moving = targets_pending() || axes_ == AxesState::powering || now_s < move_end_s_ + kMoveEndAllowance_s;
+  if (!moving) return {};
+  return {move_velocities_deg_s_, &moved_command_deg_, &command_deg_};
 }
 
 void JointLink::take_move_duration(const sdh2::Reply& reply, double now_s) {

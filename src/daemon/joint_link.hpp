@@ -23,6 +23,7 @@
 // latest is ever sent, so a slow link delays motion but never replays stale targets; hold() and every bring-up empty it, so nothing waiting goes out
 // after a fault or a reconnect, not even the `m` of a `p` that was on the line when hold() came.
 
+#include "joint_reading_gate.hpp"
 #include "link_phase.hpp"
 #include "pace.hpp"
 
@@ -60,7 +61,7 @@ struct HandError {
 struct JointLinkCounters {
   std::uint64_t bringups = 0;       ///< bring-ups started (the first and every reconnect)
   std::uint64_t exchanges = 0;      ///< requests answered by the hand (refusals included)
-  std::uint64_t readings = 0;       ///< `pos` replies taken
+  std::uint64_t readings = 0;       ///< `pos` replies believed (JointReadingGate)
   std::uint64_t target_writes = 0;  ///< `p` + `m` cycles completed
   std::uint64_t hand_errors = 0;    ///< requests the firmware refused
   std::uint64_t failed_requests = 0;  ///< requests that got no reply after every attempt
@@ -113,7 +114,7 @@ class JointLink {
   /// grasp from before a restart is held with.
   const OpposedJoints& held_targets() const { return held_targets_; }
 
-  /// The latest reading and when it arrived; nullopt before the first.
+  /// The latest reading believed and when it arrived; nullopt before the first.
   const std::optional<SdhAxesDeg>& angles_deg() const { return angles_deg_; }
   double reading_s() const { return reading_s_; }
 
@@ -123,6 +124,8 @@ class JointLink {
   const JointLinkCounters& counters() const { return counters_; }
   const TargetsProgress& progress() const { return progress_; }
   const sdh2::Exchange& exchange() const { return exchange_; }
+  /// The readings not believed: how many, the latest, and how many of the last few.
+  const JointReadingGate& reading_gate() const { return reading_gate_; }
 
  private:
   enum class Step : std::uint8_t {
@@ -141,6 +144,12 @@ class JointLink {
   void take_move_duration(const sdh2::Reply& reply, double now_s);
   /// After each exchange poll: a `p` of targets that has just gone on the line.
   void note_targets_sent();
+  /// Takes a `pos` reply's angles when the gate believes them.
+  void take_reading(const SdhAxesDeg& angles, double now_s);
+  /// What the hand may be doing now: moving at its moves' velocities from the last targets it
+  /// moved to towards the latest written, while a move may be under way (targets on their way,
+  /// the last `m`'s duration not yet over, the base turning); else still.
+  JointReadingGate::Motion possible_motion(double now_s) const;
   /// The base's angle at the last reading is the opposed posture's.
   bool base_opposed() const;
 
@@ -157,8 +166,11 @@ class JointLink {
   SdhAxesDeg max_deg_{};
   SdhAxesDeg velocity_limits_deg_s_{};
   SdhAxesDeg acceleration_limits_deg_s2_{};
+  SdhAxesDeg move_velocities_deg_s_{};  ///< as set at bring-up (`v`)
   /// All seven axes as they will be written: the held axes, the base, and the core's targets.
   SdhAxesDeg command_deg_{};
+  /// All seven axes as the last `m` the firmware took (or the bring-up found) moved them to.
+  SdhAxesDeg moved_command_deg_{};
   OpposedJoints held_targets_{};
   bool all_powered_ = false;   ///< every axis powered, by the bring-up's `power` read
   AxesState axes_ = AxesState::off;
@@ -173,6 +185,7 @@ class JointLink {
   double move_end_s_ = 0.0;  ///< when the move the last `m` started ends
   int silent_requests_ = 0;  ///< requests in a row that got no reply
 
+  JointReadingGate reading_gate_;
   std::optional<SdhAxesDeg> angles_deg_;
   double reading_s_ = 0.0;
   std::optional<HandError> hand_error_;

@@ -49,7 +49,8 @@ constexpr int kPollMs = 5;
 constexpr double kLinkRetry_s = 2.0;
 /// A link not up for this long is reported (the DSACON32m alone boots in about 8 s).
 constexpr double kSilentLinkReport_s = 15.0;
-/// Replies with a bad CRC16 (RS-232) are logged at most this often, with how many came since.
+/// Replies with a bad CRC16 (RS-232) and joint readings not believed are logged at most this
+/// often, with how many came since.
 constexpr double kCrcReport_s = 5.0;
 
 struct Arguments {
@@ -145,6 +146,20 @@ std::string crc_line(const LoopReport& report, std::uint64_t errors_before, std:
     line += text;
   }
   return line + "; each request sent again after a resync: check the RS-232 cable and its ground";
+}
+
+/// The joint readings not believed since the last such line, with the latest as evidence.
+std::string rejected_readings_line(const LoopReport& report, std::uint64_t rejected_before) {
+  const RejectedReading& last = report.joint_last_rejected;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "joint link: %llu readings not believed (%llu in all); the last had axis %d at %.4g deg, %s %.4g deg "
+                "by more than %.3g deg: damaged replies, check the link",
+                static_cast<unsigned long long>(report.joint_readings_rejected - rejected_before),
+                static_cast<unsigned long long>(report.joint_readings_rejected), last.axis, last.value_deg,
+                last.kind == RejectedReading::Kind::too_fast ? "off the reading before it," : "off the way of its move,",
+                last.reference_deg, last.bound_deg);
+  return text;
 }
 
 /// Opens both links, serving the command socket meanwhile; false when asked to stop first.
@@ -260,8 +275,8 @@ int run(const Arguments& args) {
   TelemetryLog telemetry_log(joints->description(), tactile->description(), kSilentLinkReport_s);
   server.set_telemetry_observer([&telemetry_log](const Telemetry& t) { telemetry_log.update(t); });
   bool resumed_logged = false;
-  std::uint64_t crc_errors_logged = 0, crc_refusals_logged = 0;
-  double next_crc_report_s = 0.0;
+  std::uint64_t crc_errors_logged = 0, crc_refusals_logged = 0, rejected_readings_logged = 0;
+  double next_crc_report_s = 0.0, next_rejection_report_s = 0.0;
   while (!stop_requested(signal_fd)) {
     server.poll(kPollMs);
     if (server.has_telemetry()) {
@@ -290,6 +305,12 @@ int run(const Arguments& args) {
       crc_errors_logged = report.joint_crc_errors;
       crc_refusals_logged = report.joint_crc_refusals;
       next_crc_report_s = now_s() + kCrcReport_s;
+    }
+    if (const LoopReport& report = server.latest_report();
+        report.joint_readings_rejected != rejected_readings_logged && now_s() >= next_rejection_report_s) {
+      journal_log(LogPriority::warning, rejected_readings_line(report, rejected_readings_logged));
+      rejected_readings_logged = report.joint_readings_rejected;
+      next_rejection_report_s = now_s() + kCrcReport_s;
     }
     if (watchdog && now_s() >= next_watchdog_check_s) {
       next_watchdog_check_s = now_s() + watchdog->check_interval_s();

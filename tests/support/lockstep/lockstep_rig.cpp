@@ -26,9 +26,22 @@ LockstepRig::LockstepRig(const sim::Scenario& scenario, daemon::DaemonConfig dae
       dsacon_server(tactile, quick_boot()),
       control(std::make_unique<daemon::ControlTick>(config, queues)) {}
 
+void LockstepRig::inject_joint_faults(const sim::FaultConfig& faults) {
+  joint_faults.emplace(sdh2_pipe.hand(), faults);
+}
+
 void LockstepRig::step() {
   simulator.step(kPhysicsStep_s);
-  if (!joints_silent) sdh2_server.poll(now_s, sdh2_pipe.hand());
+  if (joint_faults) {
+    // As sdh-sim serves a damaged link: the decorator serviced before the server, to take what
+    // arrived, and after, to pass its replies on.
+    joint_faults->set_time(now_s);
+    joint_faults->service();
+    if (!joints_silent) sdh2_server.poll(now_s, *joint_faults);
+    joint_faults->service();
+  } else if (!joints_silent) {
+    sdh2_server.poll(now_s, sdh2_pipe.hand());
+  }
   if (!tactile_silent) dsacon_server.poll(now_s, tactile_pipe.hand());
   const daemon::LinkIo joints_io{sdh2_pipe.host(), joints_bus_off};
   const daemon::LinkIo tactile_io{tactile_pipe.host(), false};

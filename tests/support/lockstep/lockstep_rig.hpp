@@ -10,6 +10,7 @@
 
 #include "sdh/link/memory_channel.hpp"
 #include "sdh/sim/dsacon_server.hpp"
+#include "sdh/sim/fault_channel.hpp"
 #include "sdh/sim/scenario.hpp"
 #include "sdh/sim/sdh2_server.hpp"
 #include "sdh/sim/simulator.hpp"
@@ -51,6 +52,10 @@ struct LockstepRig {
   /// What the socket thread would do with the queues: keep the newest of each.
   void drain();
 
+  /// From now on the joint link's bytes pass a FaultChannel on the hand's side (`outgoing`: the
+  /// replies, `incoming`: the requests), as sdh-sim's --corrupt-rate and the like put it there.
+  void inject_joint_faults(const sim::FaultConfig& faults);
+
   /// SDH_TEST_TRACE=1 prints every tenth telemetry line with the ground truth, for debugging.
   void print_trace(const daemon::Telemetry& t) const;
 
@@ -65,6 +70,7 @@ struct LockstepRig {
   link::MemoryPipe tactile_pipe;
   daemon::ControlQueues queues;
   std::unique_ptr<daemon::ControlTick> control;
+  std::optional<sim::FaultChannel> joint_faults;
   bool joints_silent = false;
   bool joints_bus_off = false;  ///< what the joint link's CAN controller reports
   bool tactile_silent = false;
