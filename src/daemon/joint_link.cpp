@@ -23,6 +23,9 @@ constexpr std::uint32_t kTagBaseMove = 6;
 
 /// A failed bring-up is tried again after this: an absent hand is asked once a second.
 constexpr double kBringupRetry_s = 1.0;
+/// Exchange polls per call at most: a burst of replies decides a few requests, each of which may
+/// queue the next.
+constexpr int kRoundsPerPoll = 8;
 
 bool all_values(const sdh2::Reply& reply) {
   if (reply.value_count < sdh2::kAxisCount || reply.non_finite_mask != 0) return false;
@@ -50,6 +53,7 @@ JointLink::JointLink(const JointLinkConfig& config) : config_(config), exchange_
 void JointLink::set_targets(const OpposedJoints& targets) {
   wanted_ = targets;
   have_wanted_ = true;
+  ++progress_.set;
 }
 
 void JointLink::hold() {
@@ -76,7 +80,7 @@ std::optional<HandError> JointLink::take_hand_error() {
   return error;
 }
 
-void JointLink::poll(double now_s, link::ByteChannel& channel) {
+void JointLink::poll(double now_s, link::ByteChannel& channel, bool start_cycle) {
   const bool connected = channel.connected();
   if (!connected) {
     phase_ = LinkPhase::down;
@@ -87,13 +91,28 @@ void JointLink::poll(double now_s, link::ByteChannel& channel) {
   was_connected_ = true;
   if (retry_at_s_ >= 0.0 && now_s >= retry_at_s_) begin_bringup();
 
-  // poll() hands back one result per call; a tick takes the few a burst of replies may decide.
-  for (int i = 0; i < 4; ++i) {
+  // The exchange hands back one result per poll. Each round takes what a reply decided, and the
+  // next round puts what it queued (the `m` after its `p`, the next bring-up step, the next cycle)
+  // on the line at once: a request waits for nothing but the reply before it, and none waits
+  // for the next call.
+  for (int round = 0; round < kRoundsPerPoll; ++round) {
     const std::optional<sdh2::Result> result = exchange_.poll(now_s, channel);
-    if (!result) break;
-    on_result(*result, now_s);
+    note_targets_sent();
+    if (result) {
+      on_result(*result, now_s);
+    } else if (start_cycle && phase_ == LinkPhase::up && exchange_.idle()) {
+      submit_cycle(now_s);
+    } else {
+      break;
+    }
   }
-  if (phase_ == LinkPhase::up && exchange_.idle()) submit_cycle(now_s);
+}
+
+void JointLink::note_targets_sent() {
+  if (sending_generation_ > progress_.sent && exchange_.outstanding_tag() == kTagTargets) {
+    progress_.sent = sending_generation_;
+    progress_.sent_s = exchange_.sent_s();
+  }
 }
 
 void JointLink::begin_bringup() {
@@ -143,6 +162,7 @@ void JointLink::submit_step() {
         const double wanted = a == kBaseRotationAxis ? config_.base_velocity_deg_s : config_.finger_velocity_deg_s;
         values[a] = std::min(wanted, velocity_limits_deg_s_[a]);
       }
+      move_velocities_deg_s_ = values;
       exchange_.submit(sdh2::binary_write_request(Command::v, values, tag));
       return;
     case Step::accelerations:
@@ -189,6 +209,7 @@ bool JointLink::take_bringup_reply(const sdh2::Reply& reply) {
 }
 
 void JointLink::on_result(const sdh2::Result& result, double now_s) {
+  if (result.outcome != Outcome::no_reply) ++counters_.exchanges;
   if (result.outcome == Outcome::firmware_error) {
     ++counters_.hand_errors;
     hand_error_ = HandError{result.command, result.firmware_code};
@@ -201,10 +222,15 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
   if (result.tag >= kTagBringup) {
     if (phase_ != LinkPhase::bringup || result.tag != kTagBringup + static_cast<std::uint32_t>(step_)) return;
     if (result.outcome != Outcome::completed || !take_bringup_reply(result.reply)) return bringup_failed(now_s);
-    if (step_ == Step::position) reading_s_ = now_s;
+    if (step_ == Step::position) {
+      reading_s_ = now_s;
+      reading_gate_.restart();
+      reading_gate_.take(*angles_deg_, now_s, JointReadingGate::Motion{});
+    }
     step_ = static_cast<Step>(static_cast<std::uint8_t>(step_) + 1);
     if (step_ == Step::done) {
       phase_ = LinkPhase::up;
+      moved_command_deg_ = command_deg_;
       // A hand found working (powered, opposed) is left so: a grasp it holds goes on at once.
       axes_ = all_powered_ && base_opposed() ? AxesState::ready : AxesState::off;
     } else {
@@ -231,6 +257,7 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
       break;
     case kTagBaseTargets: exchange_.submit(sdh2::ascii_read_request(Command::m, kTagBaseMove)); break;
     case kTagBaseMove:
+      moved_command_deg_ = command_deg_;
       // Ready once the base's move has ended (submit_cycle): a close that started meanwhile would
       // time out with its targets held back behind the move.
       take_move_duration(result.reply, now_s);
@@ -242,20 +269,35 @@ void JointLink::on_result(const sdh2::Result& result, double now_s) {
       if (have_wanted_) exchange_.submit(sdh2::ascii_read_request(Command::m, kTagMove));
       break;
     case kTagMove:
+      moved_command_deg_ = command_deg_;
       sent_ = sending_;
       have_sent_ = true;
       ++counters_.target_writes;
       take_move_duration(result.reply, now_s);
+      progress_.moved = sending_generation_;
+      progress_.moved_s = now_s;
+      progress_.move_end_s = move_end_s_;
       break;
     case kTagPosition:
-      if (all_values(result.reply)) {
-        angles_deg_ = axes_of(result.reply);
-        reading_s_ = now_s;
-        ++counters_.readings;
-      }
+      if (all_values(result.reply)) take_reading(axes_of(result.reply), now_s);
       break;
     default: break;
   }
+}
+
+void JointLink::take_reading(const SdhAxesDeg& angles, double now_s) {
+  if (!reading_gate_.take(angles, now_s, possible_motion(now_s))) return;
+  angles_deg_ = angles;
+  reading_s_ = now_s;
+  ++counters_.readings;
+}
+
+JointReadingGate::Motion JointLink::possible_motion(double now_s) const {
+  // A move's end by `m` is the firmware's plan; the fingers reach it a little later.
+  constexpr double kMoveEndAllowance_s = 0.2;
+  const bool moving = targets_pending() || axes_ == AxesState::powering || now_s < move_end_s_ + kMoveEndAllowance_s;
+  if (!moving) return {};
+  return {move_velocities_deg_s_, &moved_command_deg_, &command_deg_};
 }
 
 void JointLink::take_move_duration(const sdh2::Reply& reply, double now_s) {
@@ -283,10 +325,15 @@ void JointLink::submit_cycle(double now_s) {
     // readings go on until it has ended.
     if (now_s >= move_end_s_) axes_ = AxesState::ready;
   }
-  if (axes_ == AxesState::ready && have_wanted_ && (!have_sent_ || !same(wanted_, sent_)) && now_s >= move_end_s_) {
+  if (axes_ == AxesState::ready && have_wanted_ && (!have_sent_ || !same(wanted_, sent_)) && now_s >= move_end_s_ &&
+      !hand_error_) {
+    // `p` alone: its reply queues the `m`, so the two go back to back and the next cycle's `pos`
+    // follows them. A refusal not yet taken by the tick holds targets back: it latches a fault.
     sending_ = wanted_;
+    sending_generation_ = progress_.set;
     axes_deg_from_planar(sending_, command_deg_);
     exchange_.submit(sdh2::binary_write_request(Command::p, command_deg_, kTagTargets));
+    return;
   }
   exchange_.submit(sdh2::binary_read_request(Command::pos, kTagPosition));
 }

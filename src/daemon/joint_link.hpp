@@ -16,13 +16,16 @@
 // that reset may have lost its settings). Commands the firmware implements in binary go in
 // binary, the rest in ASCII, as Schunk's library sends them, so a real hand answers everything.
 //
-// Once up, at most one cycle is on the line: `pos`, or `p` + `pos` when the axes are ready and the
-// targets have changed since they were last sent, with `m` only once the firmware has taken that
-// `p`. Targets are a mailbox: only the latest is ever sent, so a slow link delays motion but
-// never replays stale targets; hold() and every bring-up empty it, so nothing waiting goes out
+// Once up, at most one request is on the line, and each leaves as soon as the reply before it
+// has come: `pos`, or when the axes are ready and the targets have changed since they were last
+// sent, `p`, then `m` once the firmware has taken that `p`, then `pos` again. A refusal holds
+// targets back until the caller has taken it (take_hand_error). Targets are a mailbox: only the
+// latest is ever sent, so a slow link delays motion but never replays stale targets; hold() and every bring-up empty it, so nothing waiting goes out
 // after a fault or a reconnect, not even the `m` of a `p` that was on the line when hold() came.
 
+#include "joint_reading_gate.hpp"
 #include "link_phase.hpp"
+#include "pace.hpp"
 
 #include "sdh/link/byte_channel.hpp"
 #include "sdh/link/sdh2_exchange.hpp"
@@ -57,7 +60,8 @@ struct HandError {
 
 struct JointLinkCounters {
   std::uint64_t bringups = 0;       ///< bring-ups started (the first and every reconnect)
-  std::uint64_t readings = 0;       ///< `pos` replies taken
+  std::uint64_t exchanges = 0;      ///< requests answered by the hand (refusals included)
+  std::uint64_t readings = 0;       ///< `pos` replies believed (JointReadingGate)
   std::uint64_t target_writes = 0;  ///< `p` + `m` cycles completed
   std::uint64_t hand_errors = 0;    ///< requests the firmware refused
   std::uint64_t failed_requests = 0;  ///< requests that got no reply after every attempt
@@ -77,8 +81,12 @@ class JointLink {
  public:
   explicit JointLink(const JointLinkConfig& config = {});
 
-  /// One tick: handles replies, starts the next request. `now_s` is monotonic.
-  void poll(double now_s, link::ByteChannel& channel);
+  /// Handles replies and puts the requests they lead to on the line, then (with `start_cycle`)
+  /// the next cycle when the line is free. `now_s` is monotonic. Called at the control tick and
+  /// between ticks at the link's service rate, so that each request leaves as soon as the reply
+  /// before it has come; the control tick calls it first without `start_cycle`, so that targets
+  /// the core computes then find the line free.
+  void poll(double now_s, link::ByteChannel& channel, bool start_cycle = true);
 
   /// The latest targets for the four modelled axes; sent when the link is up and they differ from
   /// what was sent last. The other axes keep what the firmware held at bring-up (the base at 90°).
@@ -106,7 +114,7 @@ class JointLink {
   /// grasp from before a restart is held with.
   const OpposedJoints& held_targets() const { return held_targets_; }
 
-  /// The latest reading and when it arrived; nullopt before the first.
+  /// The latest reading believed and when it arrived; nullopt before the first.
   const std::optional<SdhAxesDeg>& angles_deg() const { return angles_deg_; }
   double reading_s() const { return reading_s_; }
 
@@ -114,7 +122,10 @@ class JointLink {
   std::optional<HandError> take_hand_error();
 
   const JointLinkCounters& counters() const { return counters_; }
+  const TargetsProgress& progress() const { return progress_; }
   const sdh2::Exchange& exchange() const { return exchange_; }
+  /// The readings not believed: how many, the latest, and how many of the last few.
+  const JointReadingGate& reading_gate() const { return reading_gate_; }
 
  private:
   enum class Step : std::uint8_t {
@@ -131,6 +142,14 @@ class JointLink {
   void submit_cycle(double now_s);
   /// `m`'s answer: when the move it started ends.
   void take_move_duration(const sdh2::Reply& reply, double now_s);
+  /// After each exchange poll: a `p` of targets that has just gone on the line.
+  void note_targets_sent();
+  /// Takes a `pos` reply's angles when the gate believes them.
+  void take_reading(const SdhAxesDeg& angles, double now_s);
+  /// What the hand may be doing now: moving at its moves' velocities from the last targets it
+  /// moved to towards the latest written, while a move may be under way (targets on their way,
+  /// the last `m`'s duration not yet over, the base turning); else still.
+  JointReadingGate::Motion possible_motion(double now_s) const;
   /// The base's angle at the last reading is the opposed posture's.
   bool base_opposed() const;
 
@@ -147,8 +166,11 @@ class JointLink {
   SdhAxesDeg max_deg_{};
   SdhAxesDeg velocity_limits_deg_s_{};
   SdhAxesDeg acceleration_limits_deg_s2_{};
+  SdhAxesDeg move_velocities_deg_s_{};  ///< as set at bring-up (`v`)
   /// All seven axes as they will be written: the held axes, the base, and the core's targets.
   SdhAxesDeg command_deg_{};
+  /// All seven axes as the last `m` the firmware took (or the bring-up found) moved them to.
+  SdhAxesDeg moved_command_deg_{};
   OpposedJoints held_targets_{};
   bool all_powered_ = false;   ///< every axis powered, by the bring-up's `power` read
   AxesState axes_ = AxesState::off;
@@ -157,15 +179,18 @@ class JointLink {
   OpposedJoints wanted_{};
   bool have_wanted_ = false;
   OpposedJoints sending_{};  ///< the targets of the `p` + `m` on the line
+  std::uint64_t sending_generation_ = 0;  ///< their generation (TargetsProgress)
   OpposedJoints sent_{};     ///< the targets of the last `m` the firmware took
   bool have_sent_ = false;
   double move_end_s_ = 0.0;  ///< when the move the last `m` started ends
   int silent_requests_ = 0;  ///< requests in a row that got no reply
 
+  JointReadingGate reading_gate_;
   std::optional<SdhAxesDeg> angles_deg_;
   double reading_s_ = 0.0;
   std::optional<HandError> hand_error_;
   JointLinkCounters counters_{};
+  TargetsProgress progress_{};
 };
 
 }  // namespace sdh::daemon

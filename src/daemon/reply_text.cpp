@@ -143,14 +143,15 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        number("p50", loop.wakeup_p50_us) + "," + number("p99", loop.wakeup_p99_us) + "," +
        number("max", loop.wakeup_max_us) + "},\"loop_us\":{" + number("p50", loop.loop_p50_us) + "," +
        number("p99", loop.loop_p99_us) + "," + number("max", loop.loop_max_us) + "}}";
-  s += ",\"counters\":{" + field("joint_readings", loop.joint_link.readings) + "," +
+  s += ",\"counters\":{" + field("joint_exchanges", loop.joint_link.exchanges) + "," +
+       field("joint_readings", loop.joint_link.readings) + "," +
        field("joint_target_writes", loop.joint_link.target_writes) + "," +
        field("joint_bringups", loop.joint_link.bringups) + "," + field("joint_hand_errors", loop.joint_link.hand_errors) +
        "," + field("joint_failed_requests", loop.joint_link.failed_requests) + "," +
        field("joint_implausible_durations", loop.joint_link.implausible_durations) + "," +
        field("joint_retries", loop.joint_retries) + "," + field("joint_timeouts", loop.joint_timeouts) + "," +
        field("joint_crc_errors", loop.joint_crc_errors) + "," + field("joint_crc_refusals", loop.joint_crc_refusals) +
-       "," +
+       "," + field("joint_readings_rejected", loop.joint_readings_rejected) + "," +
        field("tactile_frames", loop.tactile_frames) + "," + field("tactile_invalid_frames", loop.tactile_invalid_frames) +
        "," + field("tactile_restarts", loop.tactile_restarts) + "," +
        field("telemetry_dropped", loop.telemetry_dropped) + "," + field("connections", server.connections) + "," +

@@ -10,6 +10,7 @@
 
 #include "sdh/link/memory_channel.hpp"
 #include "sdh/sim/dsacon_server.hpp"
+#include "sdh/sim/fault_channel.hpp"
 #include "sdh/sim/scenario.hpp"
 #include "sdh/sim/sdh2_server.hpp"
 #include "sdh/sim/simulator.hpp"
@@ -31,7 +32,8 @@ struct LockstepRig {
   explicit LockstepRig(const sim::Scenario& scenario, daemon::DaemonConfig daemon_config = {},
                        const sim::Sdh2ServerConfig& firmware = {}, const sim::SimConfig& sim_config = {});
 
-  /// One physics millisecond, the servers unless silenced, and the control tick when it is due.
+  /// One physics millisecond, the servers unless silenced, and the control tick when it is due,
+  /// or else the joint link's service between ticks (the physics step is kLinkServicePeriod_s).
   void step();
 
   /// Steps until `done()` or `timeout_s` of simulated time; returns whether done() came true.
@@ -50,6 +52,10 @@ struct LockstepRig {
   /// What the socket thread would do with the queues: keep the newest of each.
   void drain();
 
+  /// From now on the joint link's bytes pass a FaultChannel on the hand's side (`outgoing`: the
+  /// replies, `incoming`: the requests), as sdh-sim's --corrupt-rate and the like put it there.
+  void inject_joint_faults(const sim::FaultConfig& faults);
+
   /// SDH_TEST_TRACE=1 prints every tenth telemetry line with the ground truth, for debugging.
   void print_trace(const daemon::Telemetry& t) const;
 
@@ -64,6 +70,7 @@ struct LockstepRig {
   link::MemoryPipe tactile_pipe;
   daemon::ControlQueues queues;
   std::unique_ptr<daemon::ControlTick> control;
+  std::optional<sim::FaultChannel> joint_faults;
   bool joints_silent = false;
   bool joints_bus_off = false;  ///< what the joint link's CAN controller reports
   bool tactile_silent = false;
@@ -74,6 +81,9 @@ struct LockstepRig {
   /// Called around each control tick (the allocation test counts there).
   std::function<void()> before_tick;
   std::function<void()> after_tick;
+  /// Called around each service of the links between ticks.
+  std::function<void()> before_service;
+  std::function<void()> after_service;
   std::array<int, 16> events{};  ///< telemetry records seen, by event code
 };
 
