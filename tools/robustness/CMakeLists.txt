@@ -9,3 +9,7 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 add_executable(sdh-robustness robustness_main.cpp)
 target_link_libraries(sdh-robustness PRIVATE sdh_robustness CLI11::CLI11 Threads::Threads sdh_version)
+
+# Component "sim", beside the emulator whose physics its episodes run on.
+include(GNUInstallDirs)
+install(TARGETS sdh-robustness RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT sim)
