@@ -8,9 +8,10 @@ namespace sdh::daemon {
 
 namespace {
 
-constexpr std::array<std::pair<std::string_view, Verb>, 9> kVerbs{{
+constexpr std::array<std::pair<std::string_view, Verb>, 10> kVerbs{{
     {"close", Verb::close}, {"open", Verb::open}, {"cw", Verb::cw}, {"ccw", Verb::ccw}, {"stop", Verb::stop},
     {"status", Verb::status}, {"watch", Verb::watch}, {"clear", Verb::clear}, {"help", Verb::help},
+    {"dump", Verb::dump},
 }};
 
 bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
@@ -86,6 +87,7 @@ const char* to_string(CommandError error) {
     case CommandError::not_ready: return "not_ready";
     case CommandError::busy: return "busy";
     case CommandError::not_allowed: return "not_allowed";
+    case CommandError::dump_failed: return "dump_failed";
   }
   return "unknown";
 }

@@ -2,7 +2,7 @@
 #pragma once
 // The command socket's line protocol, parsed: one command per line, words separated by blanks.
 //
-//   close | open | cw [n] | ccw [n] | stop | status [--json] | watch | clear | help
+//   close | open | cw [n] | ccw [n] | stop | status [--json] | watch | clear | dump | help
 //
 // Replies are `ok ...` or `err CODE message`; the codes of the errors found here are below and
 // never renumbered. Parsing is allocation-free so a client thread can serve many clients.
@@ -14,7 +14,7 @@
 
 namespace sdh::daemon {
 
-enum class Verb : std::uint8_t { close, open, cw, ccw, stop, status, watch, clear, help };
+enum class Verb : std::uint8_t { close, open, cw, ccw, stop, status, watch, clear, help, dump };
 
 /// Stable codes of `err CODE message` replies (README "The command socket"). The first three
 /// are found here; the others by the control thread.
@@ -29,6 +29,7 @@ enum class CommandError : std::uint8_t {
   not_ready = 8,       ///< a motion command before the hand is up
   busy = 9,            ///< the queue to the control thread is full
   not_allowed = 10,    ///< a read-only connection, or one in a control slot, sent what it may not
+  dump_failed = 11,    ///< `dump`: the flight recorder's file could not be written
 };
 const char* to_string(CommandError error);
 

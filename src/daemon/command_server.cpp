@@ -382,6 +382,23 @@ void CommandServer::drain_control_queues() {
   }
 }
 
+void CommandServer::answer(std::uint64_t request_id, std::string text) {
+  const auto owner = request_client_.find(request_id);
+  if (owner == request_client_.end()) return;
+  const std::uint64_t number = owner->second;
+  request_client_.erase(owner);
+  const auto it = clients_.find(number);
+  if (it == clients_.end() || it->second->closed) return;
+  for (Client::Slot& slot : it->second->slots) {
+    if (!slot.ready && slot.request == request_id) {
+      slot.text = std::move(text);
+      slot.ready = true;
+      break;
+    }
+  }
+  flush(*it->second);
+}
+
 void CommandServer::flush(Client& client) {
   // Replies leave in command order: a ready one behind one still waiting waits too, and one that
   // does not fit the output buffer waits for the client to read (its commands wait meanwhile).

@@ -89,6 +89,10 @@ class CommandServer {
   /// answered not_ready here.
   void set_control_running(bool running) { control_running_ = running; }
 
+  /// Answers a request the control thread took without a reply of its own (a `dump`, which the
+  /// flight recorder's writer answers once the file is written); nothing when its client left.
+  void answer(std::uint64_t request_id, std::string text);
+
   /// Called with every telemetry record drained, in order (the journal's log of events).
   void set_telemetry_observer(std::function<void(const Telemetry&)> observer) { observer_ = std::move(observer); }
 

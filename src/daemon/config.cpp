@@ -509,6 +509,18 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
     }
     socket.refuse_unknown();
   }
+  {
+    Section recorder = top.section("recorder");
+    // At least a second, to hold a turn step and what led to it; at most a minute, some 3.5 MB at
+    // 100 Hz (35 MB at 1000 Hz), allocated and locked at start.
+    recorder.number("seconds", c.recorder_seconds, [](double v) { return v >= 1 && v <= 60; }, "from 1 to 60");
+    recorder.text("directory", c.recorder_directory);
+    recorder.integer("max_files", c.recorder_max_files, 1, 1000);
+    if (!recorder.refused("directory") && c.recorder_directory.front() != '/') {
+      recorder.fail_here("directory", "must be an absolute path (got \"" + c.recorder_directory + "\")");
+    }
+    recorder.refuse_unknown();
+  }
   top.refuse_unknown();
 
   // What no single key can say, as the core defines it: the last guard, once every key is right

@@ -75,6 +75,12 @@ struct DaemonConfig {
   double socket_idle_timeout_s = 120.0;
   double socket_max_accepts_per_s = 50.0;
   std::string socket_control_group = "sdh-teleop";
+  /// The flight recorder (README "Flight recorder"): the last recorder_seconds of ticks in a ring
+  /// of recorder_seconds × loop_rate_hz records (about 0.6 kB each, allocated at start), dumped
+  /// into recorder_directory (the unit's StateDirectory) keeping the newest recorder_max_files.
+  double recorder_seconds = 10.0;
+  std::string recorder_directory = "/var/lib/sdh-teleop/flight";
+  int recorder_max_files = 20;
 };
 
 struct ConfigResult {

@@ -39,6 +39,10 @@ bool holding(State state) {
 
 Command turn_of(Verb verb) { return verb == Verb::cw ? Command::turn_cw : Command::turn_ccw; }
 
+std::size_t recorder_capacity(const DaemonConfig& config) {
+  return static_cast<std::size_t>(std::ceil(config.recorder_seconds * config.loop_rate_hz));
+}
+
 }  // namespace
 
 ControlTick::ControlTick(const DaemonConfig& config, ControlQueues& queues)
@@ -47,7 +51,8 @@ ControlTick::ControlTick(const DaemonConfig& config, ControlQueues& queues)
       core_(config.core),
       joint_link_(joint_config(config)),
       tactile_link_(tactile_config(config)),
-      turns_(config.max_queued_steps) {}
+      turns_(config.max_queued_steps),
+      recorder_(recorder_capacity(config)) {}
 
 void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
   ++counters_.ticks;
@@ -58,6 +63,10 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
   tactile_link_.poll(now_s, tactile.channel);
   const std::optional<HandError> hand_refusal = joint_link_.take_hand_error();
   if (hand_refusal) last_hand_error_ = *hand_refusal;
+
+  recording_ = recorder_.recording();
+  dump_due_.reset();
+  dump_request_.reset();
 
   const Inputs fresh = make_inputs(now_s);
   if (!ready_ && joint_link_.phase() == LinkPhase::up && tactile_link_.has_contacts()) ready_ = true;
@@ -72,13 +81,24 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
     if (const std::optional<Command> turn = turns_.pop()) in.command = *turn;
   }
 
+  std::uint8_t record_flags = 0;
+  OpposedJoints held_targets{};
   if (ready_ && may_step(in.command)) {
+    record_flags |= kStepped;
     if (fresh_core_) {
       // A new core (start-up, or a clear): it takes over a grasp the firmware holds.
       fresh_core_ = false;
-      if (core_.resume_grasp(in, joint_link_.firmware_targets())) resumed_grasp_ = true;
+      record_flags |= kFreshCore;
+      held_targets = joint_link_.firmware_targets();
+      if (core_.resume_grasp(in, held_targets)) {
+        resumed_grasp_ = true;
+        record_flags |= kResumed;
+      }
+    } else if (recording_) {
+      recorder_.checkpoint(core_);  // the core as this step finds it, when a copy is due
     }
     last_out_ = core_.step(in);
+    if (last_out_.event == Event::object_lost) want_dump(DumpCause::object_lost);
     ++counters_.core_steps;
     if (last_out_.targets_changed) joint_link_.set_targets(last_out_.targets);
     if (last_out_.event == Event::turn_refused || !holding(last_out_.state)) cancel_turns();
@@ -101,6 +121,7 @@ void ControlTick::run(double now_s, LinkIo joints, LinkIo tactile) {
     reply(r);
   }
   publish(in, now_s, joints, tactile);
+  record(in, now_s, joints, tactile, record_flags, held_targets);
   if (++ticks_since_report_ >= static_cast<std::uint64_t>(config_.loop_rate_hz / kReportsPerSecond)) {
     ticks_since_report_ = 0;
     report();
@@ -157,11 +178,15 @@ FaultSet ControlTick::present_causes(double now_s, const LinkIo& joints, const L
 
 void ControlTick::latch(FaultSet causes) {
   causes_ = causes;
+  const FaultSet before = faults_;
   const bool was_clear = faults_.empty();
   for (const Fault fault : kAllFaults) {
     if (causes.has(fault)) faults_.add(fault);
   }
   if (was_clear && !faults_.empty()) cancel_turns();
+  for (const Fault fault : kAllFaults) {
+    if (causes.has(fault) && !before.has(fault)) want_dump(DumpCause::fault);
+  }
 }
 
 std::optional<ControlTick::CoreRequest> ControlTick::take_requests() {
@@ -198,6 +223,18 @@ std::optional<ControlTick::CoreRequest> ControlTick::take_requests() {
         break;
       }
       case Verb::clear: answer_clear(*request); break;
+      case Verb::dump:
+        // Answered by the socket thread once the file is written; busy when it is writing one.
+        if (recording_ && !dump_request_) {
+          dump_request_ = request->id;
+          want_dump(DumpCause::request);
+        } else {
+          OperatorReply r = reply_to(*request);
+          r.ok = false;
+          r.error = CommandError::busy;
+          reply(r);
+        }
+        break;
       case Verb::cw:
       case Verb::ccw: answer_turn(*request); break;
       case Verb::close:
@@ -342,6 +379,36 @@ void ControlTick::publish(const Inputs& in, double now_s, const LinkIo& joints, 
   telemetry_.joints_age_s = in.joints_age_s;
   telemetry_.tactile_age_s = in.tactile_age_s;
   if (!queues_.telemetry.try_push(telemetry_)) ++counters_.telemetry_dropped;
+}
+
+void ControlTick::record(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile,
+                         std::uint8_t flags, const OpposedJoints& held_targets) {
+  if (!recording_) {  // frozen: the socket thread is writing the ring
+    if (dump_due_) ++counters_.dumps_missed;
+    return;
+  }
+  TickRecord r;
+  r.tick = counters_.ticks;
+  r.now_s = now_s;
+  r.flags = flags;
+  r.faults = faults_;
+  r.causes = causes_;
+  r.joint_link = joint_link_.phase();
+  r.tactile_link = tactile_link_.phase();
+  r.axes = joint_link_.axes();
+  r.joints_bus_off = joints.bus_off;
+  r.tactile_bus_off = tactile.bus_off;
+  r.queued_steps = turns_.steps();
+  r.held_targets = held_targets;
+  r.in = in;
+  r.out = last_out_;
+  recorder_.record(r);
+  if (dump_due_) recorder_.freeze(*dump_due_, dump_request_);
+}
+
+void ControlTick::want_dump(DumpCause cause) {
+  // A fault outweighs a lost object, which outweighs a request: the file is named by the cause.
+  if (!dump_due_ || static_cast<int>(cause) < static_cast<int>(*dump_due_)) dump_due_ = cause;
 }
 
 void ControlTick::report() {

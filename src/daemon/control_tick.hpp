@@ -27,10 +27,15 @@
 //   place, a stop drops it (the power-on and the base's turn under way finish, as a step in
 //   motion does), and a fault latched or the joint link lost drops it too: nothing it asked for
 //   happens after a clear or a reconnect unless asked again.
+// - Every tick goes into the flight recorder's ring (flight_recorder.hpp) while it is not frozen:
+//   the core's inputs and outputs, its links and faults. A fault latched, the object lost or a
+//   `dump` request freezes it at the end of the tick, for the socket thread to write; a `dump`
+//   while it is frozen is answered busy.
 
 #include "config.hpp"
 #include "control_messages.hpp"
 #include "faults.hpp"
+#include "flight_recorder.hpp"
 #include "joint_link.hpp"
 #include "tactile_link.hpp"
 #include "turn_queue.hpp"
@@ -59,6 +64,7 @@ struct ControlCounters {
   std::uint64_t telemetry_dropped = 0;  ///< the telemetry queue was full
   std::uint64_t replies_dropped = 0;    ///< the reply queue was full: that client sees no answer
   std::uint64_t steps_cancelled = 0;    ///< waiting turn steps dropped by stop, faults, refusals
+  std::uint64_t dumps_missed = 0;       ///< a dump was due while the recorder wrote the last one
 };
 
 class ControlTick {
@@ -82,6 +88,9 @@ class ControlTick {
   const Outputs& last_outputs() const { return last_out_; }
   const ControlCounters& counters() const { return counters_; }
   int queued_steps() const { return turns_.steps(); }
+  /// The flight recorder's ring: the socket thread writes it out while it is frozen (and only
+  /// then touches it; see flight_recorder.hpp).
+  FlightRecorder& recorder() { return recorder_; }
 
  private:
   Inputs make_inputs(double now_s) const;
@@ -109,6 +118,11 @@ class ControlTick {
   /// The joint link is up, and neither silent nor on a controller in bus-off now.
   bool joint_link_carries() const;
   void publish(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile);
+  /// This tick into the ring, then a freeze when a dump is due.
+  void record(const Inputs& in, double now_s, const LinkIo& joints, const LinkIo& tactile, std::uint8_t flags,
+              const OpposedJoints& held_targets);
+  /// A dump is due at the end of this tick: the weightiest cause wins, a request rides along.
+  void want_dump(DumpCause cause);
   void report();
 
   DaemonConfig config_;
@@ -133,6 +147,10 @@ class ControlTick {
 
   Outputs last_out_{};
   Telemetry telemetry_{};
+  FlightRecorder recorder_;
+  bool recording_ = false;  ///< the ring took records at the start of this tick
+  std::optional<DumpCause> dump_due_;
+  std::optional<std::uint64_t> dump_request_;
   std::uint64_t ticks_since_report_ = 0;
   ControlCounters counters_{};
 };

@@ -86,6 +86,9 @@ std::string operator_reply(const OperatorReply& r) {
     case CommandError::refused: return err(r.error, verb + " refused: " + to_string(r.refusal));
     case CommandError::fault_persists: return err(r.error, "still present: " + fault_causes(r.faults));
     case CommandError::not_ready: return err(r.error, verb + " refused: the hand is not up yet");
+    case CommandError::busy:
+      if (r.verb == Verb::dump) return err(r.error, "dump not taken: the flight recorder is writing a dump; try again");
+      return err(r.error, verb + ": " + to_string(r.error));
     default: return err(r.error, verb + ": " + to_string(r.error));
   }
 }
@@ -98,7 +101,7 @@ std::string not_allowed_reply(Verb verb, const std::string& why) {
   return err(CommandError::not_allowed, std::string(to_string(verb)) + " not allowed: " + why);
 }
 
-std::string help_reply() { return "ok close open cw [n] ccw [n] stop status [--json] watch clear help\n"; }
+std::string help_reply() { return "ok close open cw [n] ccw [n] stop status [--json] watch clear dump help\n"; }
 
 std::string watch_reply() { return "ok watch\n"; }
 

@@ -12,6 +12,7 @@
 #include "config.hpp"
 #include "control_thread.hpp"
 #include "control_tick.hpp"
+#include "dump_writer.hpp"
 #include "hand_transport.hpp"
 #include "journal_log.hpp"
 #include "listen_socket.hpp"
@@ -28,6 +29,7 @@
 #include <sys/signalfd.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -88,6 +90,11 @@ std::optional<Arguments> parse_arguments(int argc, char** argv, int& status) {
 }
 
 double now_s() { return static_cast<double>(rt::monotonic_ns()) * 1e-9; }
+
+/// The wall clock, for the flight recorder's file names.
+double unix_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
 /// SIGTERM and SIGINT arrive on a descriptor the main loop reads, never in a handler.
 int signal_descriptor() {
@@ -259,11 +266,19 @@ int run(const Arguments& args) {
   std::string status;
   TelemetryLog telemetry_log(joints->description(), tactile->description(), kSilentLinkReport_s);
   server.set_telemetry_observer([&telemetry_log](const Telemetry& t) { telemetry_log.update(t); });
+  // The flight recorder's files: written here, on this thread, whenever the control thread has
+  // frozen its ring (a fault latched, the object lost, `dump`).
+  DumpWriter dumps(config.recorder_directory, static_cast<std::size_t>(config.recorder_max_files), config.core,
+                   config.loop_rate_hz);
   bool resumed_logged = false;
   std::uint64_t crc_errors_logged = 0, crc_refusals_logged = 0;
   double next_crc_report_s = 0.0;
   while (!stop_requested(signal_fd)) {
     server.poll(kPollMs);
+    if (const std::optional<DumpResult> dump = dumps.poll(tick->recorder(), unix_s())) {
+      journal_log(dump->ok ? LogPriority::notice : LogPriority::err, DumpWriter::journal_line(*dump));
+      if (dump->request_id) server.answer(*dump->request_id, DumpWriter::reply(*dump));
+    }
     if (server.has_telemetry()) {
       const Telemetry& t = server.latest_telemetry();
       if (!ready && t.joint_link == LinkPhase::up && t.tactile_link == LinkPhase::up) {

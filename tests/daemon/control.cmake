@@ -4,6 +4,7 @@
 set(SDH_DAEMON_TEST_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 add_executable(daemon_control_tests ${SDH_DAEMON_TEST_DIR}/test_control_lockstep.cpp
+               ${SDH_DAEMON_TEST_DIR}/test_flight_recorder_lockstep.cpp
                ${SDH_DAEMON_TEST_DIR}/test_turn_queue.cpp ${SDH_DAEMON_TEST_DIR}/test_faults.cpp
                ${SDH_DAEMON_TEST_DIR}/test_command_server.cpp
                ${SDH_DAEMON_TEST_DIR}/test_pad_calibration_lockstep.cpp)
@@ -108,3 +109,13 @@ sdh_add_vcan_test(NAME "daemon: bitrate check on a CAN controller"
                   COMMAND ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-bitrate-check $<TARGET_FILE:sdh-teleopd>
                           $<TARGET_FILE:sdh-teleop> TIMEOUT 120)
 set_tests_properties("vcan: daemon: bitrate check on a CAN controller" PROPERTIES SKIP_RETURN_CODE 77)
+
+# The flight recorder's regression dumps of the core (tests/daemon/data/flight, README "Flight
+# recorder"): sessions recorded in lockstep, replayed by sdh-replay through this build's core,
+# bit for bit.
+file(GLOB SDH_FLIGHT_DUMPS ${SDH_DAEMON_TEST_DIR}/data/flight/*.sdhflt)
+foreach(dump IN LISTS SDH_FLIGHT_DUMPS)
+  get_filename_component(name ${dump} NAME_WE)
+  add_test(NAME "replay: ${name} bit for bit" COMMAND sdh-replay --verbose ${dump})
+  set_tests_properties("replay: ${name} bit for bit" PROPERTIES TIMEOUT 60)
+endforeach()

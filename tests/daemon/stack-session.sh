@@ -86,6 +86,8 @@ mode = "ignore"
 [socket]
 path = "$socket"
 group = ""
+[recorder]
+directory = "$work/flight"
 CONF
   "$daemon" --config "$work/sdh-teleopd.toml" --check-config >/dev/null || fail "the test's configuration is refused"
 }

@@ -157,7 +157,7 @@ TEST_CASE("the server answers help, status and bad lines itself, with stable cod
   client.send_text("help\nstatus\nfrobnicate\ncw 0\n\r\n   \nstatus --json\n");
   const auto lines = rig.serve(client, 5);
   REQUIRE(lines.size() == 5);
-  CHECK(lines[0] == "ok close open cw [n] ccw [n] stop status [--json] watch clear help");
+  CHECK(lines[0] == "ok close open cw [n] ccw [n] stop status [--json] watch clear dump help");
   CHECK(lines[1].rfind("ok state=init grasped=no phi_deg=0.000 force_n=0.00,0.00 faults=none links=down,down "
                        "axes=off after_axes=none queued=0",
                        0) == 0);

@@ -72,6 +72,9 @@ TEST_CASE("the shipped configuration file is the built-in defaults", "[config]")
   CHECK(d.pad_scale == std::array<double, 2>{1.0, 1.0});
   CHECK(c.socket_path == d.socket_path);
   CHECK(c.max_queued_steps == d.max_queued_steps);
+  CHECK(c.recorder_seconds == d.recorder_seconds);
+  CHECK(c.recorder_directory == d.recorder_directory);
+  CHECK(c.recorder_max_files == d.recorder_max_files);
 }
 
 TEST_CASE("a file that names the tactile port is the defaults otherwise, and single keys override them",
@@ -288,6 +291,12 @@ TEST_CASE("every safety value has a lower and an upper bound, each named with it
       {"[socket]\nidle_timeout_s = 1\n", "bad.toml:2:18: socket.idle_timeout_s: must be from 5 to 3600 (got 1)"},
       {"[socket]\nmax_clients = 0\n", "socket.max_clients: must be from 1 to 1024 (got 0)"},
       {"[socket]\nmax_accepts_per_s = 1e6\n", "socket.max_accepts_per_s: must be from 1 to 1000 (got 1e+06)"},
+      {"[recorder]\nseconds = 0.5\n", "bad.toml:2:11: recorder.seconds: must be from 1 to 60 (got 0.5)"},
+      {"[recorder]\nseconds = 3600\n", "recorder.seconds: must be from 1 to 60 (got 3600)"},
+      {"[recorder]\nmax_files = 0\n", "recorder.max_files: must be from 1 to 1000 (got 0)"},
+      {"[recorder]\nmax_files = 100000\n", "recorder.max_files: must be from 1 to 1000 (got 100000)"},
+      {"[recorder]\ndirectory = \"flight\"\n", "recorder.directory: must be an absolute path (got \"flight\")"},
+      {"[recorder]\ndirectory = \"\"\n", "recorder.directory: must not be empty"},
   };
   for (const auto& c : cases) {
     const ConfigResult r = parse(c.text);
@@ -298,7 +307,8 @@ TEST_CASE("every safety value has a lower and an upper bound, each named with it
   // The bounds themselves are taken.
   const ConfigResult edges = parse(
       "[params]\nfriction_coefficient = 1\nlost_after_s = 0.1\nmax_input_age_s = 1.0\n"
-      "[faults]\njoint_link_timeout_s = 5\ntactile_stale_s = 5\n[socket]\nidle_timeout_s = 5\nmax_clients = 1\n");
+      "[faults]\njoint_link_timeout_s = 5\ntactile_stale_s = 5\n[socket]\nidle_timeout_s = 5\nmax_clients = 1\n"
+      "[recorder]\nseconds = 60\nmax_files = 1\n");
   INFO(edges.error);
   CHECK(edges.config);
 }

@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // The control tick allocates nothing on the heap: over a whole session against the emulated hand
 // (bring-up, close, turns both ways, a fault and its clearing, open), counted around each tick
-// only, since the emulator and the test's own bookkeeping may allocate.
+// only, since the emulator and the test's own bookkeeping may allocate. The flight recorder records
+// every tick, freezes its ring for a fault and a `dump`, and records again once the writer (the
+// socket thread's, here between ticks) has written it.
 #include "allocation_counter.hpp"
 #include "control_rig.hpp"
+#include "dump_writer.hpp"
+#include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -11,12 +15,16 @@ using namespace daemon_test;
 
 TEST_CASE("the control tick makes no heap allocation over a whole session") {
   ControlRig rig("wood_cylinder");
+  sdh::test::TempDir dir;
+  DumpWriter writer(dir / "flight", 10, rig.config.core, rig.config.loop_rate_hz);
   std::size_t allocations = 0;
   int ticks = 0;
+  int dumps = 0;
   rig.before_tick = [] { sdh::test::start_counting_allocations(); };
   rig.after_tick = [&] {
     allocations += sdh::test::stop_counting_allocations();
     ++ticks;
+    if (const auto written = writer.poll(rig.control->recorder(), 1.7e9)) dumps += written->ok ? 1 : 0;
   };
   REQUIRE(rig.run_until(20.0, [&] { return rig.control->ready(); }));
   REQUIRE(rig.request(Verb::close).ok);
@@ -24,7 +32,10 @@ TEST_CASE("the control tick makes no heap allocation over a whole session") {
   REQUIRE(rig.request(Verb::ccw, 4).ok);
   rig.run_for(3.0);
   REQUIRE(rig.request(Verb::cw, 4).ok);
-  rig.run_for(3.0);
+  rig.run_for(1.0);
+  REQUIRE(rig.queues.requests.try_push(OperatorRequest{++rig.last_id, Verb::dump, 1}));
+  rig.run_for(2.0);
+  CHECK(dumps == 1);
   rig.tactile_silent = true;
   REQUIRE(rig.run_until(2.0, [&] { return !rig.control->faults().empty(); }));
   CHECK_FALSE(rig.request(Verb::clear).ok);
@@ -35,5 +46,7 @@ TEST_CASE("the control tick makes no heap allocation over a whole session") {
   REQUIRE(rig.request(Verb::open).ok);
   rig.run_for(3.0);
   CHECK(ticks > 1000);  // about 15 s at 100 Hz
+  CHECK(dumps == 2);     // the request's and the fault's
+  CHECK(rig.control->recorder().size() > 300);
   CHECK(allocations == 0);
 }

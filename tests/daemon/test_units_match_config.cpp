@@ -87,6 +87,9 @@ TEST_CASE("the units, snippets and default configuration agree", "[units]") {
   CHECK(service.at("Service.RuntimeDirectory") == socket_dir.filename().string());
   CHECK(service.at("Service.RuntimeDirectoryMode") == directory[2]);
   CHECK(service.at("Service.RuntimeDirectoryPreserve") == "yes");  // the socket unit's socket lives there
+  // The flight recorder's dumps go where the unit lets it write: within its StateDirectory.
+  const std::filesystem::path dumps(config.recorder_directory);
+  CHECK(dumps.parent_path() == std::filesystem::path("/var/lib") / service.at("Service.StateDirectory"));
   // Real time within the unit's limits.
   CHECK(std::stoi(service.at("Service.LimitRTPRIO")) >= config.realtime.priority);
   CHECK(service.at("Service.RestrictRealtime") == "no");
