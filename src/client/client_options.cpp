@@ -57,6 +57,7 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
        {Plain{Verb::close, "close the fingers on the object"}, Plain{Verb::open, "open the fingers"},
         Plain{Verb::stop, "drop the turn steps still waiting"},
         Plain{Verb::clear, "clear latched faults whose cause is gone"},
+        Plain{Verb::dump, "write the flight recorder's last seconds to a file on the daemon's side; prints its path"},
         Plain{Verb::help, "the daemon's list of commands"}}) {
     app.add_subcommand(to_string(p.verb), p.description);
   }
@@ -118,7 +119,7 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
   } else {
     o.mode = Mode::command;
     for (const Verb verb :
-         {Verb::close, Verb::open, Verb::cw, Verb::ccw, Verb::stop, Verb::status, Verb::clear, Verb::help}) {
+         {Verb::close, Verb::open, Verb::cw, Verb::ccw, Verb::stop, Verb::status, Verb::clear, Verb::help, Verb::dump}) {
       if (name == to_string(verb)) o.request.verb = verb;
     }
     o.request.steps = o.request.verb == Verb::cw ? cw_steps : o.request.verb == Verb::ccw ? ccw_steps : 1;

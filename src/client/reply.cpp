@@ -41,10 +41,10 @@ DaemonLine classify_line(std::string_view line) {
 
 const char* error_code_name(int code) {
   // Indexed by code; README, "The command socket".
-  static constexpr std::array<const char*, 11> kNames{
+  static constexpr std::array<const char*, 12> kNames{
       "unknown",    "unknown_command", "bad_argument",   "line_too_long", "faulted",
       "queue_full", "refused",         "fault_persists", "not_ready",     "busy",
-      "not_allowed",
+      "not_allowed", "dump_failed",
   };
   return code > 0 && code < static_cast<int>(kNames.size()) ? kNames[code] : "unknown";
 }
@@ -56,7 +56,8 @@ bool ok_answers(const Request& request, std::string_view ok_text) {
     case Verb::open:
     case Verb::stop:
     case Verb::watch:
-    case Verb::clear: return split_word(ok_text, to_string(request.verb), rest);
+    case Verb::clear:
+    case Verb::dump: return split_word(ok_text, to_string(request.verb), rest);
     case Verb::cw:
     case Verb::ccw:
       // "cw N queued=Q": N must be the steps asked for, or the reply belongs to another command.

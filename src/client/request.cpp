@@ -14,6 +14,7 @@ const char* to_string(Verb verb) {
     case Verb::watch: return "watch";
     case Verb::clear: return "clear";
     case Verb::help: return "help";
+    case Verb::dump: return "dump";
   }
   return "unknown";
 }

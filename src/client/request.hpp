@@ -8,7 +8,7 @@
 
 namespace sdh::client {
 
-enum class Verb : std::uint8_t { close, open, cw, ccw, stop, status, watch, clear, help };
+enum class Verb : std::uint8_t { close, open, cw, ccw, stop, status, watch, clear, help, dump };
 
 /// The protocol's bound on the steps of one `cw n` / `ccw n`; the daemon refuses larger bursts.
 constexpr int kMaxStepsPerTurnCommand = 100;

@@ -34,6 +34,7 @@ TEST_CASE("each command becomes its request", "[client][options]") {
   CHECK(ok({"stop"}).request == Request{Verb::stop});
   CHECK(ok({"clear"}).request == Request{Verb::clear});
   CHECK(ok({"help"}).request == Request{Verb::help});
+  CHECK(ok({"dump"}).request == Request{Verb::dump});
   CHECK(ok({"cw"}).request == Request{Verb::cw, 1});
   CHECK(ok({"cw", "7"}).request == Request{Verb::cw, 7});
   CHECK(ok({"ccw", "100"}).request == Request{Verb::ccw, 100});

@@ -36,8 +36,9 @@ TEST_CASE("error codes have their README names", "[client][reply]") {
   CHECK(std::string(error_code_name(6)) == "refused");
   CHECK(std::string(error_code_name(9)) == "busy");
   CHECK(std::string(error_code_name(10)) == "not_allowed");
+  CHECK(std::string(error_code_name(11)) == "dump_failed");
   CHECK(std::string(error_code_name(0)) == "unknown");
-  CHECK(std::string(error_code_name(11)) == "unknown");
+  CHECK(std::string(error_code_name(12)) == "unknown");
 }
 
 TEST_CASE("an ok reply answers only its own command", "[client][reply]") {
@@ -47,6 +48,8 @@ TEST_CASE("an ok reply answers only its own command", "[client][reply]") {
   CHECK(ok_answers({Verb::stop}, "stop cancelled=4"));
   CHECK(ok_answers({Verb::watch}, "watch"));
   CHECK(ok_answers({Verb::clear}, "clear"));
+  CHECK(ok_answers({Verb::dump}, "dump /var/lib/sdh-teleop/flight/f.sdhflt records=700 seconds=7.00"));
+  CHECK_FALSE(ok_answers({Verb::dump}, "clear"));
   CHECK(ok_answers({Verb::cw, 3}, "cw 3 queued=7"));
   CHECK_FALSE(ok_answers({Verb::cw, 3}, "cw 1 queued=7"));
   CHECK_FALSE(ok_answers({Verb::cw, 3}, "ccw 3 queued=7"));
