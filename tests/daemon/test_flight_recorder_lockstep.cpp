@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // The flight recorder in the control tick against the emulated hand in lockstep: a dump asked for
 // on the socket and one written when a fault latches, each run back through a new core and
-// compared bit for bit, and not identical once one recorded input is altered. Also the sessions
-// recorded from a fresh core that tests/daemon/data/flight keeps as regression tests of the core:
-// SDH_RECORD_FLIGHTS=DIR writes them into DIR (README "Flight recorder", re-recording).
+// compared bit for bit, and not identical once one recorded input is altered; one when the core
+// loses the object. Also the sessions that tests/daemon/data/flight keeps as regression tests of
+// the core: SDH_RECORD_FLIGHTS=DIR writes them into DIR (README "Flight recorder", re-recording).
 #include "control_rig.hpp"
 #include "dump_writer.hpp"
 #include "flight_file.hpp"
@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -155,6 +156,43 @@ TEST_CASE("a fault latching writes a dump of the seconds before it, and a dump a
   REQUIRE(rig.control->recorder().size() >= 99);
   CHECK((rig.control->recorder().record(50).flags & kStepped) == 0);
   CHECK(rig.control->counters().dumps_missed == 0);
+}
+
+TEST_CASE("an object lost writes a dump ending at the tick the core said so", "[recorder]") {
+  sdh::test::TempDir dir;
+  DaemonConfig config;
+  config.recorder_seconds = 3.0;
+  ControlRig rig("wood_cylinder", config);
+  DumpWriter writer(dir / "flight", 5, rig.config.core, rig.config.loop_rate_hz);
+  grasp(rig);
+  rig.run_for(0.5);
+  // The hand opens behind the daemon's back, as fingers pushed open would, and keeps opening
+  // whatever the daemon sends: the object falls from the pads, and the core loses it.
+  sim::AxisValues open_deg = rig.joints.actual_angles_deg();
+  for (const int axis : {1, 5}) open_deg[static_cast<std::size_t>(axis)] = -30.0;
+  for (const int axis : {2, 6}) open_deg[static_cast<std::size_t>(axis)] = 0.0;
+  const auto keep_open = [&] {
+    if (std::abs(rig.simulator.controller().target_rad(1) - deg_to_rad(-30.0)) < 1e-9) return;
+    rig.joints.set_target_angles_deg(open_deg);
+    rig.joints.start_move();
+  };
+  const bool frozen = rig.run_until(5.0, [&] {
+    keep_open();
+    return rig.control->recorder().frozen();
+  });
+  INFO("state " << to_string(rig.state()) << ", force " << rig.telemetry().grasp_force_n << " N, faults "
+                << fault_names(rig.telemetry().faults) << ", dropped " << rig.dropped() << ", lost "
+                << rig.count(Event::object_lost));
+  REQUIRE(frozen);
+  CHECK(rig.control->recorder().cause() == DumpCause::object_lost);
+  const std::optional<DumpResult> written = writer.poll(rig.control->recorder(), 1.7e9);
+  REQUIRE(written);
+  REQUIRE(written->ok);
+  CHECK(written->path.find("-object_lost.sdhflt") != std::string::npos);
+  const FlightDump dump = read_back(written->path);
+  CHECK(dump.records.back().out.event == Event::object_lost);
+  CHECK(count_events(dump, Event::object_lost) == 1);
+  check_identical(dump);
 }
 
 TEST_CASE("the regression sessions replay bit for bit (SDH_RECORD_FLIGHTS=DIR keeps them)", "[recorder]") {
