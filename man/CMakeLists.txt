@@ -4,6 +4,7 @@
 # tests/man/man.cmake renders each one and checks it against its program's --help.
 include(GNUInstallDirs)
 install(FILES sdh-teleopd.8 DESTINATION ${CMAKE_INSTALL_MANDIR}/man8 COMPONENT service)
+install(FILES sdh-replay.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT service)
 install(FILES sdh-teleopd.toml.5 DESTINATION ${CMAKE_INSTALL_MANDIR}/man5 COMPONENT service)
 install(FILES sdh-teleop.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT client)
 install(FILES sdh-candump.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT tools)

@@ -2,7 +2,7 @@
 # The manual pages (man/): each renders with man -l without a warning, names every option and
 # subcommand its program's --help lists, and the configuration's page every key of the shipped
 # file, so that neither can drift from the code. Included from tests/CMakeLists.txt.
-set(sdh_man_pages sdh-teleopd:sdh-teleopd.8 sdh-teleop:sdh-teleop.1 sdh-candump:sdh-candump.1 sdh-sim:sdh-sim.1
+set(sdh_man_pages sdh-teleopd:sdh-teleopd.8 sdh-replay:sdh-replay.1 sdh-teleop:sdh-teleop.1 sdh-candump:sdh-candump.1 sdh-sim:sdh-sim.1
     sdh-robustness:sdh-robustness.1)
 foreach(pair ${sdh_man_pages})
   string(REPLACE ":" ";" pair "${pair}")
