@@ -36,6 +36,12 @@ if(SDH_SANITIZE)
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
   add_link_options(-fsanitize=address,undefined)
+  if(SDH_FUZZ)
+    # Every library of the fuzz build carries libFuzzer's coverage counters, not only the
+    # targets' own files: without them the fuzzers are blind inside the parsers they call. The
+    # targets alone link libFuzzer's main (-fsanitize=fuzzer, tests/fuzz/CMakeLists.txt).
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
