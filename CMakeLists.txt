@@ -18,8 +18,12 @@ option(SDH_WERROR "Treat warnings as errors (CI)" OFF)
 option(SDH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SDH_BENCHMARKS "Build the Google Benchmark targets" OFF)
 option(SDH_FUZZ "Build the libFuzzer targets (clang; implies the sanitizers)" OFF)
+option(SDH_TSAN "Build with ThreadSanitizer, for the tests labelled threads (not with SDH_SANITIZE)" OFF)
 if(SDH_FUZZ)
   set(SDH_SANITIZE ON)
+endif()
+if(SDH_TSAN AND SDH_SANITIZE)
+  message(FATAL_ERROR "SDH_TSAN cannot be combined with SDH_SANITIZE or SDH_FUZZ: one sanitizer runtime per process")
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -42,6 +46,14 @@ if(SDH_SANITIZE)
     # targets alone link libFuzzer's main (-fsanitize=fuzzer, tests/fuzz/CMakeLists.txt).
     add_compile_options(-fsanitize=fuzzer-no-link)
   endif()
+endif()
+if(SDH_TSAN)
+  # -O1 as for the other sanitizers. .ci/run builds only the target threads_tests, what the tests
+  # labelled threads run (the daemon's real-time and socket threads together), and runs just those.
+  # The heap-allocation counting tests stay out, as under SDH_SANITIZE: TSan replaces malloc.
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

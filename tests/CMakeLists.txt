@@ -24,7 +24,7 @@ catch_discover_tests(core_tests TEST_PREFIX "core: ")
 
 # Counts every heap allocation in the process, so it lives in its own binary. The sanitizers
 # replace malloc themselves, so this one is left out of sanitizer builds.
-if(NOT SDH_SANITIZE)
+if(NOT SDH_SANITIZE AND NOT SDH_TSAN)
 add_executable(core_allocation_tests core/test_allocations.cpp support/allocation_counter.cpp
   support/allocation_counter_check.cpp)
 target_link_libraries(core_allocation_tests PRIVATE sdh_core sdh_test_support catch_main)
@@ -40,7 +40,7 @@ target_link_libraries(link_tests PRIVATE sdh_transport sdh_bus_decoder catch_mai
 catch_discover_tests(link_tests TEST_PREFIX "link: ")
 # Counts every heap allocation in the process, so it lives in its own binary, left out of
 # sanitizer builds (the sanitizers replace malloc themselves).
-if(NOT SDH_SANITIZE)
+if(NOT SDH_SANITIZE AND NOT SDH_TSAN)
   add_executable(serial_allocation_tests link/test_serial_allocations.cpp support/allocation_counter.cpp
     support/allocation_counter_check.cpp)
   target_include_directories(serial_allocation_tests PRIVATE support daemon)
@@ -61,7 +61,10 @@ sdh_add_vcan_test(NAME "sdh-candump on live traffic" COMMAND ${CMAKE_CURRENT_SOU
 # Real-time support.
 add_executable(rt_tests rt/test_rt.cpp)
 target_link_libraries(rt_tests PRIVATE sdh_rt catch_main)
-catch_discover_tests(rt_tests TEST_PREFIX "rt: ")
+# The SPSC queue across two threads is what carries everything between the daemon's two threads:
+# label threads, for the ThreadSanitizer pass of CI (.ci/run).
+catch_discover_tests(rt_tests TEST_SPEC "~[threads]" TEST_PREFIX "rt: ")
+catch_discover_tests(rt_tests TEST_SPEC "[threads]" TEST_PREFIX "rt: " PROPERTIES LABELS threads)
 include(${CMAKE_SOURCE_DIR}/bench/tests/loop_latency_tests.cmake)
 include(${CMAKE_SOURCE_DIR}/vcan-sim/tests/physics/physics_tests.cmake)
 
@@ -80,3 +83,8 @@ include(client/client_tests.cmake)
 include(robustness/robustness.cmake)
 include(demo/demo.cmake)
 include(cli/cli.cmake)
+
+# What the tests labelled threads run (the daemon's real-time and socket threads together, and the
+# queue between them), and nothing else: the ThreadSanitizer pass of CI (.ci/run) builds just this.
+add_custom_target(threads_tests)
+add_dependencies(threads_tests rt_tests sdh-teleopd sdh-sim sdh-teleop)

@@ -19,7 +19,7 @@ catch_discover_tests(loop_latency_tests TEST_PREFIX "loop latency: ")
 
 # Counts every heap allocation in the process, so it lives in its own binary, left out of
 # sanitizer builds (the sanitizers replace malloc themselves).
-if(NOT SDH_SANITIZE)
+if(NOT SDH_SANITIZE AND NOT SDH_TSAN)
   add_executable(loop_latency_allocation_tests ${SDH_LOOP_LATENCY_TEST_DIR}/test_grasp_turn_tick.cpp
     ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp
     ${CMAKE_SOURCE_DIR}/tests/support/allocation_counter_check.cpp)

@@ -22,7 +22,7 @@ catch_discover_tests(daemon_turning_tests TEST_PREFIX "daemon turning: " PROPERT
 
 # Counts every heap allocation in the process, so it lives in its own binary, left out of
 # sanitizer builds (the sanitizers replace malloc themselves).
-if(NOT SDH_SANITIZE)
+if(NOT SDH_SANITIZE AND NOT SDH_TSAN)
   add_executable(daemon_control_allocation_tests ${SDH_DAEMON_TEST_DIR}/test_control_allocations.cpp
                  ${SDH_DAEMON_TEST_DIR}/../support/allocation_counter.cpp
                  ${SDH_DAEMON_TEST_DIR}/../support/allocation_counter_check.cpp)
@@ -46,7 +46,9 @@ endif()
 # A log line to a stderr nobody reads fails; it does not kill the daemon (SIGPIPE).
 add_test(NAME "daemon: a stderr nobody reads does not stop it"
          COMMAND ${SDH_DAEMON_TEST_DIR}/stderr-without-reader $<TARGET_FILE:sdh-teleopd>)
-set_tests_properties("daemon: a stderr nobody reads does not stop it" PROPERTIES TIMEOUT 60)
+# Label threads: the tests that run sdh-teleopd's real-time thread and its socket thread together,
+# which the ThreadSanitizer pass of CI (.ci/run) runs.
+set_tests_properties("daemon: a stderr nobody reads does not stop it" PROPERTIES TIMEOUT 60 LABELS threads)
 
 # The whole stack as three processes: sdh-sim, sdh-teleopd and sdh-teleop, on TCP loopback and on
 # vcan through the runner.
@@ -55,7 +57,7 @@ set(SDH_END_TO_END_SCENARIO ${CMAKE_SOURCE_DIR}/vcan-sim/scenarios/wood_cylinder
 add_test(NAME "daemon: end to end on tcp"
          COMMAND ${SDH_END_TO_END} tcp $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop>
                  ${SDH_END_TO_END_SCENARIO})
-set_tests_properties("daemon: end to end on tcp" PROPERTIES TIMEOUT 300)
+set_tests_properties("daemon: end to end on tcp" PROPERTIES TIMEOUT 300 LABELS threads)
 # The shipped file names a real hand's devices (can0, a /dev/serial/by-id/ placeholder), which a
 # test machine has not: it checks, and the daemon starts with the serial port missing.
 add_test(NAME "daemon: the shipped configuration without the hand's devices"
@@ -73,7 +75,7 @@ set_tests_properties("daemon: pad calibration with a mis-scaled emulated pad" PR
 add_test(NAME "daemon: no motion at start, motion after close"
          COMMAND ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-no-motion-at-start $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd>
                  $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO})
-set_tests_properties("daemon: no motion at start, motion after close" PROPERTIES TIMEOUT 180)
+set_tests_properties("daemon: no motion at start, motion after close" PROPERTIES TIMEOUT 180 LABELS threads)
 # The tactile link on a serial port as a real hand wires it, the emulator's end a pseudo-terminal
 # (joints on TCP: no guest): a session, and the USB-serial adapter pulled out and put back.
 foreach(mode IN ITEMS session unplug)
@@ -91,6 +93,9 @@ foreach(mode IN ITEMS session unplug corrupt)
                    $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO})
   set_tests_properties("daemon: joint link on a pseudo-terminal, ${mode}" PROPERTIES TIMEOUT 180)
 endforeach()
+# Both threads while the joint link is pulled out and put back, and while its bytes are corrupted.
+set_tests_properties("daemon: joint link on a pseudo-terminal, unplug" "daemon: joint link on a pseudo-terminal, corrupt"
+                     PROPERTIES LABELS threads)
 sdh_add_vcan_test(NAME "daemon: end to end on vcan"
                   COMMAND ${SDH_END_TO_END} can $<TARGET_FILE:sdh-sim> $<TARGET_FILE:sdh-teleopd>
                           $<TARGET_FILE:sdh-teleop> ${SDH_END_TO_END_SCENARIO} TIMEOUT 300)

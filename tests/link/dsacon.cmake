@@ -13,7 +13,7 @@ catch_discover_tests(dsacon_tests TEST_PREFIX "dsacon: ")
 
 # Counts every heap allocation in the process, so it lives in its own binary, left out of
 # sanitizer builds (the sanitizers replace malloc themselves).
-if(NOT SDH_SANITIZE)
+if(NOT SDH_SANITIZE AND NOT SDH_TSAN)
 add_executable(dsacon_allocation_tests link/test_dsacon_allocations.cpp support/allocation_counter.cpp
   support/allocation_counter_check.cpp)
 target_include_directories(dsacon_allocation_tests PRIVATE support)

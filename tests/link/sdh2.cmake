@@ -15,7 +15,7 @@ catch_discover_tests(sdh2_tests TEST_PREFIX "sdh2: ")
 
 # Counts every heap allocation in the process, so it lives in its own binary, left out of
 # sanitizer builds (the sanitizers replace malloc themselves).
-if(NOT SDH_SANITIZE)
+if(NOT SDH_SANITIZE AND NOT SDH_TSAN)
   add_executable(sdh2_allocation_tests link/test_sdh2_allocations.cpp support/allocation_counter.cpp
   support/allocation_counter_check.cpp)
   target_include_directories(sdh2_allocation_tests PRIVATE support)

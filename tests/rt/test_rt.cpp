@@ -26,7 +26,7 @@
 
 using namespace sdh::rt;
 
-TEST_CASE("spsc: every element arrives once, in order, across two threads", "[rt]") {
+TEST_CASE("spsc: every element arrives once, in order, across two threads", "[rt][threads]") {
   SpscQueue<std::uint64_t, 64> queue;
   constexpr std::uint64_t kCount = 500'000;
   std::thread producer([&] {

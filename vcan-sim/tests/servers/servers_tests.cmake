@@ -26,7 +26,7 @@ sdh_add_vcan_test(NAME "sim-servers: sessions and error frames on CAN" COMMAND s
 
 # Counts every heap allocation in the process, so it lives in its own binary, left out of
 # sanitizer builds (the sanitizers replace malloc themselves).
-if(NOT SDH_SANITIZE)
+if(NOT SDH_SANITIZE AND NOT SDH_TSAN)
   add_executable(sim_servers_allocation_tests ${SDH_SERVERS_TEST_DIR}/test_allocations.cpp
                  ${SDH_SERVERS_TEST_DIR}/../../../tests/support/allocation_counter.cpp)
   target_include_directories(sim_servers_allocation_tests PRIVATE ${SDH_SERVERS_TEST_DIR}
