@@ -171,7 +171,7 @@ void Exchange::dispatch(const Reply& reply, double now_s, std::optional<Result>&
     return;
   }
   if (reply.kind == ReplyKind::error) {
-    finish(Outcome::firmware_error, reply.status, reply, result);
+    refused(reply, now_s, result);
     return;
   }
   if (!is_reply_to_current(reply)) {
@@ -184,10 +184,22 @@ void Exchange::dispatch(const Reply& reply, double now_s, std::optional<Result>&
     return;
   }
   if (reply.status != ReturnCode::ok) {
-    finish(Outcome::firmware_error, reply.status, reply, result);
+    refused(reply, now_s, result);
     return;
   }
+  if (asked_again_) ++counters_.refusals_not_repeated;
   finish(Outcome::completed, ReturnCode::ok, reply, result);
+}
+
+void Exchange::refused(const Reply& reply, double now_s, std::optional<Result>& result) {
+  const bool vouched = reply.kind == ReplyKind::binary && config_.binary_crc != BinaryCrc::none;
+  if (!vouched && !asked_again_ && attempts_ < config_.max_attempts) {
+    asked_again_ = true;
+    ++counters_.refusals_asked_again;
+    start_drain(now_s, /*retry_after=*/true);
+    return;
+  }
+  finish(Outcome::firmware_error, reply.status, reply, result);
 }
 
 bool Exchange::is_reply_to_current(const Reply& reply) const {
@@ -225,6 +237,7 @@ void Exchange::start_next(double now_s) {
   queue_head_ = (queue_head_ + 1) % kQueueCapacity;
   --queued_;
   attempts_ = 0;
+  asked_again_ = false;
   send_current(now_s);
 }
 

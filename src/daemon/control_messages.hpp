@@ -58,6 +58,9 @@ struct LoopReport {
   std::uint16_t joint_last_bad_crc_carried = 0;
   std::uint16_t joint_last_bad_crc_computed = 0;
   std::uint64_t joint_crc_refusals = 0;
+  /// Refusals no CRC vouched for, asked once more (sdh2::Exchange), and those not repeated then.
+  std::uint64_t joint_refusals_asked_again = 0;
+  std::uint64_t joint_refusals_not_repeated = 0;
   /// Joint readings not believed (JointReadingGate), and the latest of them.
   std::uint64_t joint_readings_rejected = 0;
   RejectedReading joint_last_rejected{};

@@ -466,6 +466,8 @@ void ControlTick::report(double now_s) {
   r.joint_crc_errors = replies.crc_errors;
   r.joint_last_bad_crc_carried = replies.frames.last_bad_crc_carried;
   r.joint_last_bad_crc_computed = replies.frames.last_bad_crc_computed;
+  r.joint_refusals_asked_again = joint_link_.exchange().counters().refusals_asked_again;
+  r.joint_refusals_not_repeated = joint_link_.exchange().counters().refusals_not_repeated;
   r.joint_readings_rejected = joint_link_.reading_gate().rejected();
   if (joint_link_.reading_gate().last_rejection()) r.joint_last_rejected = *joint_link_.reading_gate().last_rejection();
   r.tactile_frames = tactile_link_.counters().frames;

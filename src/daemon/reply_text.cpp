@@ -154,7 +154,9 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        field("joint_implausible_durations", loop.joint_link.implausible_durations) + "," +
        field("joint_retries", loop.joint_retries) + "," + field("joint_timeouts", loop.joint_timeouts) + "," +
        field("joint_crc_errors", loop.joint_crc_errors) + "," + field("joint_crc_refusals", loop.joint_crc_refusals) +
-       "," + field("joint_readings_rejected", loop.joint_readings_rejected) + "," +
+       "," + field("joint_refusals_asked_again", loop.joint_refusals_asked_again) + "," +
+       field("joint_refusals_not_repeated", loop.joint_refusals_not_repeated) + "," +
+       field("joint_readings_rejected", loop.joint_readings_rejected) + "," +
        field("tactile_frames", loop.tactile_frames) + "," + field("tactile_invalid_frames", loop.tactile_invalid_frames) +
        "," + field("tactile_restarts", loop.tactile_restarts) + "," +
        field("telemetry_dropped", loop.telemetry_dropped) + "," + field("connections", server.connections) + "," +

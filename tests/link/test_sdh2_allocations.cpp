@@ -89,7 +89,7 @@ TEST_CASE("a long session through the exchange allocates nothing", "[sdh2][alloc
   CHECK(results > completed);  // refusals and failures happened too
   CHECK(exchange->counters().timeouts > 0);
   CHECK(exchange->counters().garbled_replies > 0);
-  CHECK(exchange->counters().firmware_errors > 0);
+  CHECK(exchange->counters().refusals_asked_again > 0);
 }
 
 TEST_CASE("parsing bad input of every kind allocates nothing", "[sdh2][allocations]") {

@@ -230,7 +230,7 @@ TEST_CASE("after a failure the next request waits for the drain", "[sdh2][exchan
   CHECK(exchange.idle());
 }
 
-TEST_CASE("an E<n> reply fails the outstanding request without a retry", "[sdh2][exchange]") {
+TEST_CASE("an E<n> reply fails the outstanding request once the hand refuses it again", "[sdh2][exchange]") {
   MemoryPipe pipe;
   FakeHand hand(pipe.hand());
   hand.respond = [](const ReceivedRequest&, int) { return Answer{ascii("E24\r\n")}; };
@@ -242,11 +242,50 @@ TEST_CASE("an E<n> reply fails the outstanding request without a retry", "[sdh2]
   CHECK(r.outcome == Outcome::firmware_error);
   CHECK(r.firmware_code == ReturnCode::range_error);
   CHECK(r.reply.kind == ReplyKind::error);
-  CHECK(r.attempts == 1);
-  CHECK(hand.requests.size() == 1);
+  // No CRC vouches for an E<n> line: asked once more after a resync, and refused again.
+  CHECK(r.attempts == 2);
+  CHECK(hand.requests.size() == 2);
   CHECK(exchange.counters().firmware_errors == 1);
-  CHECK(exchange.counters().resyncs == 0);
-  CHECK(exchange.counters().retries == 0);
+  CHECK(exchange.counters().refusals_asked_again == 1);
+  CHECK(exchange.counters().refusals_not_repeated == 0);
+  CHECK(exchange.counters().resyncs == 1);
+  CHECK(exchange.counters().retries == 1);
+}
+
+TEST_CASE("a refusal the hand does not repeat was damage: the second asking completes the request", "[sdh2][exchange]") {
+  MemoryPipe pipe;
+  FakeHand hand(pipe.hand());
+  const Bytes accepted = hex("85 1e 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041");
+  hand.respond = [&](const ReceivedRequest&, int i) { return Answer{i == 0 ? kRefusedPReply : accepted}; };
+  Exchange exchange;
+  REQUIRE(exchange.submit(binary_write_request(Command::p, kWorkedExample, 4)));
+  const auto results = run(exchange, pipe.host(), hand, 0, 1500);
+  REQUIRE(results.size() == 1);
+  CHECK(results[0].result.outcome == Outcome::completed);
+  CHECK(exchange.counters().firmware_errors == 0);
+  CHECK(exchange.counters().refusals_asked_again == 1);
+  CHECK(exchange.counters().refusals_not_repeated == 1);
+}
+
+TEST_CASE("on RS-232 a binary refusal is final at once: its CRC vouches for it", "[sdh2][exchange]") {
+  MemoryPipe pipe;
+  FakeHand hand(pipe.hand());
+  hand.parser = RequestParser(BinaryCrc::crc16);
+  hand.respond = [](const ReceivedRequest& r, int) {
+    std::array<std::uint8_t, 64> out{};
+    const std::size_t n = encode_binary_response(out, *r.command, ReturnCode::range_error,
+                                                 std::span(r.values).first(7), BinaryCrc::crc16);
+    return Answer{Bytes(out.begin(), out.begin() + static_cast<long>(n))};
+  };
+  ExchangeConfig config;
+  config.binary_crc = BinaryCrc::crc16;
+  Exchange exchange(config);
+  REQUIRE(exchange.submit(binary_write_request(Command::p, kWorkedExample, 4)));
+  const auto results = run(exchange, pipe.host(), hand, 0, 1500);
+  REQUIRE(results.size() == 1);
+  CHECK(results[0].result.outcome == Outcome::firmware_error);
+  CHECK(results[0].result.attempts == 1);
+  CHECK(exchange.counters().refusals_asked_again == 0);
 }
 
 TEST_CASE("an E<n> also fails an outstanding binary request", "[sdh2][exchange]") {
@@ -255,7 +294,7 @@ TEST_CASE("an E<n> also fails an outstanding binary request", "[sdh2][exchange]"
   hand.respond = [](const ReceivedRequest&, int) { return Answer{ascii("E13\r\n")}; };
   Exchange exchange;
   REQUIRE(exchange.submit(binary_read_request(Command::tvav, 0)));
-  const auto results = run(exchange, pipe.host(), hand, 0, 50);
+  const auto results = run(exchange, pipe.host(), hand, 0, 1500);
   REQUIRE(results.size() == 1);
   CHECK(results[0].result.outcome == Outcome::firmware_error);
   CHECK(results[0].result.firmware_code == ReturnCode::cmd_unknown);
@@ -267,13 +306,14 @@ TEST_CASE("a binary status other than ok fails the request with that code", "[sd
   hand.respond = [](const ReceivedRequest&, int) { return Answer{kRefusedPReply}; };
   Exchange exchange;
   REQUIRE(exchange.submit(binary_write_request(Command::p, kWorkedExample, 4)));
-  const auto results = run(exchange, pipe.host(), hand, 0, 50);
+  const auto results = run(exchange, pipe.host(), hand, 0, 1500);
   REQUIRE(results.size() == 1);
   CHECK(results[0].result.outcome == Outcome::firmware_error);
   CHECK(results[0].result.firmware_code == ReturnCode::range_error);
   CHECK(results[0].result.reply.command == Command::p);
-  CHECK(hand.raw == hex("85 1d 07 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041"));
-  REQUIRE(hand.requests.size() == 1);
+  const Bytes p = hex("85 1d 07 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041");
+  CHECK(hand.raw == concat({p, kResync, p}));
+  REQUIRE(hand.requests.size() == 2);  // asked once more: no CRC vouches for the status
   CHECK(hand.requests[0].value_count == 7);
 }
 

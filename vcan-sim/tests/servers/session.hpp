@@ -85,12 +85,14 @@ void sdh2_bring_up_and_session(sdh::sdh2::Exchange& exchange, sdh::link::ByteCha
     REQUIRE(state);
     CHECK(state->outcome == Outcome::completed);
   }
-  // A target beyond p_max is refused, not retried.
+  // A target beyond p_max is refused, asked once more (no CRC vouches for the status on CAN and
+  // TCP), refused again, and not retried further.
   const std::array<double, 7> too_far{90, 95, 0, 0, 0, 0, 0};
   auto refused = call(exchange, binary_write_request(Command::p, too_far, 20), now_s, step_s, tick, host);
   REQUIRE(refused);
   CHECK(refused->outcome == Outcome::firmware_error);
   CHECK(refused->firmware_code == ReturnCode::range_error);
+  CHECK(refused->attempts == 2);
   CHECK(plant.moves == 5);
 }
 

@@ -50,7 +50,9 @@ TEST_CASE("sdh2 server and fault channel make no allocation while serving") {
   for (int round = 0; round < 20; ++round) {
     for (const Request& request : requests) {
       exchange.submit(request);
-      for (int tick = 0; tick < 1000; ++tick, now_s += 0.001) {
+      // Up to 3 s a request: an ASCII one refused, asked once more and its reply lost waits out
+      // its 1 s timeout before the last attempt.
+      for (int tick = 0; tick < 3000; ++tick, now_s += 0.001) {
         faulty.set_time(now_s);
         faulty.service();
         server.poll(now_s, faulty);

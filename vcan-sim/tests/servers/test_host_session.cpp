@@ -21,10 +21,10 @@ TEST_CASE("host exchange brings up the sdh2 server and runs a session of moves a
   double now_s = 0.0;
   sim_test::sdh2_bring_up_and_session(exchange, pipe.host(), plant, now_s, 0.001,
                                       [&](double t) { server.poll(t, pipe.hand()); });
-  CHECK(exchange.counters().retries == 0);
+  CHECK(exchange.counters().retries == 1);  // the refused target, asked once more
   CHECK(exchange.counters().unexpected_replies == 0);
   // Binary cycles at the server's latency: well above the ~160 per second Schunk measured.
-  CHECK(server.counters().requests == 4 + 5 * 4 + 1);
+  CHECK(server.counters().requests == 4 + 5 * 4 + 2);
 }
 
 TEST_CASE("host client brings up the dsacon server through its boot and streams frames") {

@@ -71,7 +71,7 @@ TEST_CASE("tcp host exchange runs the sdh2 session against the server on loopbac
     host.service();
   }));
   CHECK(hand.counters().accepted == 1);
-  CHECK(exchange.counters().retries == 0);
+  CHECK(exchange.counters().retries == 1);  // the refused target, asked once more
 }
 
 TEST_CASE("tcp dsacon client brings up the server on loopback and streams") {

@@ -67,7 +67,7 @@ TEST_CASE("vcan host exchange runs the sdh2 session against the server") {
     hand.service();
     host.service();
   }));
-  CHECK(exchange.counters().retries == 0);
+  CHECK(exchange.counters().retries == 1);  // the refused target, asked once more
 }
 
 TEST_CASE("vcan dsacon client brings up the server and streams") {

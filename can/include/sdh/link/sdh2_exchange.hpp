@@ -13,6 +13,10 @@
 // parser's crc_errors), so its request times out and is sent again; a reply saying the hand got
 // the request with a bad CRC (crc_error, binary or E33) is retried at once after the resync, as
 // a transmission error and not a refusal. Both are what Schunk's library retries.
+//
+// A refusal no CRC vouches for (an `E<n>` line always; a binary status other than ok on CAN and
+// TCP) is asked once more, after the resync, before it counts: one damaged status byte would
+// otherwise read as the hand refusing, and latch a fault. A hand that refuses refuses again.
 
 #include "sdh/link/byte_channel.hpp"
 #include "sdh/link/sdh2_commands.hpp"
@@ -69,8 +73,9 @@ Request ascii_axis_write_request(Command command, std::uint8_t axis, double valu
 
 enum class Outcome : std::uint8_t {
   completed,       ///< the reply is in Result::reply
-  firmware_error,  ///< E<n>, or a binary reply with a status other than ok: not retried, since
-                   ///< the hand understood and refused; Result::firmware_code says why
+  firmware_error,  ///< E<n>, or a binary reply with a status other than ok, twice in a row
+                   ///< where no CRC vouches for it: the hand understood and refused;
+                   ///< Result::firmware_code says why
   no_reply,        ///< every attempt timed out (or drew only garbled replies, or the hand's crc_error)
 };
 const char* to_string(Outcome outcome);
@@ -98,6 +103,8 @@ struct ExchangeCounters {
   std::uint64_t unexpected_replies = 0;  ///< replies with nothing outstanding, or not its reply
   std::uint64_t garbled_replies = 0;     ///< its binary reply, but with NaN or infinite values: ignored
   std::uint64_t crc_refusals = 0;        ///< crc_error from the hand: the request arrived damaged, sent again
+  std::uint64_t refusals_asked_again = 0;  ///< refusals without a CRC, sent again to be sure
+  std::uint64_t refusals_not_repeated = 0; ///< of those, answered without a refusal the second time
 };
 
 class Exchange {
@@ -141,6 +148,8 @@ class Exchange {
   void receive(double now_s, link::ByteChannel& channel, std::optional<Result>& result);
   void dispatch(const Reply& reply, double now_s, std::optional<Result>& result);
   bool is_reply_to_current(const Reply& reply) const;
+  /// A refusal of the request on the line: asked once more when no CRC vouches for it, else final.
+  void refused(const Reply& reply, double now_s, std::optional<Result>& result);
   void finish(Outcome outcome, ReturnCode firmware_code, const Reply& reply, std::optional<Result>& result);
   void time_out(double now_s, std::optional<Result>& result);
   /// The attempt on the line failed (timed out, or the hand heard it damaged): resync and send
@@ -167,6 +176,7 @@ class Exchange {
   double deadline_s_ = 0.0;
   double sent_s_ = 0.0;
   bool retry_after_drain_ = false;
+  bool asked_again_ = false;  ///< the request on the line is a refusal's second asking
   bool resync_requested_ = false;
 
   // Bytes handed to the channel only in part wait here. At most one request and one resync
