@@ -64,6 +64,12 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/sdh/version.
 add_library(sdh_version INTERFACE)
 target_include_directories(sdh_version INTERFACE ${PROJECT_BINARY_DIR}/generated)
 
+# The programs' command-line checks (CLI11 ranges that print their bounds readably).
+find_package(CLI11 REQUIRED CONFIG)
+add_library(sdh_cli INTERFACE)
+target_include_directories(sdh_cli INTERFACE src/cli)
+target_link_libraries(sdh_cli INTERFACE CLI11::CLI11)
+
 # The manipulation core: pure, allocation-free, exception-free.
 add_library(sdh_core STATIC
   src/core/codes.cpp

@@ -6,10 +6,15 @@
 //
 // Options: --joint-ids HOST,HAND and --tactile-ids HOST,HAND (hex) when the bus uses other IDs
 // than the defaults 02A,02B and 02C,02D.
+//
+// Exit status: 0 when decoded (or interrupted live), 1 for a line not understood or a file or
+// interface that could not be opened, 2 for a bad command line.
 
 #include "bus_decoder.hpp"
 #include "candump_log.hpp"
 #include "sdh/version.hpp"
+
+#include <CLI/CLI.hpp>
 
 #include <poll.h>
 
@@ -19,6 +24,8 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <sstream>
 #include <string>
 
 using namespace sdh;
@@ -28,20 +35,8 @@ namespace {
 
 volatile std::sig_atomic_t interrupted = 0;
 
-/// The usage, to stdout for --help (status 0), to stderr after what was wrong otherwise (status 2).
-int usage(const char* complaint) {
-  if (complaint != nullptr) std::fprintf(stderr, "sdh-candump: %s\n", complaint);
-  std::fprintf(complaint == nullptr ? stdout : stderr,
-               "usage: sdh-candump [--joint-ids HOST,HAND] [--tactile-ids HOST,HAND] [FILE | --interface IF]\n"
-               "       sdh-candump --help | --version\n"
-               "  FILE               a candump -L log (default: standard input)\n"
-               "  --interface IF     decode live traffic on IF until Ctrl-C\n"
-               "  --joint-ids        CAN IDs of the SDH2 joint controller stream (default 02A,02B)\n"
-               "  --tactile-ids      CAN IDs of the tactile controller stream (default 02C,02D)\n");
-  return complaint == nullptr ? 0 : 2;
-}
-
-bool parse_ids(const char* text, link::CanStreamIds& ids) {
+bool parse_ids(const std::string& string, link::CanStreamIds& ids) {
+  const char* text = string.c_str();
   char* end = nullptr;
   const unsigned long host = std::strtoul(text, &end, 16);
   if (end == text || *end != ',') return false;
@@ -119,37 +114,64 @@ int decode_live(const std::string& interface, link::CanStreamIds joints, link::C
   return 0;
 }
 
+struct Arguments {
+  link::CanStreamIds joints = link::kSdh2CanIds, tactile = link::kTactileCanIds;
+  std::string interface, file;
+};
+
+/// The arguments, or none after --help or --version (printed to stdout, status 0 in `status`)
+/// or a usage error (printed to stderr with what was wrong, status 2).
+std::optional<Arguments> parse_arguments(int argc, char** argv, int& status) {
+  Arguments a;
+  std::string joint_ids, tactile_ids;
+  CLI::App app{"What the SDH2's CAN bus says, as protocol messages: a candump -L log, or live traffic.",
+               "sdh-candump"};
+  app.set_version_flag("--version", std::string("sdh-candump ") + kVersion, "print the version and exit");
+  const auto ids_check = [](std::string& text) {
+    link::CanStreamIds ids{};
+    return parse_ids(text, ids) ? std::string{} : "'" + text + "' is not two different 11-bit hex IDs like 02A,02B";
+  };
+  CLI::Option* file = app.add_option("FILE", a.file, "a candump -L log (default: standard input)")->type_name("");
+  CLI::Option* interface =
+      app.add_option("-i,--interface", a.interface, "decode live traffic on IF until Ctrl-C")->type_name("IF");
+  file->excludes(interface);
+  app.add_option("--joint-ids", joint_ids, "CAN IDs of the SDH2 joint controller stream (default 02A,02B)")
+      ->type_name("HOST,HAND")
+      ->check(CLI::Validator(ids_check, ""));
+  app.add_option("--tactile-ids", tactile_ids, "CAN IDs of the tactile controller stream (default 02C,02D)")
+      ->type_name("HOST,HAND")
+      ->check(CLI::Validator(ids_check, ""));
+  app.footer(
+      "Exit status: 0 when the log was decoded and every line understood, or the live decoding was\n"
+      "interrupted; 1 when a log line was not understood, the file could not be opened, or the interface\n"
+      "could not be opened; 2 for a bad command line.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    std::ostringstream out;
+    std::ostringstream err;
+    status = app.exit(e, out, err) == 0 ? 0 : 2;
+    if (status == 0) {
+      std::fputs(out.str().c_str(), stdout);
+    } else {
+      std::fprintf(stderr, "sdh-candump: %s", err.str().c_str());
+    }
+    return std::nullopt;
+  }
+  if (!joint_ids.empty()) parse_ids(joint_ids, a.joints);
+  if (!tactile_ids.empty()) parse_ids(tactile_ids, a.tactile);
+  return a;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  link::CanStreamIds joints = link::kSdh2CanIds, tactile = link::kTactileCanIds;
-  std::string interface, file;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") return usage(nullptr);
-    if (arg == "--version") {
-      std::printf("sdh-candump %s\n", kVersion);
-      return 0;
-    }
-    if ((arg == "--joint-ids" || arg == "--tactile-ids") && i + 1 < argc) {
-      if (!parse_ids(argv[++i], arg == "--joint-ids" ? joints : tactile)) {
-        return usage((arg + ": '" + argv[i] + "' is not two different 11-bit hex IDs like 02A,02B").c_str());
-      }
-    } else if ((arg == "--interface" || arg == "-i") && i + 1 < argc) {
-      interface = argv[++i];
-    } else if (arg == "--joint-ids" || arg == "--tactile-ids" || arg == "--interface" || arg == "-i") {
-      return usage((arg + " needs a value").c_str());
-    } else if (!arg.empty() && arg[0] != '-' && file.empty()) {
-      file = arg;
-    } else {
-      return usage((arg.size() > 1 && arg[0] == '-' ? "unknown option '" + arg + "'"
-                                                   : "unexpected argument '" + arg + "'")
-                       .c_str());
-    }
-  }
-  if (!interface.empty() && !file.empty()) return usage("give a FILE or --interface, not both");
-  BusDecoder decoder(joints, tactile);
-  if (!interface.empty()) return decode_live(interface, joints, tactile, decoder);
+  int status = 0;
+  const std::optional<Arguments> arguments = parse_arguments(argc, argv, status);
+  if (!arguments) return status;
+  const std::string& file = arguments->file;
+  BusDecoder decoder(arguments->joints, arguments->tactile);
+  if (!arguments->interface.empty()) return decode_live(arguments->interface, arguments->joints, arguments->tactile, decoder);
   if (file.empty() || file == "-") return decode_log(std::cin, "stdin", decoder);
   std::ifstream in(file);
   if (!in) {

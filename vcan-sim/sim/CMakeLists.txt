@@ -15,6 +15,7 @@ target_link_libraries(sdh_sim_truth_out PUBLIC sdh_sim sdh_rt)
 
 add_library(sdh_sim_options STATIC src/sim_options.cpp)
 target_include_directories(sdh_sim_options PUBLIC include)
+target_link_libraries(sdh_sim_options PRIVATE sdh_cli sdh_version)
 
 add_executable(sdh-sim sdh_sim_main.cpp)
 target_link_libraries(sdh-sim PRIVATE sdh_sim_plants sdh_sim_options sdh_sim_truth_out sdh_version)

@@ -444,10 +444,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (parsed.error.empty()) {
-      std::fputs(kSimUsage, stdout);
+      std::fputs(parsed.help.c_str(), stdout);
       return 0;
     }
-    std::fprintf(stderr, "sdh-sim: %s\n%s", parsed.error.c_str(), kSimUsage);
+    std::fprintf(stderr, "sdh-sim: %s\nRun with --help for more information.\n", parsed.error.c_str());
     return 2;
   }
   try {

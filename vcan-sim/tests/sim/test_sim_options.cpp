@@ -9,6 +9,19 @@
 
 using namespace sdh::sim;
 
+namespace {
+
+/// The error of `args`: CLI11's, naming the option first, then the value refused and what it
+/// should have been.
+bool refused(const std::vector<std::string>& args, const std::string& option, const std::string& value) {
+  const std::string error = parse_sim_options(args).error;
+  const bool named = error.rfind(option + ": '" + value + "' is not ", 0) == 0;
+  if (!named) UNSCOPED_INFO("error: " << error);
+  return named;
+}
+
+}  // namespace
+
 TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
   const ParsedOptions parsed = parse_sim_options({"--scenario", "a.toml"});
   REQUIRE(parsed.options);
@@ -38,13 +51,11 @@ TEST_CASE("sdh-sim options take a fingertip pad's scale and a weight on it, by S
   CHECK(parsed.options->pad_load_n == std::array<double, 2>{1.962, 0.0});
   for (const char* bad : {"1=0.7", "0=0", "0=11", "0.7", "0=", "=0.7", "0=x", "00=0.7"}) {
     CAPTURE(bad);
-    CHECK(parse_sim_options({"--scenario", "a", "--pad-scale", bad}).error ==
-          std::string("bad value for --pad-scale: '") + bad + "'");
+    CHECK(refused({"--scenario", "a", "--pad-scale", bad}, "--pad-scale", bad));
   }
   for (const char* bad : {"1=2", "2=-1", "2=31", "2"}) {
     CAPTURE(bad);
-    CHECK(parse_sim_options({"--scenario", "a", "--pad-load", bad}).error ==
-          std::string("bad value for --pad-load: '") + bad + "'");
+    CHECK(refused({"--scenario", "a", "--pad-load", bad}, "--pad-load", bad));
   }
 }
 
@@ -92,12 +103,9 @@ TEST_CASE("sdh-sim options take a CAN bus fault window") {
         BusFault::warning);
   CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive,0,1"}).options->bus_fault ==
         BusFault::passive);
-  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "busoff,2,3"}).error ==
-        "bad value for --error-frames: 'busoff,2,3'");
-  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive,3,2"}).error ==
-        "bad value for --error-frames: 'passive,3,2'");
-  CHECK(parse_sim_options({"--scenario", "a", "--error-frames", "passive"}).error ==
-        "bad value for --error-frames: 'passive'");
+  CHECK(refused({"--scenario", "a", "--error-frames", "busoff,2,3"}, "--error-frames", "busoff,2,3"));
+  CHECK(refused({"--scenario", "a", "--error-frames", "passive,3,2"}, "--error-frames", "passive,3,2"));
+  CHECK(refused({"--scenario", "a", "--error-frames", "passive"}, "--error-frames", "passive"));
   CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--error-frames", "passive,1,2"}).error ==
         "--error-frames needs CAN: TCP has no error frames");
 }
@@ -108,7 +116,7 @@ TEST_CASE("sdh-sim options put the tactile stream on a pseudo-terminal") {
   CHECK(parsed.options->transport == Transport::tcp);
   CHECK(parsed.options->tactile_pty_path == "/tmp/t");
   CHECK(parse_sim_options({"--scenario", "a"}).options->tactile_pty_path.empty());
-  CHECK(parse_sim_options({"--scenario", "a", "--tactile-pty", ""}).error == "bad value for --tactile-pty: ''");
+  CHECK(refused({"--scenario", "a", "--tactile-pty", ""}, "--tactile-pty", ""));
   CHECK(parsed.options->joints_pty_path.empty());
 }
 
@@ -122,39 +130,42 @@ TEST_CASE("sdh-sim options put the SDH2 stream on a pseudo-terminal, apart from 
   REQUIRE(alone.options);
   CHECK(alone.options->joints_pty_path == "/tmp/j");
   CHECK(alone.options->tactile_pty_path.empty());
-  CHECK(parse_sim_options({"--scenario", "a", "--joints-pty", ""}).error == "bad value for --joints-pty: ''");
+  CHECK(refused({"--scenario", "a", "--joints-pty", ""}, "--joints-pty", ""));
   CHECK(parse_sim_options({"--scenario", "a", "--joints-pty", "/tmp/x", "--tactile-pty", "/tmp/x"}).error ==
         "--joints-pty and --tactile-pty need two paths, not both /tmp/x");
 }
 
 TEST_CASE("sdh-sim options refuse what cannot be run") {
   CHECK(parse_sim_options({}).error == "--scenario is required");
-  CHECK(parse_sim_options({"--scenario"}).error == "--scenario needs a value");
-  CHECK(parse_sim_options({"--scenario", "a", "--bogus", "1"}).error == "unknown option --bogus");
-  // An unknown option last, or without a value, is named as unknown, not as one missing its value.
-  CHECK(parse_sim_options({"--bogus"}).error == "unknown option --bogus");
-  CHECK(parse_sim_options({"--scenario", "a", "--bogus"}).error == "unknown option --bogus");
-  CHECK(parse_sim_options({"--scenario", "a", "--seconds"}).error == "--seconds needs a value");
-  CHECK(parse_sim_options({"--scenario", "a", "--sdh2-port", "70000"}).error == "bad value for --sdh2-port: '70000'");
-  CHECK(parse_sim_options({"--scenario", "a", "--seconds", "-1"}).error == "bad value for --seconds: '-1'");
-  CHECK(parse_sim_options({"--scenario", "a", "--drop-rate", "2"}).error == "bad value for --drop-rate: '2'");
-  CHECK(parse_sim_options({"--scenario", "a", "--silence", "8,5"}).error == "bad value for --silence: '8,5'");
-  CHECK(parse_sim_options({"--scenario", "a", "--silence", "5"}).error == "bad value for --silence: '5'");
-  CHECK(parse_sim_options({"--scenario", "a", "--delay-ms", "0"}).error == "bad value for --delay-ms: '0'");
-  CHECK(parse_sim_options({"--scenario", "a", "--tactile-boot-s", "-1"}).error ==
-        "bad value for --tactile-boot-s: '-1'");
-  CHECK(parse_sim_options({"--scenario", "a", "--tactile-boot-s", "8000"}).error ==
-        "bad value for --tactile-boot-s: '8000'");
-  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "4,4"}).error ==
-        "bad value for --tactile-dropout: '4,4'");
-  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "-1,2"}).error ==
-        "bad value for --tactile-dropout: '-1,2'");
-  CHECK(parse_sim_options({"--scenario", "a", "--tactile-dropout", "1,2x"}).error ==
-        "bad value for --tactile-dropout: '1,2x'");
-  CHECK(parse_sim_options({"--scenario", "a", "--tactile-drop-rate", "1.5"}).error ==
-        "bad value for --tactile-drop-rate: '1.5'");
-  CHECK(parse_sim_options({"--scenario", "a", "--base-deg", "95"}).error == "bad value for --base-deg: '95'");
-  CHECK(parse_sim_options({"--scenario", "a", "--truth-socket", ""}).error == "bad value for --truth-socket: ''");
+  CHECK(parse_sim_options({"--scenario"}).error.rfind("--scenario: ", 0) == 0);
+  // CLI11 2.1 lists the words it did not expect last first.
+  CHECK(parse_sim_options({"--scenario", "a", "--bogus", "1"}).error ==
+        "The following arguments were not expected: 1 --bogus");
+  // An unknown option alone is named as unknown, not as a missing --scenario.
+  CHECK(parse_sim_options({"--bogus"}).error == "The following argument was not expected: --bogus");
+  CHECK(parse_sim_options({"--scenario", "a", "--bogus"}).error == "The following argument was not expected: --bogus");
+  CHECK(parse_sim_options({"--scenario", "a", "--seconds"}).error.rfind("--seconds: ", 0) == 0);
+  // Ranges as a person writes them, not with six decimals or the 309 digits of the largest double.
+  CHECK(parse_sim_options({"--scenario", "a", "--drop-rate", "2"}).error == "--drop-rate: '2' is not a number in [0, 1]");
+  CHECK(parse_sim_options({"--scenario", "a", "--seconds", "-1"}).error == "--seconds: '-1' is not a number >= 0");
+  CHECK(parse_sim_options({"--scenario", "a", "--delay-ms", "0"}).error ==
+        "--delay-ms: '0' is not a number in (0, 10000]");
+  CHECK(parse_sim_options({"--scenario", "a", "--sdh2-port", "x"}).error ==
+        "--sdh2-port: 'x' is not a number in [0, 65535]");
+  CHECK(refused({"--scenario", "a", "--sdh2-port", "70000"}, "--sdh2-port", "70000"));
+  CHECK(refused({"--scenario", "a", "--seconds", "-1"}, "--seconds", "-1"));
+  CHECK(refused({"--scenario", "a", "--drop-rate", "2"}, "--drop-rate", "2"));
+  CHECK(refused({"--scenario", "a", "--silence", "8,5"}, "--silence", "8,5"));
+  CHECK(refused({"--scenario", "a", "--silence", "5"}, "--silence", "5"));
+  CHECK(refused({"--scenario", "a", "--delay-ms", "0"}, "--delay-ms", "0"));
+  CHECK(refused({"--scenario", "a", "--tactile-boot-s", "-1"}, "--tactile-boot-s", "-1"));
+  CHECK(refused({"--scenario", "a", "--tactile-boot-s", "8000"}, "--tactile-boot-s", "8000"));
+  CHECK(refused({"--scenario", "a", "--tactile-dropout", "4,4"}, "--tactile-dropout", "4,4"));
+  CHECK(refused({"--scenario", "a", "--tactile-dropout", "-1,2"}, "--tactile-dropout", "-1,2"));
+  CHECK(refused({"--scenario", "a", "--tactile-dropout", "1,2x"}, "--tactile-dropout", "1,2x"));
+  CHECK(refused({"--scenario", "a", "--tactile-drop-rate", "1.5"}, "--tactile-drop-rate", "1.5"));
+  CHECK(refused({"--scenario", "a", "--base-deg", "95"}, "--base-deg", "95"));
+  CHECK(refused({"--scenario", "a", "--truth-socket", ""}, "--truth-socket", ""));
   CHECK(parse_sim_options({"--scenario", "a", "--tcp", "--interface", "can0"}).error ==
         "--interface and --tcp exclude each other");
   const ParsedOptions help = parse_sim_options({"--help"});

@@ -76,11 +76,11 @@ struct ParsedOptions {
   std::optional<SimOptions> options;  ///< absent on an error, --help or --version
   std::string error;                  ///< empty with --help and --version
   bool version = false;               ///< --version: print the version, not the usage
+  std::string help;                   ///< with --help: the usage, options and exit statuses
 };
 
-/// `args` without the program name.
+/// `args` without the program name. An error names the option and, for a bad value, the value
+/// and what it should have been.
 ParsedOptions parse_sim_options(const std::vector<std::string>& args);
-
-extern const char* const kSimUsage;
 
 }  // namespace sdh::sim
