@@ -33,7 +33,8 @@ endif()
 
 # The hand links' codecs and transports.
 add_executable(link_tests link/test_bus_decoder.cpp link/test_byte_queue.cpp link/test_can_stream.cpp
-  link/test_can_link_info.cpp link/test_candump_log.cpp link/test_serial_channel.cpp link/test_tcp_channel.cpp)
+  link/test_can_link_info.cpp link/test_can_socket_messages.cpp link/test_candump_log.cpp link/test_serial_channel.cpp
+  link/test_tcp_channel.cpp)
 target_compile_definitions(link_tests PRIVATE SDH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/link/data")
 target_include_directories(link_tests PRIVATE support daemon)
 target_link_libraries(link_tests PRIVATE sdh_transport sdh_bus_decoder catch_main)

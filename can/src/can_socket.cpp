@@ -38,18 +38,38 @@ std::string bring_up_command(const std::string& interface) {
 
 std::string system_error(const std::string& what, int error) { return what + ": " + std::strerror(error); }
 
+bool is_virtual(const std::string& interface) { return interface.rfind("vcan", 0) == 0; }
+
 }  // namespace
+
+std::string can_socket_refused_message(const std::string& interface, int error) {
+  if (error != EAFNOSUPPORT) {
+    return system_error("CAN interface " + interface + ": cannot open a raw CAN socket", error);
+  }
+  return "CAN interface " + interface + ": this kernel has no CAN support (a raw CAN socket: " +
+         std::strerror(error) + "): load it with `sudo modprobe -a can_raw" + (is_virtual(interface) ? " vcan" : "") +
+         "` (`lsmod | grep can` shows what is loaded); a kernel built without CAN (CONFIG_CAN_RAW), as in some "
+         "containers and virtual machines, cannot reach a CAN bus at all: run on the hand's PC, or reach the "
+         "emulator on TCP. See the README's Bring-up checklist";
+}
+
+std::string can_interface_missing_message(const std::string& interface, int error) {
+  const std::string missing = "CAN interface " + interface + " does not exist (" + std::strerror(error) + ")";
+  if (is_virtual(interface)) {
+    return missing + ": a virtual CAN interface is made with `" + bring_up_command(interface) + "`";
+  }
+  return missing +
+         ": check that the CAN adapter is plugged in and its driver loaded (`ip link show` lists the interfaces "
+         "there are, `sudo dmesg | tail` names the driver that took the adapter), that the name is the one the "
+         "configuration gives, and that systemd-networkd sets it up (the package's "
+         "/usr/lib/systemd/network/80-sdh-teleop-can0.network, for can0; `networkctl status " +
+         interface + "`). See the README's Bring-up checklist";
+}
 
 CanSocket::Opened CanSocket::open(const std::string& interface, std::span<const std::uint32_t> receive_ids) {
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
   if (fd < 0) {
-    const int error = errno;
-    std::string message = system_error("CAN interface " + interface + ": cannot open a raw CAN socket", error);
-    if (error == EAFNOSUPPORT) {
-      message += " (this kernel has no CAN support: `sudo modprobe can_raw`, or on a kernel built without "
-                 "CAN run the vcan tests through tests/vcan/run-in-vcan)";
-    }
-    return {std::nullopt, message};
+    return {std::nullopt, can_socket_refused_message(interface, errno)};
   }
   CanSocket socket(fd);  // closes fd on every early return below
 
@@ -58,8 +78,7 @@ CanSocket::Opened CanSocket::open(const std::string& interface, std::span<const 
   }
   const unsigned index = ::if_nametoindex(interface.c_str());
   if (index == 0) {
-    return {std::nullopt, system_error("CAN interface " + interface, errno) + " (create it with `" +
-                              bring_up_command(interface) + "`)"};
+    return {std::nullopt, can_interface_missing_message(interface, errno)};
   }
   ifreq request{};
   std::strncpy(request.ifr_name, interface.c_str(), IFNAMSIZ - 1);

@@ -67,6 +67,11 @@ add_test(NAME "daemon: the shipped configuration without the hand's devices"
                  $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop>)
 set_tests_properties("daemon: the shipped configuration without the hand's devices"
                      PROPERTIES TIMEOUT 90 SKIP_RETURN_CODE 77)
+# A CAN interface that is not there (or a kernel without CAN): the log says what to check.
+add_test(NAME "daemon: a missing CAN interface points at the bring-up"
+         COMMAND ${SDH_DAEMON_TEST_DIR}/sdh-teleopd-missing-can ${PROJECT_SOURCE_DIR}/config/sdh-teleopd.toml
+                 $<TARGET_FILE:sdh-teleopd> $<TARGET_FILE:sdh-teleop>)
+set_tests_properties("daemon: a missing CAN interface points at the bring-up" PROPERTIES TIMEOUT 60)
 # The pad calibration as a lab runs it: a pad off its scale under a known weight, calibrate, the
 # daemon restarted with the line it printed.
 add_test(NAME "daemon: pad calibration with a mis-scaled emulated pad"

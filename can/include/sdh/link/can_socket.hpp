@@ -47,6 +47,17 @@ struct CanCounters {
 
 enum class SendResult : std::uint8_t { sent, would_block, failed };
 
+/// What CanSocket::open says when the kernel refuses it a raw CAN socket; `error` is socket()'s
+/// errno. EAFNOSUPPORT: this kernel has no CAN at all (not loaded, or built without it), which
+/// no interface name can fix.
+std::string can_socket_refused_message(const std::string& interface, int error);
+
+/// What CanSocket::open says when no interface is called `interface`; `error` is
+/// if_nametoindex's errno (ENODEV). For a real controller it points at the bring-up: the
+/// adapter and its driver, `ip link show`, the systemd-networkd file the package ships for can0
+/// and the README's Bring-up checklist; for a vcan name, how to make one.
+std::string can_interface_missing_message(const std::string& interface, int error);
+
 class CanSocket {
  public:
   struct Opened;
