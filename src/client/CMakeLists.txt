@@ -24,7 +24,7 @@ add_library(sdh_client STATIC
   unix_connection.cpp
 )
 target_include_directories(sdh_client PUBLIC .)
-target_link_libraries(sdh_client PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json sdh_version)
+target_link_libraries(sdh_client PRIVATE CLI11::CLI11 sdh_cli nlohmann_json::nlohmann_json sdh_version)
 
 add_executable(sdh-teleop main.cpp interactive.cpp ui_screen.cpp)
 target_include_directories(sdh-teleop PRIVATE ${CURSES_INCLUDE_DIRS})

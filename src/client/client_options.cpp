@@ -4,6 +4,7 @@
 #include "exit_status.hpp"
 #include "unix_connection.hpp"
 
+#include "sdh/cli/checks.hpp"
 #include "sdh/version.hpp"
 
 #include <CLI/CLI.hpp>
@@ -43,7 +44,8 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
                  std::string("the daemon's command socket (default: $SDH_TELEOP_SOCKET, else ") +
                      kDefaultSocketPath + ")");
   app.add_option("--timeout", o.timeout_s, "seconds to wait for a reply (default 5)")
-      ->check(CLI::PositiveNumber);
+      ->type_name("S")
+      ->check(sdh::cli::above(0));
   app.set_version_flag("--version", std::string("sdh-teleop ") + kVersion, "print the version and exit");
   app.require_subcommand(0, 1);
   app.fallthrough();  // --socket and --timeout after the command too
@@ -66,10 +68,10 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
   const std::string steps_help = "turn steps, 1-" + std::to_string(kMaxStepsPerTurnCommand) + " (default 1)";
   app.add_subcommand("cw", "turn clockwise by N steps of the daemon's step angle (orientation decreases)")
       ->add_option("N", cw_steps, steps_help)
-      ->check(CLI::Range(1, kMaxStepsPerTurnCommand));
+      ->check(sdh::cli::range(1, kMaxStepsPerTurnCommand));
   app.add_subcommand("ccw", "turn counter-clockwise by N steps (orientation increases)")
       ->add_option("N", ccw_steps, steps_help)
-      ->check(CLI::Range(1, kMaxStepsPerTurnCommand));
+      ->check(sdh::cli::range(1, kMaxStepsPerTurnCommand));
   bool status_json = false;
   app.add_subcommand("status", "one line of key=value, or with --json the full record")
       ->add_flag("--json", status_json, "the watch record with the loop's figures and counters, as JSON");
@@ -79,7 +81,8 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
   record->add_option("FILE", o.record_path, "the CSV file (replaced)")->required();
   CLI::Option* seconds_option =
       record->add_option("--seconds", seconds, "stop after this many seconds of the daemon's time")
-          ->check(CLI::PositiveNumber);
+          ->type_name("S")
+          ->check(sdh::cli::above(0));
   app.add_subcommand("ui", "the full-screen view (the default)");
   CLI::App* calibrate = app.add_subcommand(
       "calibrate",
@@ -90,9 +93,11 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
       ->check(CLI::IsMember({0, 2}));
   calibrate->add_option("--mass-g", o.calibration.mass_g, "the weight's mass in grams (10-2000)")
       ->required()
-      ->check(CLI::Range(10.0, 2000.0));
+      ->type_name("G")
+      ->check(sdh::cli::range(10, 2000));
   calibrate->add_option("--seconds", o.calibration.seconds, "seconds of readings to average (1-60, default 5)")
-      ->check(CLI::Range(1.0, 60.0));
+      ->type_name("S")
+      ->check(sdh::cli::range(1, 60));
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
   try {

@@ -116,6 +116,15 @@ TEST_CASE("usage errors exit 2 with a message, --help exits 0 with the exit stat
   CHECK(help.message.find("--version") != std::string::npos);
 }
 
+TEST_CASE("a value out of range is named with its range, as a person writes it", "[client][options]") {
+  CHECK(parse({"--timeout", "-1", "close"}).message == "sdh-teleop: --timeout: '-1' is not a number > 0\n");
+  CHECK(parse({"cw", "0"}).message == "sdh-teleop: N: '0' is not a number in [1, " +
+                                          std::to_string(kMaxStepsPerTurnCommand) + "]\n");
+  CHECK(parse({"calibrate", "--pad", "0", "--mass-g", "5000"}).message ==
+        "sdh-teleop: --mass-g: '5000' is not a number in [10, 2000]\n");
+  CHECK(parse({"record", "f.csv", "--seconds", "0"}).message == "sdh-teleop: --seconds: '0' is not a number > 0\n");
+}
+
 TEST_CASE("the version exits 0 with the project's, an unknown option is named", "[client][options]") {
   const ParsedOptions version = parse({"--version"});
   CHECK_FALSE(version.options);

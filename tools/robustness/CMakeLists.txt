@@ -8,7 +8,7 @@ target_link_libraries(sdh_robustness PUBLIC sdh_lockstep)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 add_executable(sdh-robustness robustness_main.cpp)
-target_link_libraries(sdh-robustness PRIVATE sdh_robustness CLI11::CLI11 Threads::Threads sdh_version)
+target_link_libraries(sdh-robustness PRIVATE sdh_robustness CLI11::CLI11 sdh_cli Threads::Threads sdh_version)
 
 # Component "sim", beside the emulator whose physics its episodes run on.
 include(GNUInstallDirs)

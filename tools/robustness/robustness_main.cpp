@@ -7,6 +7,7 @@
 //                  [--no-friction-check] [--no-pad-edge] [--no-slip-handling] [--verbose]
 
 #include "figures.hpp"
+#include "sdh/cli/checks.hpp"
 #include "sdh/version.hpp"
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <sstream>
 #include <string>
 #include <cstdio>
 #include <thread>
@@ -93,14 +95,14 @@ int main(int argc, char** argv) {
   CLI::App app{"Seeded randomized grasp-and-turn episodes on the emulated hand, and the robustness figures",
                "sdh-robustness"};
   app.set_version_flag("--version", std::string("sdh-robustness ") + sdh::kVersion, "print the version and exit");
-  app.add_option("--episodes", episodes, "episodes with the friction check on")->check(CLI::Range(1, 1000000));
-  app.add_option("--first", first, "the first episode's index, to look at one again")->check(CLI::NonNegativeNumber);
+  app.add_option("--episodes", episodes, "episodes with the friction check on")->check(sdh::cli::range(1, 1000000));
+  app.add_option("--first", first, "the first episode's index, to look at one again")->check(sdh::cli::at_least(0));
   app.add_option("--seed", seed, "the episode set: the same seed draws the same episodes");
-  app.add_option("--jobs", jobs, "episodes run at once (default: the number of cores)")->check(CLI::Range(1, 256));
+  app.add_option("--jobs", jobs, "episodes run at once (default: the number of cores)")->check(sdh::cli::range(1, 256));
   app.add_option("--control-episodes", control_episodes,
                  "the first episodes run again with the friction check, the pad-edge bound and slip handling off "
                  "(0: none)")
-      ->check(CLI::Range(0, 1000000));
+      ->check(sdh::cli::range(0, 1000000));
   app.add_flag("--verbose", verbose, "one line per episode");
   // One protection off in the main run shows what it buys (the control turns all of them off).
   EpisodeOptions protections;
@@ -113,7 +115,20 @@ int main(int argc, char** argv) {
                  "the episode set: wide (default; nine families, 12–56 mm, 15–300 g, mu 0.40–0.9, the "
                  "hand-over that waits for the weight) or v1 (the first draw, as its figures were measured)")
       ->transform(CLI::CheckedTransformer(draws, CLI::ignore_case));
-  CLI11_PARSE(app, argc, argv);
+  app.footer("Exit status: 0 when no object fell in the main run, 1 when one did, 2 for a bad command line.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version to stdout with 0; a usage error to stderr with 2, as every program.
+    std::ostringstream out;
+    std::ostringstream err;
+    if (app.exit(e, out, err) == 0) {
+      std::fputs(out.str().c_str(), stdout);
+      return 0;
+    }
+    std::fprintf(stderr, "sdh-robustness: %s", err.str().c_str());
+    return 2;
+  }
 
   std::vector<EpisodePlan> plans;
   for (int i = 0; i < std::max(episodes, control_episodes); ++i) plans.push_back(plan_episode(seed, first + i, draw));
