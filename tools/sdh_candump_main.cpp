@@ -171,7 +171,9 @@ int main(int argc, char** argv) {
   if (!arguments) return status;
   const std::string& file = arguments->file;
   BusDecoder decoder(arguments->joints, arguments->tactile);
-  if (!arguments->interface.empty()) return decode_live(arguments->interface, arguments->joints, arguments->tactile, decoder);
+  if (!arguments->interface.empty()) {
+    return decode_live(arguments->interface, arguments->joints, arguments->tactile, decoder);
+  }
   if (file.empty() || file == "-") return decode_log(std::cin, "stdin", decoder);
   std::ifstream in(file);
   if (!in) {

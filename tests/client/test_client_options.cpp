@@ -117,12 +117,15 @@ TEST_CASE("usage errors exit 2 with a message, --help exits 0 with the exit stat
 }
 
 TEST_CASE("a value out of range is named with its range, as a person writes it", "[client][options]") {
-  CHECK(parse({"--timeout", "-1", "close"}).message == "sdh-teleop: --timeout: '-1' is not a number > 0\n");
-  CHECK(parse({"cw", "0"}).message == "sdh-teleop: N: '0' is not a number in [1, " +
-                                          std::to_string(kMaxStepsPerTurnCommand) + "]\n");
+  const auto said = [](const std::string& what) {
+    return "sdh-teleop: " + what + "\nRun with --help for more information.\n";
+  };
+  CHECK(parse({"--timeout", "-1", "close"}).message == said("--timeout: '-1' is not a number > 0"));
+  CHECK(parse({"cw", "0"}).message ==
+        said("N: '0' is not a number in [1, " + std::to_string(kMaxStepsPerTurnCommand) + "]"));
   CHECK(parse({"calibrate", "--pad", "0", "--mass-g", "5000"}).message ==
-        "sdh-teleop: --mass-g: '5000' is not a number in [10, 2000]\n");
-  CHECK(parse({"record", "f.csv", "--seconds", "0"}).message == "sdh-teleop: --seconds: '0' is not a number > 0\n");
+        said("--mass-g: '5000' is not a number in [10, 2000]"));
+  CHECK(parse({"record", "f.csv", "--seconds", "0"}).message == said("--seconds: '0' is not a number > 0"));
 }
 
 TEST_CASE("the version exits 0 with the project's, an unknown option is named", "[client][options]") {

@@ -146,7 +146,8 @@ TEST_CASE("sdh-sim options refuse what cannot be run") {
   CHECK(parse_sim_options({"--scenario", "a", "--bogus"}).error == "The following argument was not expected: --bogus");
   CHECK(parse_sim_options({"--scenario", "a", "--seconds"}).error.rfind("--seconds: ", 0) == 0);
   // Ranges as a person writes them, not with six decimals or the 309 digits of the largest double.
-  CHECK(parse_sim_options({"--scenario", "a", "--drop-rate", "2"}).error == "--drop-rate: '2' is not a number in [0, 1]");
+  CHECK(parse_sim_options({"--scenario", "a", "--drop-rate", "2"}).error ==
+        "--drop-rate: '2' is not a number in [0, 1]");
   CHECK(parse_sim_options({"--scenario", "a", "--seconds", "-1"}).error == "--seconds: '-1' is not a number >= 0");
   CHECK(parse_sim_options({"--scenario", "a", "--delay-ms", "0"}).error ==
         "--delay-ms: '0' is not a number in (0, 10000]");
