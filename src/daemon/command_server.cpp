@@ -121,7 +121,7 @@ void CommandServer::poll(int timeout_ms) {
     const auto it = clients_.find(number);
     if (it == clients_.end() || it->second->closed) continue;
     if (events[i].events & EPOLLIN) read_client(*it->second);
-    if (!it->second->closed && (events[i].events & (EPOLLHUP | EPOLLERR))) drop(*it->second, "disconnected");
+    if (!it->second->closed && (events[i].events & (EPOLLHUP | EPOLLERR))) drop(*it->second, "disconnected", DropCause::left);
   }
   refill_accepts();
   if (!listening_ && accept_tokens_ >= 1.0) accept_clients();
@@ -134,7 +134,7 @@ void CommandServer::poll(int timeout_ms) {
     if (client->closed) continue;
     if (client->input_closed && !client->has_input() && !client->watching && client->slots.empty() &&
         client->unsent() == 0) {
-      drop(*client, "disconnected");
+      drop(*client, "disconnected", DropCause::left);
       continue;
     }
     drop_idle(*client, now_s);
@@ -211,7 +211,7 @@ void CommandServer::accept_clients() {
     std::string what = "connected";
     if (control_slot) what += " in a control slot (stop, open, status and help only: every client slot is taken)";
     if (!client->may_control) what += ", read-only";
-    log_client(*client, what);
+    log_client(*client, LogEvent::client_connected, what);
     clients_.emplace(client->number, std::move(client));
     counters_.clients = clients_.size();
   }
@@ -461,11 +461,11 @@ void CommandServer::drop(Client& client, const std::string& reason, DropCause ca
   if (cause == DropCause::idle) ++counters_.idle_clients_dropped;
   epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, client.fd, nullptr);
   close(client.fd);
-  log_client(client, reason);
+  log_client(client, cause == DropCause::left ? LogEvent::client_left : LogEvent::client_dropped, reason);
 }
 
-void CommandServer::log_client(const Client& client, const std::string& what) {
-  const bool connected = what.rfind("connected", 0) == 0;
+void CommandServer::log_client(const Client& client, LogEvent event, const std::string& what) {
+  const bool connected = event == LogEvent::client_connected;
   const double t = now();
   LogWindow& w = log_window_;
   if (w.start_s && t - *w.start_s >= settings_.log_window_s) log_summary(true);
@@ -483,11 +483,11 @@ void CommandServer::log_client(const Client& client, const std::string& what) {
   ++w.lines;
   if (!log_) return;
   const std::string line = "client " + std::to_string(client.number) + " " + what + ": " + client.peer;
-  if (!client.credentials) return log_(line, {});
+  if (!client.credentials) return log_(event, line, {});
   const std::string pid = std::to_string(client.credentials->pid);
   const std::string uid = std::to_string(client.credentials->uid);
   const std::array<LogField, 3> fields{{{"PEER_PID", pid}, {"PEER_UID", uid}, {"PEER_USER", client.credentials->user}}};
-  log_(line, std::span<const LogField>(fields.data(), client.credentials->user.empty() ? 2 : 3));
+  log_(event, line, std::span<const LogField>(fields.data(), client.credentials->user.empty() ? 2 : 3));
 }
 
 void CommandServer::log_summary(bool window_over) {
@@ -504,7 +504,7 @@ void CommandServer::log_summary(bool window_over) {
       first = false;
     }
     line += ")";
-    log_(line, {});
+    log_(LogEvent::client_lines_summarised, line, {});
   }
   w = LogWindow{};
 }

@@ -74,8 +74,9 @@ class CommandServer {
   /// `listen_fd`: a listening, non-blocking AF_UNIX stream socket; the server does not own it.
   /// `log` receives one line per client connected or dropped, with the peer's credentials in it
   /// and as the fields PEER_PID, PEER_UID and PEER_USER (when the peer has them), within the
-  /// bound of ServerSettings::log_lines_per_window, and the summary lines beyond it.
-  using Log = std::function<void(const std::string& line, std::span<const LogField> fields)>;
+  /// bound of ServerSettings::log_lines_per_window, and the summary lines beyond it; each with its
+  /// kind: client_connected, client_left, client_dropped, client_lines_summarised.
+  using Log = std::function<void(LogEvent event, const std::string& line, std::span<const LogField> fields)>;
   CommandServer(int listen_fd, ControlQueues& queues, ServerSettings settings, Log log);
   ~CommandServer();
   CommandServer(const CommandServer&) = delete;
@@ -121,9 +122,10 @@ class CommandServer {
   void flush(Client& client);
   void update_interest(Client& client);
   void drop_idle(Client& client, double now_s);
-  enum class DropCause : std::uint8_t { peer, idle, evicted };
+  /// left: the peer hung up or closed after all was answered; peer: a socket error.
+  enum class DropCause : std::uint8_t { left, peer, idle, evicted };
   void drop(Client& client, const std::string& reason, DropCause cause = DropCause::peer);
-  void log_client(const Client& client, const std::string& what);
+  void log_client(const Client& client, LogEvent event, const std::string& what);
   void log_summary(bool window_over);
   void remove_closed();
 

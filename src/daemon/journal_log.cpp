@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstdlib>
+#include <utility>
 #include <vector>
 
 namespace sdh::daemon {
@@ -17,6 +18,7 @@ namespace sdh::daemon {
 namespace {
 
 std::atomic<std::uint64_t> rejected_fields{0};
+std::function<void(const LoggedEntry&)> log_observer;
 
 /// Decided once: the file on stderr does not change under a running daemon.
 bool stderr_is_journal() {
@@ -29,7 +31,7 @@ const char* field_problem(std::string_view key) {
   if (!is_journal_field_name(key)) {
     return "is not a journal field name (A-Z, 0-9, '_'; not first '_' or a digit; at most 64)";
   }
-  if (key == "MESSAGE" || key == "PRIORITY" || key == "SYSLOG_IDENTIFIER") {
+  if (key == "MESSAGE" || key == "MESSAGE_ID" || key == "PRIORITY" || key == "SYSLOG_IDENTIFIER") {
     return "is set by journal_log itself";
   }
   return nullptr;
@@ -52,9 +54,11 @@ bool needs_quotes(std::string_view value) {
 }
 
 /// The entry as journal fields; false when journald cannot take it (then it goes to stderr).
-bool send_to_journal(LogPriority priority, std::string_view message, std::span<const LogField> fields) {
+bool send_to_journal(LogPriority priority, std::string_view id, std::string_view message,
+                     std::span<const LogField> fields) {
   std::vector<std::string> assignments;
-  assignments.reserve(3 + fields.size());
+  assignments.reserve(4 + fields.size());
+  if (!id.empty()) assignments.push_back("MESSAGE_ID=" + std::string(id));
   assignments.push_back("MESSAGE=" + std::string(message));
   assignments.push_back("PRIORITY=" + std::to_string(static_cast<int>(priority)));
   assignments.push_back("SYSLOG_IDENTIFIER=" + std::string(kLogIdentifier));
@@ -78,8 +82,9 @@ void write_stderr(const std::string& line) {
   }
 }
 
-void emit(LogPriority priority, std::string_view message, std::span<const LogField> fields) {
-  if (stderr_is_journal() && send_to_journal(priority, message, fields)) return;
+void emit(LogPriority priority, std::string_view id, std::string_view message, std::span<const LogField> fields) {
+  if (log_observer) return log_observer(LoggedEntry{priority, id, message, fields});
+  if (stderr_is_journal() && send_to_journal(priority, id, message, fields)) return;
   write_stderr(format_log_line(priority, message, fields));
 }
 
@@ -104,7 +109,11 @@ bool is_journal_field_name(std::string_view key) {
   return true;
 }
 
-void journal_log(LogPriority priority, std::string_view message, std::span<const LogField> fields) {
+namespace {
+
+/// One entry, its fields checked first; `id` its MESSAGE_ID, or empty for none.
+void log_entry(LogPriority priority, std::string_view id, std::string_view message,
+               std::span<const LogField> fields) {
   std::vector<LogField> kept;
   std::vector<std::string> rejections;
   kept.reserve(fields.size());
@@ -116,12 +125,27 @@ void journal_log(LogPriority priority, std::string_view message, std::span<const
       kept.push_back(field);
     }
   }
-  emit(priority, message, kept);
+  emit(priority, id, message, kept);
   for (const std::string& rejection : rejections) {
     rejected_fields.fetch_add(1, std::memory_order_relaxed);
-    emit(LogPriority::err, rejection, {});
+    emit(sdh::daemon::priority(LogEvent::log_field_rejected), message_id(LogEvent::log_field_rejected), rejection,
+         {});
   }
 }
+
+}  // namespace
+
+void journal_log(LogPriority priority, std::string_view message, std::span<const LogField> fields) {
+  log_entry(priority, {}, message, fields);
+}
+
+void journal_log(LogEvent event, std::string_view message, std::span<const LogField> fields) {
+  log_entry(priority(event), message_id(event), message, fields);
+}
+
+void set_log_observer(std::function<void(const LoggedEntry&)> observer) { log_observer = std::move(observer); }
+
+bool journal_log_is_structured() { return stderr_is_journal(); }
 
 std::uint64_t rejected_log_fields() { return rejected_fields.load(std::memory_order_relaxed); }
 

@@ -187,7 +187,7 @@ bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifi
           } else {
             if (!bitrate.message.empty()) {
               const bool warn = bitrate.action == BitrateVerdict::Action::warn;
-              journal_log(warn ? LogPriority::warning : LogPriority::info, "joint link: " + bitrate.message);
+              journal_log(warn ? LogEvent::joint_bitrate_warning : LogEvent::joint_bitrate_note, "joint link: " + bitrate.message);
             }
             joints.emplace(std::move(*opened.transport));
           }
@@ -200,7 +200,7 @@ bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifi
         if (opened.transport) tactile.emplace(std::move(*opened.transport)); else error += (error.empty() ? "" : "; ") + opened.error;
       }
       if (!error.empty() && error != last_error) {
-        journal_log(LogPriority::err, error + " (trying again every 2 s)");
+        journal_log(LogEvent::link_open_failed, error + " (trying again every 2 s)");
         notifier.status("waiting for the hand's links: " + error);
       }
       last_error = error;
@@ -209,7 +209,7 @@ bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifi
     server.poll(kPollMs);
     if (stop_requested(signal_fd)) return false;
   }
-  journal_log(LogPriority::info, "joint link " + joints->description() + ", tactile link " + tactile->description());
+  journal_log(LogEvent::links_opened, "joint link " + joints->description() + ", tactile link " + tactile->description());
   return true;
 }
 
@@ -220,7 +220,14 @@ int run(const Arguments& args) {
   const ConfigResult loaded = load_config(args.config_path);
   std::vector<std::string> errors = loaded.config ? check_for_start(loaded) : loaded.errors;
   if (!errors.empty()) {
-    for (const std::string& error : errors) std::fprintf(stderr, "sdh-teleopd: %s\n", error.c_str());
+    // Under journald each is an entry of its own kind; on a terminal the lines stay as they were.
+    for (const std::string& error : errors) {
+      if (!args.check_only && journal_log_is_structured()) {
+        journal_log(LogEvent::config_error, error, {{"CONFIG_FILE", args.config_path}});
+      } else {
+        std::fprintf(stderr, "sdh-teleopd: %s\n", error.c_str());
+      }
+    }
     return 2;
   }
   if (args.check_only) {
@@ -230,14 +237,14 @@ int run(const Arguments& args) {
   const DaemonConfig& config = *loaded.config;
   const int signal_fd = signal_descriptor();
   ServiceNotifier notifier;
-  journal_log(LogPriority::info, "starting with " + args.config_path + "; " + notifier.describe());
+  journal_log(LogEvent::daemon_starting, "starting with " + args.config_path + "; " + notifier.describe());
 
   ListenSocket::Opened listening = ListenSocket::open(config.socket_path, config.socket_group);
   if (!listening.socket) {
-    journal_log(LogPriority::err, listening.error);
+    journal_log(LogEvent::startup_failed, listening.error);
     return 1;
   }
-  journal_log(LogPriority::info, listening.socket->describe());
+  journal_log(LogEvent::socket_listening, listening.socket->describe());
 
   ServerSettings limits;
   limits.max_clients = static_cast<std::size_t>(config.socket_max_clients);
@@ -246,7 +253,7 @@ int run(const Arguments& args) {
   if (!config.socket_control_group.empty()) {
     const GroupLookup control = look_up_group(config.socket_control_group, "socket.control_group");
     if (!control.gid) {  // checked above; a group removed since
-      journal_log(LogPriority::err, control.error);
+      journal_log(LogEvent::config_error, control.error, {{"CONFIG_FILE", args.config_path}});
       return 2;
     }
     // Root may always; anyone else by the groups it had when it connected.
@@ -257,8 +264,8 @@ int run(const Arguments& args) {
   // The queues and the tick are large and are made once here, never on the real-time thread.
   auto queues = std::make_unique<ControlQueues>();
   CommandServer server(listening.socket->fd(), *queues, std::move(limits),
-                       [](const std::string& line, std::span<const LogField> fields) {
-                         journal_log(LogPriority::info, line, fields);
+                       [](LogEvent event, const std::string& line, std::span<const LogField> fields) {
+                         journal_log(event, line, fields);
                        });
 
   std::optional<HandTransport> joints;
@@ -269,7 +276,7 @@ int run(const Arguments& args) {
   ControlThread control(config, *tick, *joints, *tactile);
   const rt::RealtimeReport realtime = control.start();
   if (!realtime.problems.empty()) {
-    journal_log(realtime.ok ? LogPriority::warning : LogPriority::err, "real-time set-up: " + realtime.problems);
+    journal_log(realtime.ok ? LogEvent::realtime_degraded : LogEvent::startup_failed, "real-time set-up: " + realtime.problems);
   }
   if (!realtime.ok) return 1;
   server.set_control_running(true);
@@ -291,7 +298,7 @@ int run(const Arguments& args) {
   while (!stop_requested(signal_fd)) {
     server.poll(kPollMs);
     if (const std::optional<DumpResult> dump = dumps.poll(tick->recorder(), unix_s())) {
-      journal_log(dump->ok ? LogPriority::notice : LogPriority::err, DumpWriter::journal_line(*dump));
+      journal_log(dump->ok ? LogEvent::dump_written : LogEvent::dump_failed, DumpWriter::journal_line(*dump));
       if (dump->request_id) server.answer(*dump->request_id, DumpWriter::reply(*dump));
     }
     if (server.has_telemetry()) {
@@ -301,7 +308,7 @@ int run(const Arguments& args) {
         const std::string line = status_line(t, ready);
         notifier.ready(line);
         status = line;
-        journal_log(LogPriority::notice, "hand up: " + line);
+        journal_log(LogEvent::hand_up, "hand up: " + line);
       }
       const std::string line = status_line(t, ready);
       if (line != status) {
@@ -311,19 +318,19 @@ int run(const Arguments& args) {
     }
     if (server.latest_report().resumed_grasp && !resumed_logged) {
       resumed_logged = true;
-      journal_log(LogPriority::notice, "resumed the grasp the hand held from before the restart");
+      journal_log(LogEvent::grasp_resumed, "resumed the grasp the hand held from before the restart");
     }
     if (const LoopReport& report = server.latest_report();
         (report.joint_crc_errors != crc_errors_logged || report.joint_crc_refusals != crc_refusals_logged) &&
         now_s() >= next_crc_report_s) {
-      journal_log(LogPriority::warning, crc_line(report, crc_errors_logged, crc_refusals_logged));
+      journal_log(LogEvent::joint_crc_errors, crc_line(report, crc_errors_logged, crc_refusals_logged));
       crc_errors_logged = report.joint_crc_errors;
       crc_refusals_logged = report.joint_crc_refusals;
       next_crc_report_s = now_s() + kCrcReport_s;
     }
     if (const LoopReport& report = server.latest_report();
         report.joint_readings_rejected != rejected_readings_logged && now_s() >= next_rejection_report_s) {
-      journal_log(LogPriority::warning, rejected_readings_line(report, rejected_readings_logged));
+      journal_log(LogEvent::joint_readings_rejected, rejected_readings_line(report, rejected_readings_logged));
       rejected_readings_logged = report.joint_readings_rejected;
       next_rejection_report_s = now_s() + kCrcReport_s;
     }
@@ -333,7 +340,7 @@ int run(const Arguments& args) {
     }
   }
   notifier.stopping("stopping: the hand keeps its last targets and holds what it grasps");
-  journal_log(LogPriority::info, "stopping on a signal; the hand keeps its last targets");
+  journal_log(LogEvent::daemon_stopping, "stopping on a signal; the hand keeps its last targets");
   control.stop();
   return 0;
 }

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // journal_log on its own, for journal-on-journald: logs one entry and exits.
 //   journal_log_probe PRIORITY MESSAGE [KEY=VALUE ...]     PRIORITY: error|warning|notice|info|debug
+//   journal_log_probe KIND MESSAGE [KEY=VALUE ...]         KIND: a LogEvent's name (fault_latched)
 #include "journal_log.hpp"
 
 #include <iostream>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -11,7 +13,7 @@ using namespace sdh::daemon;
 
 int main(int argc, char** argv) {
   const auto usage = [] {
-    std::cerr << "usage: journal_log_probe error|warning|notice|info|debug MESSAGE [KEY=VALUE ...]\n";
+    std::cerr << "usage: journal_log_probe error|warning|notice|info|debug|KIND MESSAGE [KEY=VALUE ...]\n";
     return 64;
   };
   if (argc < 3) return usage();
@@ -25,7 +27,8 @@ int main(int argc, char** argv) {
       known = true;
     }
   }
-  if (!known) return usage();
+  const std::optional<LogEvent> kind = log_event_named(name);
+  if (!known && !kind) return usage();
   std::vector<LogField> fields;
   for (int i = 3; i < argc; ++i) {
     const std::string_view assignment = argv[i];
@@ -33,6 +36,10 @@ int main(int argc, char** argv) {
     if (equals == std::string_view::npos) return usage();
     fields.push_back({assignment.substr(0, equals), assignment.substr(equals + 1)});
   }
-  journal_log(priority, argv[2], fields);
+  if (kind) {
+    journal_log(*kind, argv[2], fields);
+  } else {
+    journal_log(priority, argv[2], fields);
+  }
   return 0;
 }

@@ -17,9 +17,11 @@ add_executable(daemon_systemd_tests
   ${SDH_SYSTEMD_TEST_DIR}/notify_listener.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_journal_log.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_listen_socket.cpp
+  ${SDH_SYSTEMD_TEST_DIR}/test_message_ids.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_peer_credentials.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_service_notifier.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_socket_activation.cpp
+  ${SDH_SYSTEMD_TEST_DIR}/test_telemetry_log.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_units_match_config.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_watchdog_gate.cpp
   ${SDH_SYSTEMD_TEST_DIR}/test_watchdog_under_systemd.cpp
@@ -37,6 +39,10 @@ catch_discover_tests(daemon_systemd_tests TEST_PREFIX "systemd: ")
 add_test(NAME "systemd: journal_log on a private journald"
          COMMAND ${SDH_SYSTEMD_TEST_DIR}/journal-on-journald $<TARGET_FILE:journal_log_probe>)
 set_tests_properties("systemd: journal_log on a private journald" PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)
+add_test(NAME "systemd: the journal catalog as journalctl reads it"
+         COMMAND ${SDH_SYSTEMD_TEST_DIR}/journal-catalog ${PROJECT_SOURCE_DIR}/systemd/sdh-teleop.catalog
+                 ${PROJECT_SOURCE_DIR}/src/daemon/message_ids.hpp)
+set_tests_properties("systemd: the journal catalog as journalctl reads it" PROPERTIES TIMEOUT 60)
 
 # The units with systemd-analyze: verify (ExecStart= runs the daemon's binary once it is built;
 # until then a program of this project, since verify only checks that it exists), and the

@@ -356,7 +356,8 @@ TEST_CASE("a client that stops reading loses watch lines, keeps its replies, and
 TEST_CASE("a client that sends nothing for the idle timeout is disconnected, a watcher keeping up is not") {
   ServerSettings settings;
   settings.idle_timeout_s = 60;
-  Rig rig(settings);
+  std::vector<std::pair<LogEvent, std::string>> log;
+  Rig rig(settings, [&](LogEvent kind, const std::string& line, std::span<const LogField>) { log.emplace_back(kind, line); });
   TestClient idle(rig.listener.path);
   TestClient talker(rig.listener.path);
   TestClient watcher(rig.listener.path);
@@ -373,6 +374,9 @@ TEST_CASE("a client that sends nothing for the idle timeout is disconnected, a w
   CHECK(rig.server.counters().clients == 2);  // the idle one
   CHECK(rig.server.counters().idle_clients_dropped == 1);
   CHECK_FALSE(idle.read_available());  // closed
+  REQUIRE(!log.empty());
+  CHECK(log.back().first == LogEvent::client_dropped);
+  CHECK(log.back().second.find("idle for 60 s") != std::string::npos);
   // The watcher took everything it was sent (no telemetry came): keeping up, not idle. The talker
   // sent its last line 1.5 s ago.
   rig.clock.now_s += 59;
@@ -464,9 +468,13 @@ TEST_CASE("connections beyond the accept rate wait in the backlog and are taken 
 
 TEST_CASE("a reconnect loop's journal lines are bounded: a summary line instead of a line each") {
   std::vector<std::string> log;
+  std::vector<LogEvent> kinds;
   ServerSettings settings;
   settings.max_accepts_per_s = 1000;
-  Rig rig(settings, [&](const std::string& line, std::span<const LogField>) { log.push_back(line); });
+  Rig rig(settings, [&](LogEvent kind, const std::string& line, std::span<const LogField>) {
+    log.push_back(line);
+    kinds.push_back(kind);
+  });
   for (int i = 0; i < 200; ++i) {
     { TestClient client(rig.listener.path); rig.server.poll(0); }
     rig.server.poll(0);
@@ -483,6 +491,7 @@ TEST_CASE("a reconnect loop's journal lines are bounded: a summary line instead 
                          "by one (uid " + uid,
                          0) == 0);
   CHECK(rig.server.counters().log_lines_suppressed == 390);
+  CHECK(kinds.back() == LogEvent::client_lines_summarised);
   // A quiet window after it: each line again.
   { TestClient client(rig.listener.path); rig.server.poll(1); }
   for (int i = 0; i < 5; ++i) rig.server.poll(1);
@@ -517,13 +526,14 @@ TEST_CASE("connecting and leaving are logged with the peer's credentials as jour
   Listener listener;
   auto queues = std::make_unique<ControlQueues>();
   struct Entry {
+    LogEvent kind;
     std::string line;
     std::vector<std::pair<std::string, std::string>> fields;
   };
   std::vector<Entry> log;
   CommandServer server(listener.fd, *queues, ServerSettings{},
-                       [&](const std::string& line, std::span<const LogField> fields) {
-                         Entry e{line, {}};
+                       [&](LogEvent kind, const std::string& line, std::span<const LogField> fields) {
+                         Entry e{kind, line, {}};
                          for (const LogField& f : fields) e.fields.emplace_back(f.key, f.value);
                          log.push_back(e);
                        });
@@ -537,6 +547,8 @@ TEST_CASE("connecting and leaving are logged with the peer's credentials as jour
   const std::string uid = std::to_string(getuid());
   CHECK(log[0].line.rfind("client 1 connected: pid " + pid + ", uid " + uid, 0) == 0);
   CHECK(log[1].line.rfind("client 1 disconnected: pid " + pid, 0) == 0);
+  CHECK(log[0].kind == LogEvent::client_connected);
+  CHECK(log[1].kind == LogEvent::client_left);
   for (const Entry& e : log) {
     REQUIRE(e.fields.size() >= 2);
     CHECK(e.fields[0] == std::pair<std::string, std::string>{"PEER_PID", pid});
