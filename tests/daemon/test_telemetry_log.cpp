@@ -100,7 +100,7 @@ TEST_CASE("the tactile link's up, stale and up again are each an entry of their 
   CHECK(log.events() == std::vector{LogEvent::joint_link_up, LogEvent::tactile_link_up});
   log.entries.clear();
 
-  // Stale: the control thread latches tactile_stale and takes the link down to bring it up again.
+  // Stale: tactile_stale latched in the record whose tactile link is no longer up.
   Telemetry stale = record(1.0, LinkPhase::up, LinkPhase::bringup);
   stale.faults.add(Fault::tactile_stale);
   telemetry.update(stale);
