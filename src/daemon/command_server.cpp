@@ -103,6 +103,14 @@ double CommandServer::now() const {
   return settings_.clock ? settings_.clock() : static_cast<double>(rt::monotonic_ns()) * 1e-9;
 }
 
+int socket_poll_ms(bool clients_connected, double loop_rate_hz) {
+  constexpr int kClientPollMs = 5;
+  constexpr int kIdlePollMs = 100;
+  if (clients_connected) return kClientPollMs;
+  const double quarter_queue_ms = 1000.0 * static_cast<double>(TelemetryQueue::capacity()) / 4.0 / loop_rate_hz;
+  return std::clamp(static_cast<int>(quarter_queue_ms), kClientPollMs, kIdlePollMs);
+}
+
 void CommandServer::poll(int timeout_ms) {
   refill_accepts();
   if (!listening_) {
@@ -112,6 +120,7 @@ void CommandServer::poll(int timeout_ms) {
   }
   std::array<epoll_event, 32> events{};
   const int n = epoll_wait(epoll_fd_, events.data(), static_cast<int>(events.size()), timeout_ms);
+  ++counters_.wakeups;
   for (int i = 0; i < n; ++i) {
     const std::uint64_t number = events[i].data.u64;
     if (number == 0) {

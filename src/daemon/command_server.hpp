@@ -69,6 +69,13 @@ struct ServerSettings {
   std::function<double()> clock;
 };
 
+/// How long the socket thread may sleep in CommandServer::poll. A client's replies and watch
+/// lines come from the control thread's queues, which nothing signals, so with a client they are
+/// looked at every 5 ms. With none only the telemetry queue must not fill (it is looked at when a
+/// quarter of it has come) and the journal's fault lines and the watchdog wait at most 100 ms; a
+/// client connecting wakes the thread at once.
+int socket_poll_ms(bool clients_connected, double loop_rate_hz);
+
 class CommandServer {
  public:
   /// `listen_fd`: a listening, non-blocking AF_UNIX stream socket; the server does not own it.
@@ -83,8 +90,9 @@ class CommandServer {
   CommandServer& operator=(const CommandServer&) = delete;
 
   /// Waits up to `timeout_ms` for socket activity, then serves it, drains the control thread's
-  /// queues and writes what is due. Call in a loop, a few milliseconds apart at most.
+  /// queues and writes what is due. Call in a loop, socket_poll_ms() apart at most.
   void poll(int timeout_ms);
+  bool has_clients() const { return counters_.clients > 0; }
 
   /// Whether a control thread consumes the request queue; until then motion commands are
   /// answered not_ready here.

@@ -169,7 +169,8 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        field("control_slot_connections", server.control_slot_connections) + "," +
        field("control_slot_evictions", server.control_slot_evictions) + "," +
        field("not_allowed", server.not_allowed) + "," + field("accepts_delayed", server.accepts_delayed) + "," +
-       field("log_lines_suppressed", server.log_lines_suppressed) + "}";
+       field("log_lines_suppressed", server.log_lines_suppressed) + "," + field("socket_wakeups", server.wakeups) +
+       "}";
   s += loop.resumed_grasp ? ",\"resumed_grasp\":true}\n" : ",\"resumed_grasp\":false}\n";
   return s;
 }

@@ -29,6 +29,7 @@ struct ServerCounters {
   std::uint64_t not_allowed = 0;          ///< answered with err 10
   std::uint64_t accepts_delayed = 0;      ///< times connections were left waiting by the accept rate
   std::uint64_t log_lines_suppressed = 0; ///< per-connection journal lines summed up instead
+  std::uint64_t wakeups = 0;              ///< the socket thread's polls: fewer with no client
 };
 
 /// "tactile_stale,bus_off", or "none".

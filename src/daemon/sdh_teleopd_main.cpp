@@ -45,7 +45,7 @@ using namespace sdh;
 using namespace sdh::daemon;
 
 constexpr const char* kDefaultConfig = "/etc/sdh-teleop/sdh-teleopd.toml";
-/// How long the main loop sleeps at most: the socket's latency, and how often queues drain.
+/// How long the loop that opens the links sleeps at most: the socket's latency meanwhile.
 constexpr int kPollMs = 5;
 /// A missing interface or unresolvable host is tried again this often.
 constexpr double kLinkRetry_s = 2.0;
@@ -296,7 +296,7 @@ int run(const Arguments& args) {
   std::uint64_t crc_errors_logged = 0, crc_refusals_logged = 0, rejected_readings_logged = 0;
   double next_crc_report_s = 0.0, next_rejection_report_s = 0.0;
   while (!stop_requested(signal_fd)) {
-    server.poll(kPollMs);
+    server.poll(socket_poll_ms(server.has_clients(), config.loop_rate_hz));
     if (const std::optional<DumpResult> dump = dumps.poll(tick->recorder(), unix_s())) {
       journal_log(dump->ok ? LogEvent::dump_written : LogEvent::dump_failed, DumpWriter::journal_line(*dump));
       if (dump->request_id) server.answer(*dump->request_id, DumpWriter::reply(*dump));

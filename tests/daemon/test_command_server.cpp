@@ -556,3 +556,11 @@ TEST_CASE("connecting and leaving are logged with the peer's credentials as jour
     for (const auto& [key, value] : e.fields) CHECK(is_journal_field_name(key));
   }
 }
+
+TEST_CASE("the socket thread sleeps longer with no client, never past a quarter of the telemetry queue") {
+  CHECK(socket_poll_ms(true, 100.0) == 5);
+  CHECK(socket_poll_ms(false, 100.0) == 100);  // a quarter of the queue is 320 ms at 100 Hz
+  // At 1000 Hz a quarter of the 128 records comes in 32 ms.
+  CHECK(socket_poll_ms(false, 1000.0) == 32);
+  CHECK(socket_poll_ms(false, 10.0) == 100);
+}
