@@ -10,7 +10,7 @@ target_link_libraries(sdh_bus_decoder PUBLIC sdh_transport sdh_sdh2 sdh_dsacon)
 
 # What the SDH2's CAN bus says, from a candump log or live.
 add_executable(sdh-candump sdh_candump_main.cpp)
-target_link_libraries(sdh-candump PRIVATE sdh_bus_decoder sdh_version CLI11::CLI11)
+target_link_libraries(sdh-candump PRIVATE sdh_bus_decoder sdh_version sdh_cli)
 add_subdirectory(robustness)
 
 # The main job's operator session in lockstep with every tick's telemetry, for scripts/pace.

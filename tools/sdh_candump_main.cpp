@@ -12,6 +12,7 @@
 
 #include "bus_decoder.hpp"
 #include "candump_log.hpp"
+#include "sdh/cli/parse.hpp"
 #include "sdh/version.hpp"
 
 #include <CLI/CLI.hpp>
@@ -25,7 +26,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 #include <string>
 
 using namespace sdh;
@@ -145,17 +145,8 @@ std::optional<Arguments> parse_arguments(int argc, char** argv, int& status) {
       "Exit status: 0 when the log was decoded and every line understood, or the live decoding was\n"
       "interrupted; 1 when a log line was not understood, the file could not be opened, or the interface\n"
       "could not be opened; 2 for a bad command line.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    std::ostringstream out;
-    std::ostringstream err;
-    status = app.exit(e, out, err) == 0 ? 0 : 2;
-    if (status == 0) {
-      std::fputs(out.str().c_str(), stdout);
-    } else {
-      std::fprintf(stderr, "sdh-candump: %s", err.str().c_str());
-    }
+  if (const std::optional<int> exit_status = sdh::cli::parse_or_exit_status(app, argc, argv, "sdh-candump")) {
+    status = *exit_status;
     return std::nullopt;
   }
   if (!joint_ids.empty()) parse_ids(joint_ids, a.joints);

@@ -21,10 +21,10 @@ target_link_libraries(sdh_daemon PRIVATE PkgConfig::LIBSYSTEMD)
 include(GNUInstallDirs)
 find_package(CLI11 REQUIRED CONFIG)
 add_executable(sdh-teleopd sdh_teleopd_main.cpp)
-target_link_libraries(sdh-teleopd PRIVATE sdh_daemon CLI11::CLI11 sdh_version)
+target_link_libraries(sdh-teleopd PRIVATE sdh_daemon sdh_cli sdh_version)
 install(TARGETS sdh-teleopd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT service)
 
 # The flight recorder's replay: a dump run back through the core, compared bit for bit.
 add_executable(sdh-replay sdh_replay_main.cpp)
-target_link_libraries(sdh-replay PRIVATE sdh_daemon CLI11::CLI11 sdh_version)
+target_link_libraries(sdh-replay PRIVATE sdh_daemon sdh_cli sdh_version)
 install(TARGETS sdh-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT service)

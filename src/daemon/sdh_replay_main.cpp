@@ -9,12 +9,12 @@
 // dump this build can read.
 #include "flight_file.hpp"
 
+#include "sdh/cli/parse.hpp"
 #include "sdh/version.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -69,18 +69,8 @@ int main(int argc, char** argv) {
       "Exit status: 0 when every file replays identically, 1 when one differs (its first difference is printed), 2 "
       "for a bad command line or a file this build cannot read.");
   app.set_version_flag("--version", std::string("sdh-replay ") + sdh::kVersion, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    std::ostringstream out;
-    std::ostringstream err;
-    const int status = app.exit(e, out, err) == 0 ? 0 : 2;
-    if (status == 0) {
-      std::fputs(out.str().c_str(), stdout);
-    } else {
-      std::fprintf(stderr, "sdh-replay: %s", err.str().c_str());
-    }
-    return status;
+  if (const std::optional<int> exit_status = sdh::cli::parse_or_exit_status(app, argc, argv, "sdh-replay")) {
+    return *exit_status;
   }
   if (files.empty()) {
     std::fputs("sdh-replay: FILE is required\nRun with --help for more information.\n", stderr);

@@ -20,6 +20,7 @@
 #include "telemetry_log.hpp"
 #include "watchdog_gate.hpp"
 
+#include "sdh/cli/parse.hpp"
 #include "sdh/rt/periodic_loop.hpp"
 #include "sdh/version.hpp"
 
@@ -33,7 +34,6 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <span>
 #include <string>
 #include <string_view>
@@ -74,17 +74,8 @@ std::optional<Arguments> parse_arguments(int argc, char** argv, int& status) {
       "Exit status: 0 after SIGTERM or SIGINT, 1 when something at start-up fails (the log says what), 2 for a bad "
       "command line or configuration (every problem listed, with its place in the file).");
   app.set_version_flag("--version", std::string("sdh-teleopd ") + sdh::kVersion, "print the version and exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    std::ostringstream out;
-    std::ostringstream err;
-    status = app.exit(e, out, err) == 0 ? 0 : 2;
-    if (status == 0) {
-      std::fputs(out.str().c_str(), stdout);
-    } else {
-      std::fprintf(stderr, "sdh-teleopd: %s", err.str().c_str());
-    }
+  if (const std::optional<int> exit_status = sdh::cli::parse_or_exit_status(app, argc, argv, "sdh-teleopd")) {
+    status = *exit_status;
     return std::nullopt;
   }
   return a;

@@ -8,6 +8,7 @@
 
 #include "figures.hpp"
 #include "sdh/cli/checks.hpp"
+#include "sdh/cli/parse.hpp"
 #include "sdh/version.hpp"
 
 #include <CLI/CLI.hpp>
@@ -16,7 +17,6 @@
 #include <atomic>
 #include <chrono>
 #include <map>
-#include <sstream>
 #include <string>
 #include <cstdio>
 #include <thread>
@@ -116,18 +116,8 @@ int main(int argc, char** argv) {
                  "hand-over that waits for the weight) or v1 (the first draw, as its figures were measured)")
       ->transform(CLI::CheckedTransformer(draws, CLI::ignore_case));
   app.footer("Exit status: 0 when no object fell in the main run, 1 when one did, 2 for a bad command line.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help and --version to stdout with 0; a usage error to stderr with 2, as every program.
-    std::ostringstream out;
-    std::ostringstream err;
-    if (app.exit(e, out, err) == 0) {
-      std::fputs(out.str().c_str(), stdout);
-      return 0;
-    }
-    std::fprintf(stderr, "sdh-robustness: %s", err.str().c_str());
-    return 2;
+  if (const std::optional<int> exit_status = sdh::cli::parse_or_exit_status(app, argc, argv, "sdh-robustness")) {
+    return *exit_status;
   }
 
   std::vector<EpisodePlan> plans;
