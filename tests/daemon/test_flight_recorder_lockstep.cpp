@@ -184,17 +184,8 @@ TEST_CASE("an object lost writes a dump ending at the tick the core said so", "[
   });
   INFO("state " << to_string(rig.state()) << ", force " << rig.telemetry().grasp_force_n << " N, faults "
                 << fault_names(rig.telemetry().faults) << ", dropped " << rig.dropped() << ", lost "
-                << rig.count(Event::object_lost) << ", rejected readings "
-                << rig.control->joint_link().reading_gate().rejected() << " (last: axis "
-                << (rig.control->joint_link().reading_gate().last_rejection()
-                        ? rig.control->joint_link().reading_gate().last_rejection()->axis : -1)
-                << " at " << (rig.control->joint_link().reading_gate().last_rejection()
-                        ? rig.control->joint_link().reading_gate().last_rejection()->value_deg : 0.0)
-                << " deg, " << (rig.control->joint_link().reading_gate().last_rejection()
-                        ? rig.control->joint_link().reading_gate().last_rejection()->reference_deg : 0.0)
-                << " before, kind " << (rig.control->joint_link().reading_gate().last_rejection()
-                        ? static_cast<int>(rig.control->joint_link().reading_gate().last_rejection()->kind) : -1)
-                << ")");
+                << rig.count(Event::object_lost) << ", joint readings not believed "
+                << rig.control->joint_link().reading_gate().rejected());
   REQUIRE(frozen);
   CHECK(rig.control->recorder().cause() == DumpCause::object_lost);
   const std::optional<DumpResult> written = writer.poll(rig.control->recorder(), 1.7e9);
