@@ -11,6 +11,8 @@
 #include "request.hpp"
 #include "telemetry_record.hpp"
 
+#include "fuzz_invariants.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -19,19 +21,8 @@
 
 using namespace sdh::client;
 
-namespace {
-
-void require(bool condition, const char* what) {
-  if (condition) return;
-  std::fprintf(stderr, "invariant broken: %s\n", what);
-  std::abort();
-}
-
-bool within(std::string_view part, std::string_view whole) {
-  return part.empty() || (part.data() >= whole.data() && part.data() + part.size() <= whole.data() + whole.size());
-}
-
-}  // namespace
+using sdh::fuzz::require;
+using sdh::fuzz::within;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 3) return 0;

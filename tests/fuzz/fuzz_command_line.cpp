@@ -13,6 +13,8 @@
 #include "reply.hpp"
 #include "request.hpp"
 
+#include "fuzz_invariants.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -21,17 +23,10 @@
 #include <string>
 #include <string_view>
 
+using sdh::fuzz::require;
+using sdh::fuzz::within;
+
 namespace {
-
-void require(bool condition, const char* what) {
-  if (condition) return;
-  std::fprintf(stderr, "invariant broken: %s\n", what);
-  std::abort();
-}
-
-bool within(std::string_view part, std::string_view whole) {
-  return part.empty() || (part.data() >= whole.data() && part.data() + part.size() <= whole.data() + whole.size());
-}
 
 sdh::client::Request as_request(const sdh::daemon::ParsedCommand& c) {
   return {static_cast<sdh::client::Verb>(c.verb), c.steps, c.json};

@@ -5,6 +5,8 @@
 // checks it promises (the limits the daemon relies on).
 #include "config.hpp"
 
+#include "fuzz_invariants.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -13,15 +15,7 @@
 #include <string>
 #include <string_view>
 
-namespace {
-
-void require(bool condition, const char* what) {
-  if (condition) return;
-  std::fprintf(stderr, "invariant broken: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
+using sdh::fuzz::require;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string source = "fuzz.toml";
