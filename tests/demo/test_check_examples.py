@@ -67,6 +67,20 @@ class Recording:
         """The index-th press of a phase (negative from its end)."""
         return [s for s in self.steps if s["phase"] == phase][index]
 
+    def refuse_first(self, phase, index, refusal):
+        """The index-th press of a phase refused once for `refusal`, and the same press made again
+        after it; ticks and truth follow the new session."""
+        pressed = self.press(phase, index)
+        at = self.steps.index(pressed)
+        before = self.steps[at - 1]
+        refused = dict(pressed, outcome="refused", refusal=refusal, truth_deg=before["truth_deg"],
+                       orientation_deg=before["orientation_deg"])
+        self.steps.insert(at, refused)
+        for i, s in enumerate(self.steps):
+            s["press"], s["truth_time_s"] = i, float(i)
+        self.ticks = good_ticks(self.steps)
+        self.truth = good_truth(self.steps)
+
     def judge(self, directory):
         with open(os.path.join(directory, "sdh-teleopd.toml"), "w", encoding="ascii") as f:
             f.write(f"[params]\nturn_step_deg = {STEP_DEG}\n")
@@ -151,6 +165,21 @@ class CheckExamples(unittest.TestCase):
         self.recording.press("alternating", 2)["truth_deg"] = -0.8
         self.assert_fails("alternating press 20 (ccw) was not followed: turned, the object turned +0.200° its way, "
                           "under a third of the 1.000° an executed press turned it at the median")
+
+    def test_an_alternating_press_refused_for_a_slip_and_pressed_again_passes(self):
+        self.recording.refuse_first("alternating", 1, "slip")
+        result = self.recording.judge(self.dir.name)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIn("1 alternating presses pressed again after a refusal", result.stdout)
+
+    def test_an_alternating_press_refused_at_a_limit_fails_though_pressed_again(self):
+        self.recording.refuse_first("alternating", 1, "friction")
+        self.assert_fails("alternating press 19 (cw) was not followed: refused")
+
+    def test_an_alternating_press_refused_for_a_slip_and_not_pressed_again_fails(self):
+        self.recording.press("alternating", -1).update(outcome="refused", refusal="slip", truth_deg=0.0)
+        self.recording.ticks = good_ticks(self.recording.steps)
+        self.assert_fails("alternating press 21 (cw) was not followed: refused")
 
     def test_an_estimate_two_degrees_off(self):
         self.recording.press("leave_limit", 0)["orientation_deg"] = 0.0
