@@ -123,10 +123,13 @@ class Core {
   bool settled(const Inputs& in);
   void await_targets(const Inputs& in);
   void set_targets(const OpposedJoints& targets, Outputs& out);
+  /// The one place targets_ changes, so that target_poses_ always goes with it.
+  void assign_targets(const OpposedJoints& targets);
 
   CoreConfig config_;
   State state_ = State::init;
   OpposedJoints targets_{};
+  OpposedPoses target_poses_;  ///< forward_poses(targets_): the commanded contacts are taken from them
   bool have_targets_ = false;
   double last_time_s_ = 0.0;
   bool have_time_ = false;

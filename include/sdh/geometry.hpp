@@ -45,7 +45,14 @@ struct PadLayout {
   int narrow_cols = 4;
 
   int texel_count() const { return rows * cols; }
-  /// Whether the texel exists on the physical pad (the distal pad is narrower near its tip).
+  /// The columns [first, end) of `row` that exist on the physical pad (the distal pad is narrower
+  /// near its tip); none for a row outside the grid.
+  struct Columns {
+    int first = 0;
+    int end = 0;
+  };
+  Columns texel_columns(int row) const;
+  /// Whether the texel exists on the physical pad.
   bool has_texel(int row, int col) const;
   /// Distance from the joint end of the sensing surface to the centre of a row, along the surface.
   double row_center_mm(int row) const;

@@ -54,6 +54,12 @@ struct FingerPose {
 
 FingerPose forward_pose(const HandGeometry& hand, int finger, const FingerJoints& q);
 
+/// Both fingers' poses. The core computes them once a step for the measured joints and once for
+/// each change of its targets, and hands them on: the trigonometry was recomputed for the same
+/// joints up to six times a step, two fifths of a turn step's time.
+using OpposedPoses = std::array<FingerPose, kFingers>;
+OpposedPoses forward_poses(const HandGeometry& hand, const OpposedJoints& q);
+
 /// A point given in Σt of a finger, mapped to Σ_O.
 Vec2 tip_point_to_world(const FingerPose& pose, const Vec2& tip_point_mm);
 Vec2 tip_direction_to_world(const FingerPose& pose, const Vec2& tip_direction);

@@ -24,28 +24,27 @@ namespace sdh {
 /// this one; reading noise telescopes away, it does not add up.
 ///
 /// The paper's φ is kept as contact_segment_rad(), for comparison.
+///
+/// It takes the fingertips' poses, not the joints: the core has them for the measured joints
+/// already, and the last update's are kept, so no pose is computed twice.
 class OrientationEstimator {
  public:
-  explicit OrientationEstimator(const HandGeometry& hand) : hand_(hand) {}
-
   /// Takes the current configuration as φ = 0. `pad_mm`: each pad's contact point in Σt.
-  void reset(const OpposedJoints& joints, const std::array<Vec2, kFingers>& pad_mm);
-  /// Adds the turn of the material points at `pad_mm` from the last update's joints to `joints`.
-  void update(const OpposedJoints& joints, const std::array<Vec2, kFingers>& pad_mm);
+  void reset(const OpposedPoses& poses, const std::array<Vec2, kFingers>& pad_mm);
+  /// Adds the turn of the material points at `pad_mm` from the last update's poses to `poses`.
+  void update(const OpposedPoses& poses, const std::array<Vec2, kFingers>& pad_mm);
   /// The fingers moved without both pads on the object: that motion did not turn it.
-  void skip(const OpposedJoints& joints) { joints_ = joints; }
+  void skip(const OpposedPoses& poses) { poses_ = poses; }
 
   double orientation_rad() const { return orientation_rad_; }
-  /// The paper's estimate: the turn of the contact segment since reset, in (−π, π].
-  double contact_segment_rad(const OpposedJoints& joints, const std::array<Vec2, kFingers>& pad_mm) const;
+  /// The paper's estimate at the last update: the turn of the contact segment since reset, in (−π, π].
+  double contact_segment_rad() const { return contact_segment_rad_; }
 
  private:
-  double segment_angle_rad(const OpposedJoints& joints, const std::array<Vec2, kFingers>& pad_mm) const;
-
-  HandGeometry hand_;
-  OpposedJoints joints_{};
+  OpposedPoses poses_{};
   double orientation_rad_ = 0.0;
   double reference_segment_rad_ = 0.0;
+  double contact_segment_rad_ = 0.0;
 };
 
 }  // namespace sdh

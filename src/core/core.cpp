@@ -50,31 +50,27 @@ FingerJoints approach(const FingerJoints& from, const FingerJoints& to, double s
           from.distal_rad + f * (to.distal_rad - from.distal_rad)};
 }
 
-/// How far the middle of finger `finger`'s pad is ahead of where it is, at joints `target`.
-double pad_lead_mm(const HandGeometry& hand, int finger, const FingerJoints& target, const FingerJoints& measured) {
+/// How far the middle of a finger's pad is ahead of where it is, at the pose of its targets.
+double pad_lead_mm(const HandGeometry& hand, const FingerPose& target, const FingerPose& measured) {
   const Vec2 pad_middle = pad_point(hand.tip_pad, 0.5 * hand.tip_pad.surface_length_mm()).position_mm;
-  return (tip_point_to_world(forward_pose(hand, finger, target), pad_middle) -
-          tip_point_to_world(forward_pose(hand, finger, measured), pad_middle))
-      .norm();
+  return (tip_point_to_world(target, pad_middle) - tip_point_to_world(measured, pad_middle)).norm();
 }
 
 Refusal refusal_for(IkStatus status) {
   return status == IkStatus::joint_limit ? Refusal::joint_limit : Refusal::unreachable;
 }
 
-/// Contact points and normals of both fingertips for joints `q` and pad points `pad`.
+/// Contact points and normals of both fingertips at poses `pose` and pad points `pad`.
 struct ContactFrame {
   std::array<Vec2, kFingers> point;
   std::array<Vec2, kFingers> normal;
 };
 
-ContactFrame contact_frame(const HandGeometry& hand, const OpposedJoints& q,
-                           const std::array<PadPoint, kFingers>& pad) {
+ContactFrame contact_frame(const OpposedPoses& pose, const std::array<PadPoint, kFingers>& pad) {
   ContactFrame frame;
   for (int i = 0; i < kFingers; ++i) {
-    const FingerPose pose = forward_pose(hand, i, q[i]);
-    frame.point[i] = tip_point_to_world(pose, pad[i].position_mm);
-    frame.normal[i] = tip_direction_to_world(pose, pad[i].normal);
+    frame.point[i] = tip_point_to_world(pose[i], pad[i].position_mm);
+    frame.normal[i] = tip_direction_to_world(pose[i], pad[i].normal);
   }
   return frame;
 }
@@ -82,6 +78,7 @@ ContactFrame contact_frame(const HandGeometry& hand, const OpposedJoints& q,
 }  // namespace
 
 struct Core::Measurement {
+  OpposedPoses pose{};  ///< the fingertips at the measured joints (NaN when they are not finite)
   bool fresh = false;  ///< readings recent and finite
   bool both = false;   ///< fresh and both pads in contact
   std::array<double, kFingers> pad_force_n{};  ///< 0 for a pad without contact
@@ -93,7 +90,7 @@ struct Core::Measurement {
 };
 
 Core::Core(const CoreConfig& config)
-    : config_(config), orientation_(config.hand), slip_detector_(config.params.slip) {}
+    : config_(config), target_poses_(forward_poses(config.hand, targets_)), slip_detector_(config.params.slip) {}
 
 ForceBand Core::unraised_band() const {
   const ManipulationParams& p = config_.params;
@@ -128,6 +125,7 @@ bool Core::near_side_edge(double along_mm, double across_mm) const {
 
 Core::Measurement Core::measure(const Inputs& in) const {
   Measurement m;
+  m.pose = forward_poses(config_.hand, in.joints);
   const double max_age = config_.params.max_input_age_s;
   m.fresh = finite(in.joints) && finite(in.contacts[0]) && finite(in.contacts[1]) &&
             in.joints_age_s >= 0.0 && in.joints_age_s <= max_age && in.tactile_age_s >= 0.0 &&
@@ -141,7 +139,7 @@ Core::Measurement Core::measure(const Inputs& in) const {
   }
   m.both = in.contacts[0].present && in.contacts[1].present;
   if (!m.both) return m;
-  m.contact = contact_frame(config_.hand, in.joints, m.pad);
+  m.contact = contact_frame(m.pose, m.pad);
   m.force_n = grasp_force(m.pad_force_n[0], m.pad_force_n[1]);
   m.distance_mm = (m.contact.point[1] - m.contact.point[0]).norm();
   return m;
@@ -149,7 +147,7 @@ Core::Measurement Core::measure(const Inputs& in) const {
 
 Outputs Core::step(const Inputs& in) {
   if (!have_targets_ && finite(in.joints)) {
-    targets_ = in.joints;  // start by holding still wherever the hand is
+    assign_targets(in.joints);  // start by holding still wherever the hand is
     have_targets_ = true;
   }
   // Time that runs backwards or jumps is a caller's bug; it must not make the core leap.
@@ -176,11 +174,11 @@ Outputs Core::step(const Inputs& in) {
   if (grasp_established_ && m.fresh) {
     const std::array<Vec2, kFingers> pads{m.pad[0].position_mm, m.pad[1].position_mm};
     if (m.both) {
-      orientation_.update(in.joints, pads);
+      orientation_.update(m.pose, pads);
       orientation_rad_ = orientation_.orientation_rad();
-      contact_segment_rad_ = orientation_.contact_segment_rad(in.joints, pads);
+      contact_segment_rad_ = orientation_.contact_segment_rad();
     } else {
-      orientation_.skip(in.joints);
+      orientation_.skip(m.pose);
     }
   }
 
@@ -220,7 +218,7 @@ bool Core::resume_grasp(const Inputs& in, const OpposedJoints& held_targets) {
   if (state_ != State::init || grasp_established_ || !finite(held_targets)) return false;
   const Measurement m = measure(in);
   if (!m.both || m.force_n < config_.params.lost_force_n) return false;
-  targets_ = held_targets;
+  assign_targets(held_targets);
   have_targets_ = true;
   last_time_s_ = in.time_s;
   have_time_ = true;
@@ -244,7 +242,7 @@ bool Core::handle_command(const Inputs& in, Outputs& out) {
     case Command::close:
       if (state_ == State::init || state_ == State::open) {
         // Close from wherever the fingers are now, not from where an earlier target was.
-        if (finite(in.joints)) targets_ = in.joints;
+        if (finite(in.joints)) assign_targets(in.joints);
         enter(State::close, in);
         return true;
       }
@@ -284,7 +282,7 @@ void Core::enter_open(const Inputs& in, Outputs& out) {
 }
 
 void Core::enter_grasp(const Inputs& in, const Measurement& m) {
-  orientation_.reset(in.joints, {m.pad[0].position_mm, m.pad[1].position_mm});
+  orientation_.reset(m.pose, {m.pad[0].position_mm, m.pad[1].position_mm});
   grasp_established_ = true;
   orientation_rad_ = 0.0;
   contact_segment_rad_ = 0.0;
@@ -298,7 +296,7 @@ void Core::enter_grasp(const Inputs& in, const Measurement& m) {
   slip_detector_.reset();
   // The closing targets already press into the object; carry that squeeze over so the
   // first force regulation continues from it instead of releasing the grasp.
-  const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
+  const ContactFrame commanded = contact_frame(target_poses_, m.pad);
   const double commanded_distance = (commanded.point[1] - commanded.point[0]).norm();
   squeeze_mm_ = std::clamp(m.distance_mm - commanded_distance, 0.0, config_.params.max_squeeze_mm);
   last_regulation_s_ = in.time_s;
@@ -308,7 +306,12 @@ void Core::enter_grasp(const Inputs& in, const Measurement& m) {
 
 void Core::set_targets(const OpposedJoints& targets, Outputs& out) {
   if (max_joint_difference(targets, targets_) > 0.0) out.targets_changed = true;
+  assign_targets(targets);
+}
+
+void Core::assign_targets(const OpposedJoints& targets) {
   targets_ = targets;
+  target_poses_ = forward_poses(config_.hand, targets_);
 }
 
 void Core::run_close(const Inputs& in, const Measurement& m, Outputs& out) {
@@ -340,7 +343,7 @@ void Core::run_close(const Inputs& in, const Measurement& m, Outputs& out) {
     // is measured: when the tactile frame that shows the touch comes late, the finger has stopped
     // at the object and its targets with it, so the servo presses with a bounded force instead of
     // one that grows with the delay. They never go back: the measured angles lag a moving finger.
-    const bool may_advance = pad_lead_mm(config_.hand, i, targets_[i], in.joints[i]) < p.close_lead_mm;
+    const bool may_advance = pad_lead_mm(config_.hand, target_poses_[i], m.pose[i]) < p.close_lead_mm;
     if (m.pad_force_n[i] <= p.desired_force_n && may_advance) next[i] = approach(targets_[i], p.closed_pose, step_rad);
     at_closed_pose = at_closed_pose && max_joint_difference(next[i], p.closed_pose) == 0.0 &&
                      max_joint_difference(in.joints[i], p.closed_pose) <= p.pose_tolerance_rad;
@@ -410,7 +413,7 @@ bool Core::regulate_force(const Inputs& in, const Measurement& m, Outputs& out, 
   if (change < 0.0 && !check_friction(m.contact.point, m.contact.normal, p.friction_coefficient).holds) change = 0.0;
   const double squeeze = std::clamp(squeeze_mm_ - change, 0.0, p.max_squeeze_mm);
   if (squeeze == squeeze_mm_) return false;
-  const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
+  const ContactFrame commanded = contact_frame(target_poses_, m.pad);
   const auto points = next_contact_points(commanded.point[0], commanded.point[1],
                                           m.distance_mm - squeeze, 0.0);
   OpposedJoints next{};
@@ -472,7 +475,7 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
   const double squeeze = std::clamp(squeeze_mm_ - std::min(0.0, distance_change(b, m.force_n)), 0.0, p.max_squeeze_mm);
   const double next_distance = m.distance_mm - squeeze;
   if (next_distance <= 0.0) return refuse(Refusal::unreachable);
-  const ContactFrame commanded = contact_frame(config_.hand, targets_, m.pad);
+  const ContactFrame commanded = contact_frame(target_poses_, m.pad);
   const auto points = next_contact_points(commanded.point[0], commanded.point[1], next_distance, turn_rad);
 
   OpposedJoints next{};

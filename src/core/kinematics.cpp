@@ -29,6 +29,10 @@ FingerPose forward_pose(const HandGeometry& hand, int finger, const FingerJoints
   };
 }
 
+OpposedPoses forward_poses(const HandGeometry& hand, const OpposedJoints& q) {
+  return {forward_pose(hand, 0, q[0]), forward_pose(hand, 1, q[1])};
+}
+
 Vec2 tip_point_to_world(const FingerPose& pose, const Vec2& tip_point_mm) {
   return pose.distal_joint_mm + tip_direction_to_world(pose, tip_point_mm);
 }

@@ -8,28 +8,27 @@
 
 namespace sdh {
 
-double OrientationEstimator::segment_angle_rad(const OpposedJoints& joints,
-                                               const std::array<Vec2, kFingers>& pad_mm) const {
-  const Vec2 p1 = tip_point_to_world(forward_pose(hand_, 0, joints[0]), pad_mm[0]);
-  const Vec2 p2 = tip_point_to_world(forward_pose(hand_, 1, joints[1]), pad_mm[1]);
-  return segment_angle(p1, p2);
+namespace {
+
+double segment_angle_rad(const OpposedPoses& poses, const std::array<Vec2, kFingers>& pad_mm) {
+  return segment_angle(tip_point_to_world(poses[0], pad_mm[0]), tip_point_to_world(poses[1], pad_mm[1]));
 }
 
-void OrientationEstimator::reset(const OpposedJoints& joints, const std::array<Vec2, kFingers>& pad_mm) {
-  joints_ = joints;
+}  // namespace
+
+void OrientationEstimator::reset(const OpposedPoses& poses, const std::array<Vec2, kFingers>& pad_mm) {
+  poses_ = poses;
   orientation_rad_ = 0.0;
-  reference_segment_rad_ = segment_angle_rad(joints, pad_mm);
+  reference_segment_rad_ = segment_angle_rad(poses, pad_mm);
+  contact_segment_rad_ = 0.0;
 }
 
-void OrientationEstimator::update(const OpposedJoints& joints, const std::array<Vec2, kFingers>& pad_mm) {
-  const double turned = segment_angle_rad(joints, pad_mm) - segment_angle_rad(joints_, pad_mm);
+void OrientationEstimator::update(const OpposedPoses& poses, const std::array<Vec2, kFingers>& pad_mm) {
+  const double segment_now_rad = segment_angle_rad(poses, pad_mm);
+  const double turned = segment_now_rad - segment_angle_rad(poses_, pad_mm);
   orientation_rad_ += std::remainder(turned, 2 * std::numbers::pi);
-  joints_ = joints;
-}
-
-double OrientationEstimator::contact_segment_rad(const OpposedJoints& joints,
-                                                 const std::array<Vec2, kFingers>& pad_mm) const {
-  return std::remainder(segment_angle_rad(joints, pad_mm) - reference_segment_rad_, 2 * std::numbers::pi);
+  contact_segment_rad_ = std::remainder(segment_now_rad - reference_segment_rad_, 2 * std::numbers::pi);
+  poses_ = poses;
 }
 
 }  // namespace sdh

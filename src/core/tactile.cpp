@@ -15,10 +15,16 @@ Contact process_pad(const PadLayout& layout, const TactileCalibration& calibrati
   double value_sum = 0.0;
   double along_weighted = 0.0;
   double across_weighted = 0.0;
+  // The mask and the row's centre once a row, not once a texel: this loop is the larger part of a
+  // tick with a frame.
   for (int row = 0; row < layout.rows; ++row) {
+    const PadLayout::Columns existing = layout.texel_columns(row);
+    const double row_center_mm = layout.row_center_mm(row);
+    const std::uint16_t* row_texels = texels.data() + static_cast<std::size_t>(row * layout.cols);
     for (int col = 0; col < layout.cols; ++col) {
-      const std::uint16_t value = texels[static_cast<std::size_t>(row * layout.cols + col)];
-      if (value > kMaxTexelValue || (!layout.has_texel(row, col) && value != 0)) {
+      const std::uint16_t value = row_texels[col];
+      const bool exists = col >= existing.first && col < existing.end;
+      if (value > kMaxTexelValue || (!exists && value != 0)) {
         ++contact.invalid;
         continue;
       }
@@ -26,7 +32,7 @@ Contact process_pad(const PadLayout& layout, const TactileCalibration& calibrati
       ++contact.texels;
       if (value >= calibration.saturation_value) ++contact.saturated;
       value_sum += value;
-      along_weighted += value * layout.row_center_mm(row);
+      along_weighted += value * row_center_mm;
       across_weighted += value * layout.col_center_mm(col);
     }
   }

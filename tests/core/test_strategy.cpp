@@ -80,37 +80,37 @@ Vec2 world(const OpposedJoints& q, int finger, const Vec2& pad) {
 }  // namespace
 
 TEST_CASE("orientation: contacts rolling along the pads turn the contact segment, not φ", "[orientation]") {
-  OrientationEstimator est(kHand);
+  OrientationEstimator est;
   const OpposedJoints q = joints(2.0, 8.0, 1.0, 9.0);
-  est.reset(q, kPads);
+  est.reset(forward_poses(kHand, q), kPads);
   // The fingers stand still while the contacts move along the pads: the object has not turned,
   // but the paper's segment has.
   const std::array<Vec2, kFingers> rolled{Vec2(40.0, 14.7), Vec2(30.0, 15.0)};
-  est.update(q, rolled);
+  est.update(forward_poses(kHand, q), rolled);
   CHECK(est.orientation_rad() == 0.0);
-  CHECK(std::abs(est.contact_segment_rad(q, rolled)) > deg_to_rad(1.0));
+  CHECK(std::abs(est.contact_segment_rad()) > deg_to_rad(1.0));
 }
 
 TEST_CASE("orientation: φ is the turn of the segment between the pads' material points", "[orientation]") {
-  OrientationEstimator est(kHand);
+  OrientationEstimator est;
   const OpposedJoints q0 = joints(2.0, 8.0, 1.0, 9.0);
-  est.reset(q0, kPads);
+  est.reset(forward_poses(kHand, q0), kPads);
   // Finger 2's distal joint opens a little: its pad point rises, finger 1's stays: counter-clockwise.
   const OpposedJoints q1 = joints(2.0, 8.0, 1.0, 7.0);
-  est.update(q1, kPads);
+  est.update(forward_poses(kHand, q1), kPads);
   const Vec2 before = world(q0, 1, kPads[1]) - world(q0, 0, kPads[0]);
   const Vec2 after = world(q1, 1, kPads[1]) - world(q1, 0, kPads[0]);
   const double expected = std::atan2(after.y(), after.x()) - std::atan2(before.y(), before.x());
   CHECK(expected > 0.0);
   CHECK(est.orientation_rad() == Approx(expected).margin(1e-12));
-  CHECK(est.contact_segment_rad(q1, kPads) == Approx(expected).margin(1e-12));
+  CHECK(est.contact_segment_rad() == Approx(expected).margin(1e-12));
 }
 
 TEST_CASE("orientation: reading noise telescopes away, and moves without both contacts do not count", "[orientation]") {
-  OrientationEstimator est(kHand);
+  OrientationEstimator est;
   const OpposedJoints q0 = joints(2.0, 8.0, 1.0, 9.0);
   const OpposedJoints q1 = joints(3.0, 5.0, 2.5, 4.0);
-  est.reset(q0, kPads);
+  est.reset(forward_poses(kHand, q0), kPads);
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, deg_to_rad(0.05));
   // From q0 to q1 in 200 noisy readings, with the same pad points: the sum is the one big step.
@@ -120,14 +120,14 @@ TEST_CASE("orientation: reading noise telescopes away, and moves without both co
       q[f].proximal_rad = q0[f].proximal_rad + (q1[f].proximal_rad - q0[f].proximal_rad) * n / 200.0 + (n < 200 ? noise(rng) : 0.0);
       q[f].distal_rad = q0[f].distal_rad + (q1[f].distal_rad - q0[f].distal_rad) * n / 200.0 + (n < 200 ? noise(rng) : 0.0);
     }
-    est.update(q, kPads);
+    est.update(forward_poses(kHand, q), kPads);
   }
-  OrientationEstimator once(kHand);
-  once.reset(q0, kPads);
-  once.update(q1, kPads);
+  OrientationEstimator once;
+  once.reset(forward_poses(kHand, q0), kPads);
+  once.update(forward_poses(kHand, q1), kPads);
   CHECK(est.orientation_rad() == Approx(once.orientation_rad()).margin(1e-9));
   // The fingers go back to q0 with a pad off the object, then stay: nothing more is added.
-  est.skip(q0);
-  est.update(q0, kPads);
+  est.skip(forward_poses(kHand, q0));
+  est.update(forward_poses(kHand, q0), kPads);
   CHECK(est.orientation_rad() == Approx(once.orientation_rad()).margin(1e-9));
 }
