@@ -63,6 +63,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/sdh/version.hpp @ONLY)
 add_library(sdh_version INTERFACE)
 target_include_directories(sdh_version INTERFACE ${PROJECT_BINARY_DIR}/generated)
+include(cmake/acceptance.cmake)
 
 # The programs' command-line checks (CLI11 ranges that print their bounds readably).
 find_package(CLI11 REQUIRED CONFIG)

@@ -7,6 +7,7 @@ add_library(catch_main OBJECT catch_main.cpp)
 target_link_libraries(catch_main PUBLIC Catch2::Catch2)
 
 add_executable(core_tests
+  core/test_acceptance.cpp
   core/test_contact_geometry.cpp
   core/test_core_scenario.cpp
   core/test_friction.cpp
@@ -19,7 +20,7 @@ add_executable(core_tests
   core/test_slip_handling.cpp
   core/test_tactile.cpp
 )
-target_link_libraries(core_tests PRIVATE sdh_core sdh_test_support catch_main)
+target_link_libraries(core_tests PRIVATE sdh_core sdh_test_support sdh_acceptance catch_main)
 catch_discover_tests(core_tests TEST_PREFIX "core: ")
 
 # Counts every heap allocation in the process, so it lives in its own binary. The sanitizers

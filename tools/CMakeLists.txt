@@ -16,7 +16,7 @@ add_subdirectory(robustness)
 # The main job's operator session in lockstep with every tick's telemetry, for scripts/pace.
 find_package(CLI11 REQUIRED CONFIG)
 add_executable(sdh-pace-session pace/pace_session_main.cpp)
-target_link_libraries(sdh-pace-session PRIVATE sdh_lockstep CLI11::CLI11)
+target_link_libraries(sdh-pace-session PRIVATE sdh_lockstep sdh_acceptance CLI11::CLI11)
 
 # Component "tools": `cmake --install BUILD --component tools`, for whoever looks at a hand's bus.
 include(GNUInstallDirs)

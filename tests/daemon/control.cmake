@@ -19,7 +19,7 @@ catch_discover_tests(daemon_control_tests TEST_PREFIX "daemon control: ")
 # label keeps them out of the sanitizer pass of CI, which runs everything once more, slower.
 add_executable(daemon_turning_tests ${SDH_DAEMON_TEST_DIR}/test_turning_lockstep.cpp)
 target_compile_definitions(daemon_turning_tests PRIVATE SDH_SIM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios")
-target_link_libraries(daemon_turning_tests PRIVATE sdh_lockstep catch_main)
+target_link_libraries(daemon_turning_tests PRIVATE sdh_lockstep sdh_acceptance catch_main)
 catch_discover_tests(daemon_turning_tests TEST_PREFIX "daemon turning: " PROPERTIES LABELS long TIMEOUT 300)
 
 # Counts every heap allocation in the process, so it lives in its own binary, left out of

@@ -5,6 +5,7 @@
 // emulator's ground truth (never seen by the daemon) judges it: no fall, the object stays put
 // while refused turns keep coming, and the orientation estimate within 2° of the true rotation.
 #include "control_rig.hpp"
+#include "sdh/acceptance.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -108,8 +109,8 @@ class Session {
       every_move_passed_friction = every_move_passed_friction && out.planned_friction && out.planned_friction->holds;
     }
     if (out.event == Event::turn_refused) ++refusals[static_cast<std::size_t>(out.refusal)];
-    if (out.event == Event::turn_refused && out.refusal != Refusal::friction && out.refusal != Refusal::joint_limit &&
-        out.refusal != Refusal::unreachable && out.refusal != Refusal::pad_edge && out.refusal != Refusal::slip) {
+    if (out.event == Event::turn_refused && !acceptance::is_limit_refusal(to_string(out.refusal)) &&
+        out.refusal != Refusal::slip) {
       ++unexplained_refusals;
     }
     if (out.slip.detected()) ++slips;
@@ -172,7 +173,7 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   // Flat sides turn least: the curved pads roll along them, about 1.7 mm per degree, and the
   // line between the contacts tilts out of the cone of μ = 0.4 after some 2.2° (the round objects
   // go past 10°).
-  CHECK(ccw_limit_deg > 1.5);
+  CHECK(ccw_limit_deg > acceptance::kMinLimitDeg);
   const int moves_at_limit = s.moves;
   for (int n = 0; n < 20; ++n) s.turn(Verb::ccw);
   CHECK(s.moves - moves_at_limit <= 5);
@@ -180,7 +181,7 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
 
   // Back, clockwise, to the other limit.
   const double cw_limit_deg = s.turn_to_limit(Verb::cw, 10, 480);
-  CHECK(cw_limit_deg < -1.5);
+  CHECK(cw_limit_deg < -acceptance::kMinLimitDeg);
   const int moves_at_cw_limit = s.moves;
   for (int n = 0; n < 20; ++n) s.turn(Verb::cw);
   CHECK(s.moves - moves_at_cw_limit <= 5);
@@ -201,9 +202,9 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   // None of these objects really slips (the estimate stays within 2° of the truth); the detector
   // may take a flat side's roll at the cone's edge for one now and then.
   CHECK(s.slips <= 2);
-  CHECK(s.max_error_deg < 2.0);
+  CHECK(s.max_error_deg < acceptance::kMaxEstimateErrorDeg);
   CHECK(s.min_corner_distance_mm > 1.0);  // measured 2.3 mm (the prism at a limit) and more; 0.01 mm on a corner
-  CHECK(s.force_in_band >= 0.85 * s.presses);
+  CHECK(s.force_in_band >= acceptance::kMinForceInBand * s.presses);
   REQUIRE(s.rig.request(Verb::open).ok);
   CHECK(s.rig.run_until(10.0, [&] { return s.rig.state() == State::init; }));
 }

@@ -10,11 +10,14 @@ import json
 import os
 import tomllib
 
-SHIPPED_CONFIG = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "config", "sdh-teleopd.toml")
+SOURCE_DIR = os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..")
+SHIPPED_CONFIG = os.path.join(SOURCE_DIR, "config", "sdh-teleopd.toml")
 TEXT_COLUMNS = ("phase", "command", "outcome", "refusal")
-# The refusals that say the object has reached a limit of the hand or of the method; the others
-# (stale_input, no_contact, slip, busy) say the next press may go.
-LIMIT_REFUSALS = ("friction", "joint_limit", "unreachable", "pad_edge")
+# What a session must show, and which refusals are limits: defined once for every judge, in C++,
+# Python and shell alike (see the file).
+with open(os.path.join(SOURCE_DIR, "tests", "acceptance.toml"), "rb") as _f:
+    ACCEPTANCE = tomllib.load(_f)
+LIMIT_REFUSALS = tuple(ACCEPTANCE["limit_refusals"])
 
 
 def daemon_params(directory):

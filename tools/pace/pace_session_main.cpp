@@ -9,6 +9,7 @@
 
 #include "lockstep_rig.hpp"
 
+#include "sdh/acceptance.hpp"
 #include "sdh/sim/scenario.hpp"
 
 #include <CLI/CLI.hpp>
@@ -23,9 +24,7 @@ using namespace sdh::daemon;
 
 namespace {
 
-bool limit(Refusal r) {
-  return r == Refusal::friction || r == Refusal::joint_limit || r == Refusal::unreachable || r == Refusal::pad_edge;
-}
+bool limit(Refusal r) { return acceptance::is_limit_refusal(to_string(r)); }
 
 struct Session {
   lockstep::LockstepRig& rig;

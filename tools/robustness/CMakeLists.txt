@@ -3,7 +3,7 @@
 # sdh-robustness (scripts/robustness) and its ctest tests.
 add_library(sdh_robustness STATIC episode_plan.cpp episode.cpp figures.cpp)
 target_include_directories(sdh_robustness PUBLIC .)
-target_link_libraries(sdh_robustness PUBLIC sdh_lockstep)
+target_link_libraries(sdh_robustness PUBLIC sdh_lockstep sdh_acceptance)
 
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)

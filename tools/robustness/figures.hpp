@@ -5,6 +5,8 @@
 
 #include "episode.hpp"
 
+#include "sdh/acceptance.hpp"
+
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -21,7 +23,7 @@ double upper_bound_95(int events, int trials);
 double percentile(std::vector<double>& values, double percent);
 
 /// The estimate's error the experiments hold to (the texel pitch bounds what is achievable).
-constexpr double kEstimateBoundDeg = 2.0;
+constexpr double kEstimateBoundDeg = acceptance::kMaxEstimateErrorDeg;
 /// What the estimate resolves without any slip (its error over a whole session on the shipped
 /// objects stays within a few tenths of a degree).
 constexpr double kEstimateResolutionDeg = 0.25;
