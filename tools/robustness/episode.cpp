@@ -85,6 +85,7 @@ class Episode {
 
   void before_press() {
     press_events_ = 0;
+    press_slip_kinds_ = 0;
     press_slip_mm_ = {};
     press_cone_use_ = 0.0;
     before_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
@@ -98,7 +99,7 @@ class Episode {
     const double estimate_deg = rig_->telemetry().orientation_deg;
     result_.error_deg.push_back(std::abs(estimate_deg - rotation_deg));
     result_.press_records.push_back(PressRecord{result_.presses_made - 1, estimate_deg - before_estimate_deg_,
-                                                truth_deg - before_truth_deg_, press_events_,
+                                                truth_deg - before_truth_deg_, press_events_, press_slip_kinds_,
                                                 std::max(press_slip_mm_[0], press_slip_mm_[1]),
                                                 std::abs(estimate_deg - rotation_deg),
                                                 rig_->telemetry().orientation_uncertainty_deg,
@@ -115,7 +116,10 @@ class Episode {
     }
     if (out.event != Event::none) result_.last_event = out.event;
     press_events_ |= 1u << static_cast<unsigned>(out.event);
-    if (out.slip.detected()) press_events_ |= 1u << static_cast<unsigned>(Event::slip);
+    if (out.slip.detected()) {
+      press_events_ |= 1u << static_cast<unsigned>(Event::slip);
+      press_slip_kinds_ |= 1u << static_cast<unsigned>(out.slip.kind);
+    }
     // The truth's slip speed sampled each control tick: what the pads would feel as shear.
     const double tick_s = 1.0 / rig_->config.loop_rate_hz;
     press_slip_mm_[0] += truth.pads[1].slip_mm_s * tick_s;
@@ -170,6 +174,7 @@ class Episode {
   double before_truth_deg_ = 0.0;
   double before_estimate_deg_ = 0.0;
   std::uint32_t press_events_ = 0;
+  std::uint32_t press_slip_kinds_ = 0;
   std::array<double, 2> press_slip_mm_{};  ///< each distal pad's true slip over the press
   double press_cone_use_ = 0.0;
 };

@@ -45,6 +45,8 @@ struct PressRecord {
   /// Bit e set: the core emitted Event e during the press (from its request to its end); the
   /// bit of Event::slip also when a weightier event took the tick of a slip it saw.
   std::uint32_t events = 0;
+  /// Bit k set: the core saw a slip of SlipKind k during the press.
+  std::uint32_t slip_kinds = 0;
   /// How far the object slid on the distal pad that slid more, by the truth, over the press.
   double true_slip_mm = 0.0;
   /// After the press: |φ − the true rotation since the grasp|, and what the core said of φ.
@@ -56,6 +58,7 @@ struct PressRecord {
   double cone_use = 0.0;
 
   bool saw(Event e) const { return (events >> static_cast<unsigned>(e) & 1u) != 0; }
+  bool saw(SlipKind k) const { return (slip_kinds >> static_cast<unsigned>(k) & 1u) != 0; }
   double slip_deg() const;
 };
 

@@ -94,8 +94,10 @@ void Row::add(const EpisodeResult& result) {
     if (p.slip_deg() > kSlipDeg || p.true_slip_mm > kSlidMm) {
       ++slips_to_find;
       slips_found += seen ? 1 : 0;
+      for (int k = 1; k < kSlipKinds; ++k) found_by_kind[k] += p.saw(static_cast<SlipKind>(k)) ? 1 : 0;
     } else if (seen && p.slip_deg() <= kFineSlipDeg && p.true_slip_mm <= kStillMm) {
       ++false_alarms;
+      for (int k = 1; k < kSlipKinds; ++k) false_alarms_by_kind[k] += p.saw(static_cast<SlipKind>(k)) ? 1 : 0;
     }
   }
   slipped_episodes += slipped ? 1 : 0;
@@ -217,6 +219,12 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
                     "%.2f false alarms per 1,000 presses\n",
                all.slips_found, all.slips_to_find, kSlipDeg, kSlidMm,
                all.presses_judged > 0 ? 1000.0 * all.false_alarms / all.presses_judged : 0.0);
+  std::fprintf(out, "    by how it showed:  ");
+  for (int k = 1; k < kSlipKinds; ++k) {
+    std::fprintf(out, "%s%s %d seen, %d false", k > 1 ? "; " : "", to_string(static_cast<SlipKind>(k)),
+                 all.found_by_kind[static_cast<std::size_t>(k)], all.false_alarms_by_kind[static_cast<std::size_t>(k)]);
+  }
+  std::fprintf(out, "\n");
   const double max_grip_n = ManipulationParams{}.max_grip_force_n;
   const auto above = std::count_if(f.max_pad_force_n.begin(), f.max_pad_force_n.end(),
                                    [&](double force_n) { return force_n > max_grip_n; });

@@ -44,6 +44,9 @@ constexpr double kFineSlipDeg = 0.5;
 constexpr double kSlidMm = 1.0;
 constexpr double kStillMm = 0.25;
 
+/// SlipKind's codes, none included.
+constexpr int kSlipKinds = static_cast<int>(SlipKind::rolling) + 1;
+
 /// Mass and μ_true bands of the breakdown: [lower edge, next band's lower edge).
 constexpr std::array<double, 4> kMassBandsG{15.0, 60.0, 150.0, 300.0};
 constexpr std::array<double, 4> kMuBands{0.40, 0.50, 0.60, 0.90};
@@ -71,6 +74,9 @@ struct Row {
   int slips_to_find = 0;
   int slips_found = 0;
   int false_alarms = 0;
+  /// The same two counts by how the slip showed (SlipKind; a press may show several kinds).
+  std::array<int, kSlipKinds> found_by_kind{};
+  std::array<int, kSlipKinds> false_alarms_by_kind{};
   /// Whether the estimate's reported uncertainty tells the truth: presses after which the error
   /// exceeded the uncertainty (by more than kEstimateResolutionDeg), and after which it was
   /// kEstimateBoundDeg or more while the core still called the estimate trusted.
