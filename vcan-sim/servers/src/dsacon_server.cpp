@@ -193,6 +193,7 @@ void DsaconServer::push_frame(double now_s) {
   const std::span<const std::uint16_t, kTexelCount> latest = plant_.latest_texels();
   std::transform(latest.begin(), latest.end(), texels_.begin(),
                  [](std::uint16_t v) { return std::min(v, dsacon::kMaxFrameTexelValue); });
+  apply_thresholds();
   const std::size_t payload_size =
       dsacon::encode_frame(plant_.latest_timestamp_ms(), texels_,
                            rle_ ? dsacon::FrameEncoding::rle : dsacon::FrameEncoding::raw, payload_);
@@ -203,6 +204,17 @@ void DsaconServer::push_frame(double now_s) {
     ++counters_.frames_sent;
   } else {
     ++counters_.frames_overrun;
+  }
+}
+
+void DsaconServer::apply_thresholds() {
+  // Texels below their matrix's threshold read 0, as on the real controller: an unloaded pad's
+  // noise becomes runs of zeros, which is what lets RLE frames fit a 115200-baud line.
+  const dsacon::SensorLayout layout;  // the SDH2's
+  for (std::size_t m = 0; m < kSdh2Matrices; ++m) {
+    const auto first = texels_.begin() + static_cast<std::ptrdiff_t>(layout.texel_offset(m));
+    const auto count = static_cast<std::ptrdiff_t>(layout.size(m).cells_x * layout.size(m).cells_y);
+    std::replace_if(first, first + count, [&](std::uint16_t v) { return v < threshold_[m]; }, std::uint16_t{0});
   }
 }
 

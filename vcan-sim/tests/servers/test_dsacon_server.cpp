@@ -254,8 +254,46 @@ TEST_CASE("dsacon server sets and reads sensitivity and threshold") {
 
   CHECK(packets(rig.exchange(request_set_threshold({{}, 2, 300}).value())).at(0).payload == hex("00 00"));
   CHECK(rig.server.threshold(2) == 300);
-  CHECK(rig.server.threshold(1) == 0);
+  CHECK(rig.server.threshold(1) == DsaconServerConfig{}.factory_threshold);
   CHECK(rig.exchange(hex("aa aa aa 14 01 00 02 41 e1")) == hex("aa aa aa 14 04 00 00 00 2c 01 e2 9d"));
+}
+
+TEST_CASE("dsacon server reads texels below their matrix's threshold as 0, so RLE frames shrink") {
+  Rig rig;
+  // Matrix 0 (texels 0..83) and matrix 1 (84..161): small readings everywhere, as an unloaded
+  // pad's noise, and one loaded texel on each.
+  for (std::size_t i = 0; i < 162; ++i) rig.plant.texels[i] = static_cast<std::uint16_t>(10 + i % 5);
+  rig.plant.texels[40] = 500;
+  rig.plant.texels[100] = 500;
+  rig.plant.texels[120] = 250;
+  rig.run(0.5);
+  const auto first_frame = [&] {
+    const std::vector<Parsed> got = packets(rig.exchange(request_configure_acquisition({true, false, true, 1}), 0.1));
+    REQUIRE(got.size() >= 2);
+    TactileFrame frame;
+    REQUIRE(decode_frame(got[1].payload, SensorLayout{}, frame) == FrameError::none);
+    rig.exchange(kStopPush, 0.1);
+    return std::make_pair(frame, got[1].payload.size());
+  };
+  // The factory threshold (20) is above the noise: it reads 0, the loaded texels as they are.
+  const auto [factory, factory_bytes] = first_frame();
+  CHECK(factory.texels[0] == 0);
+  CHECK(factory.texels[40] == 500);
+  CHECK(factory.texels[84] == 0);
+  CHECK(factory.texels[120] == 250);
+  // Matrix 1 at 300: its 250 goes too; matrix 0 keeps the factory threshold.
+  rig.exchange(request_set_threshold({{}, 1, 300}).value());
+  const auto [raised, raised_bytes] = first_frame();
+  CHECK(raised.texels[40] == 500);
+  CHECK(raised.texels[100] == 500);
+  CHECK(raised.texels[120] == 0);
+  CHECK(raised_bytes < factory_bytes);
+  // Threshold 0 passes everything: the noise breaks every run, and the frame is much longer.
+  rig.exchange(request_set_threshold({{false, true, false}, 0, 0}).value());
+  const auto [none, none_bytes] = first_frame();
+  CHECK(none.texels[0] == 10);
+  CHECK(none.texels[121] == 10 + 121 % 5);
+  CHECK(none_bytes > factory_bytes + 200);
 }
 
 TEST_CASE("dsacon server gives up a command whose bytes stop coming, and takes the next") {

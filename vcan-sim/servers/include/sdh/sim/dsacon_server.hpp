@@ -53,7 +53,10 @@ struct DsaconServerConfig {
   float texel_size_mm = 3.4f;
   float fullscale = 4095.0f;
   float factory_sensitivity = 0.5f;
-  std::uint16_t factory_threshold = 0;  ///< the emulator's choice; the reference gives none
+  /// Texels below a matrix's threshold read 0. The reference gives no factory value; the
+  /// emulator's sits at five σ of its pads' no-load noise (TactileConfig::noise_counts, 4), so
+  /// that an unloaded pad reads 0 as the reference says real pads do, and RLE compresses it.
+  std::uint16_t factory_threshold = 20;
   /// A command whose bytes stop coming for this long is given up (the emulator's receiver has an
   /// inter-byte timeout; the reference gives none): a length field damaged on the line would
   /// otherwise hold every later command back until that many bytes had come, and a client's
@@ -104,6 +107,7 @@ class DsaconServer {
   void reply(std::uint8_t command, std::span<const std::uint8_t> payload, double now_s);
   void acknowledge(std::uint8_t command, dsacon::ErrorCode code, double now_s);
   void push_frame(double now_s);
+  void apply_thresholds();
   dsacon::ControllerInfo controller_info() const;
   dsacon::MatrixInfo matrix_info(std::size_t matrix) const;
 
