@@ -13,6 +13,7 @@ const char* client_state_name(ClientState state) {
     case ClientState::querying_controller: return "querying_controller";
     case ClientState::querying_sensor: return "querying_sensor";
     case ClientState::querying_matrices: return "querying_matrices";
+    case ClientState::setting_thresholds: return "setting_thresholds";
     case ClientState::starting_acquisition: return "starting_acquisition";
     case ClientState::streaming: return "streaming";
     case ClientState::failed: return "failed";
@@ -93,6 +94,21 @@ void Client::query_matrix(std::size_t m, double now_s) {
                config_.reply_retries);
 }
 
+void Client::set_threshold_or_start(std::size_t m, double now_s) {
+  if (config_.thresholds && m < sensor_info_.nb_matrices) {
+    state_ = ClientState::setting_thresholds;
+    matrix_ = m;
+    // Within 0..4095 the request always encodes; a value beyond is the controller's maximum.
+    const std::uint16_t value = std::min((*config_.thresholds)[m], kMaxFrameTexelValue);
+    send_request(*request_set_threshold({{}, static_cast<std::uint8_t>(m), value}), Command::set_threshold, now_s,
+                 config_.reply_timeout_s, config_.reply_retries);
+    return;
+  }
+  state_ = ClientState::starting_acquisition;
+  send_request(request_configure_acquisition(AcquisitionConfig{true, false, config_.rle, config_.frame_rate}),
+               Command::configure_acquisition, now_s, config_.reply_timeout_s, config_.reply_retries);
+}
+
 void Client::on_frame(std::span<const std::uint8_t> payload, double now_s) {
   if (state_ != ClientState::streaming) {
     ++counters_.skipped_frames;
@@ -142,6 +158,12 @@ void Client::on_reply(std::span<const std::uint8_t> payload, double now_s) {
   if (*error_code != error_code_value(ErrorCode::success)) {
     ++counters_.error_replies;
     last_error_code_ = *error_code;
+    if (state_ == ClientState::setting_thresholds) {
+      // The stream works at the controller's own thresholds, only longer: go on without them.
+      ++counters_.threshold_refusals;
+      set_threshold_or_start(sensor_info_.nb_matrices, now_s);
+      return;
+    }
     attempt_failed(now_s, ClientFailure::error_reply);
     return;
   }
@@ -186,12 +208,14 @@ void Client::on_reply(std::span<const std::uint8_t> payload, double now_s) {
           fail(ClientFailure::unsupported_sensor);
           return;
         }
-        state_ = ClientState::starting_acquisition;
-        send_request(request_configure_acquisition(AcquisitionConfig{true, false, config_.rle, config_.frame_rate}),
-                     Command::configure_acquisition, now_s, config_.reply_timeout_s, config_.reply_retries);
+        set_threshold_or_start(0, now_s);
         return;
       }
       break;
+    case ClientState::setting_thresholds:
+      if (!decode_acknowledge(payload)) break;
+      set_threshold_or_start(matrix_ + 1, now_s);
+      return;
     case ClientState::starting_acquisition:
       if (!decode_acknowledge(payload)) break;
       state_ = ClientState::streaming;

@@ -48,6 +48,38 @@ TEST_CASE("bring-up against a healthy controller, in the library's order", "[dsa
   CHECK(rig.client.failure() == ClientFailure::none);
 }
 
+TEST_CASE("configured thresholds are set matrix by matrix, not persistently, before acquisition", "[dsacon][client]") {
+  ClientConfig config;
+  config.thresholds = std::array<std::uint16_t, kMaxMatrices>{4095, 80, 4095, 4095, 4095, 75};
+  Rig rig(config);
+  REQUIRE(rig.streaming(5.0));
+  const std::vector<Request>& requests = rig.hand.requests;
+  REQUIRE(requests.size() == 16);
+  // After the six matrix infos: matrix 0 to 4095, flags 0 (one matrix, not persistent).
+  CHECK(requests[9].packet == Parsed{0x13, hex("00 00 ff 0f")});
+  CHECK(requests[10].packet == Parsed{0x13, hex("00 01 50 00")});
+  CHECK(requests[15].packet == Parsed{0x03, hex("81 01 00")});
+  REQUIRE(rig.hand.thresholds.size() == 6);
+  CHECK(rig.hand.thresholds.at(5).threshold == 75);
+  CHECK(rig.hand.thresholds.at(2).threshold == 4095);
+  CHECK_FALSE(rig.hand.thresholds.at(1).flags.persistent);
+  CHECK(rig.client.counters().threshold_refusals == 0);
+}
+
+TEST_CASE("a controller that refuses a threshold streams at its own thresholds", "[dsacon][client]") {
+  ClientConfig config;
+  config.thresholds = std::array<std::uint16_t, kMaxMatrices>{80, 80, 80, 80, 80, 80};
+  Rig rig(config);
+  rig.hand.error_replies[0x13] = error_code_value(ErrorCode::cmd_unknown);
+  REQUIRE(rig.streaming(5.0));
+  // One refusal is enough to know: the others are not tried, nor is the refused one again.
+  CHECK(rig.hand.count(Command::set_threshold) == 1);
+  CHECK(rig.client.counters().threshold_refusals == 1);
+  CHECK(rig.client.counters().retries == 0);
+  CHECK(rig.client.last_error_code() == error_code_value(ErrorCode::cmd_unknown));
+  REQUIRE(rig.run_until([&] { return rig.client.latest_frame() != nullptr; }, rig.now_s + 1.0));
+}
+
 TEST_CASE("streaming keeps the latest frame with its timestamp and age", "[dsacon][client]") {
   Rig rig;
   REQUIRE(rig.run_until([&] { return rig.client.state() == ClientState::starting_acquisition; }, 5.0));

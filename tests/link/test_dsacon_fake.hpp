@@ -50,6 +50,7 @@ class FakeController {
   std::map<std::uint8_t, Bytes> after_reply;   ///< command → bytes sent once just after its reply
 
   std::vector<Request> requests;
+  std::map<std::uint8_t, ThresholdRequest> thresholds;  ///< matrix → the last set-threshold request
   std::vector<std::uint16_t> last_texels;
   std::uint32_t last_timestamp_ms = 0;
   int frames_sent = 0;
@@ -142,6 +143,13 @@ class FakeController {
         info.fullscale = 4095.0f;
         const auto bytes = encode_matrix_info(info);
         return Bytes(bytes.begin(), bytes.end());
+      }
+      case Command::set_threshold: {
+        const auto request = decode_set_threshold(p.payload);
+        REQUIRE(request);
+        thresholds[request->matrix] = *request;
+        const auto ack = encode_acknowledge(0);
+        return Bytes(ack.begin(), ack.end());
       }
       default:
         FAIL("the client sent an unexpected command");

@@ -6,7 +6,8 @@
 //
 // Bring-up: stop push mode (retried: the controller ignores commands for ~8 s after power-up,
 // during which it sends ESC[5n three times, skipped as garbage), flush the input, query the
-// controller info, the sensor info and each matrix's info, then start push-mode acquisition. While
+// controller info, the sensor info and each matrix's info, set each matrix's threshold when
+// configured to, then start push-mode acquisition. While
 // waiting for a reply, pushed frames that interleave are skipped; E_CMD_PENDING restarts the
 // reply timeout; a missing, erroneous or malformed reply is retried a bounded number of times.
 // A failure stops the client until restart().
@@ -21,6 +22,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 namespace sdh::dsacon {
 
@@ -38,6 +40,12 @@ struct ClientConfig {
   /// Any rate above 0 makes the controller push at its highest rate.
   std::uint16_t frame_rate = 1;
   bool rle = true;
+  /// Each matrix's threshold (0..4095; texels below it read 0 on the controller), set before
+  /// acquisition starts when given; matrices beyond the sensor's are not written. Written
+  /// non-persistently: the configuration memory takes about 100,000 writes, and a bring-up
+  /// follows every power-up, which restores the factory values. A controller that refuses one
+  /// (firmware without the command) is left at its own, and the bring-up goes on.
+  std::optional<std::array<std::uint16_t, kMaxMatrices>> thresholds{};
   /// Received bytes handled per poll, so that a flooding peer cannot stall the caller's tick.
   std::size_t max_receive_bytes_per_poll = 8192;
 };
@@ -48,6 +56,7 @@ enum class ClientState : std::uint8_t {
   querying_controller,
   querying_sensor,
   querying_matrices,
+  setting_thresholds,
   starting_acquisition,
   streaming,
   failed,
@@ -75,6 +84,7 @@ struct ClientCounters {
   std::uint64_t error_replies = 0;  ///< error codes other than E_CMD_PENDING
   std::uint64_t bad_replies = 0;    ///< the awaited command with a payload of the wrong length
   std::uint64_t flushed_bytes = 0;
+  std::uint64_t threshold_refusals = 0;  ///< threshold writes answered with an error: left unset
 };
 
 class Client {
@@ -123,6 +133,8 @@ class Client {
   void on_reply(std::span<const std::uint8_t> payload, double now_s);
   void on_frame(std::span<const std::uint8_t> payload, double now_s);
   void query_matrix(std::size_t m, double now_s);
+  /// Sets matrix m's threshold, or starts acquisition once there is none left to set.
+  void set_threshold_or_start(std::size_t m, double now_s);
   bool awaiting_reply() const;
 
   ClientConfig config_;
@@ -145,7 +157,7 @@ class Client {
   ControllerInfo controller_info_{};
   SensorInfo sensor_info_{};
   std::array<MatrixInfo, kMaxMatrices> matrix_infos_{};
-  std::size_t matrix_ = 0;  ///< the matrix being queried
+  std::size_t matrix_ = 0;  ///< the matrix being queried or whose threshold is being set
   SensorLayout layout_{};
 
   // Two frames: a new one is decoded into the spare so that a damaged frame never overwrites the
