@@ -322,13 +322,21 @@ void read_params(Section s, CoreConfig& core) {
 constexpr double kMinPadScale = 0.25;
 constexpr double kMaxPadScale = 4.0;
 
-void read_tactile(Section s, TactileCalibration& t, std::array<double, kFingers>& pad_scale) {
+void read_tactile(Section s, TactileCalibration& t, std::array<double, kFingers>& pad_scale,
+                  std::uint16_t& controller_threshold) {
   s.number("pressure_n_per_mm2_per_count", t.pressure_n_per_mm2_per_count, positive, "> 0");
   s.numbers("pad_scale", pad_scale, [](double v) { return v >= kMinPadScale && v <= kMaxPadScale; },
             "from 0.25 to 4", "[finger_0, finger_2], two numbers");
   s.integer("contact_threshold", t.contact_threshold, 0, 4095);
   s.integer("saturation_value", t.saturation_value, 1, 4095);
   s.number("min_contact_force_n", t.min_contact_force_n, non_negative, ">= 0");
+  s.integer("controller_threshold", controller_threshold, 0, 4095);
+  if (!s.refused("controller_threshold") && !s.refused("contact_threshold") &&
+      controller_threshold > t.contact_threshold) {
+    s.fail_here("controller_threshold", "must be at most tactile.contact_threshold (" +
+                                            std::to_string(t.contact_threshold) +
+                                            "): the controller would read as 0 texels the daemon counts as contact");
+  }
   s.refuse_unknown();
 }
 
@@ -473,7 +481,7 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
   Section params = top.section("params");
   read_params(params, c.core);
   check_poses(params, c.core);
-  read_tactile(top.section("tactile"), c.core.tactile, c.pad_scale);
+  read_tactile(top.section("tactile"), c.core.tactile, c.pad_scale, c.controller_threshold);
   {
     Section faults = top.section("faults");
     // At most 5 s: a dead link is noticed only after the hand has held still unwatched that long

@@ -60,6 +60,13 @@ struct DaemonConfig {
   /// texels read through core.tactile, times this. 1 is the nominal calibration; `sdh-teleop
   /// calibrate` measures it from a known weight (README "Pad calibration").
   std::array<double, kFingers> pad_scale{1.0, 1.0};
+  /// The threshold the daemon sets on the tactile controller for the two fingertip pads: their
+  /// texels below it read 0, and RLE frames shrink to fit a 115200-baud line. At most
+  /// core.tactile.contact_threshold, so that every texel the core counts as contact still comes;
+  /// at that value the core sees exactly what it would from an unthresholded stream. The pads
+  /// the daemon does not read get the controller's maximum (README "The tactile stream on its
+  /// link").
+  std::uint16_t controller_threshold = 80;
   /// No joint reply for this long: fault. Above what one lost reply costs the link (0.1 s for
   /// the reply, 0.5 s of drain): a single lost frame is ridden through; the core acts on no
   /// reading older than max_input_age_s meanwhile.

@@ -67,6 +67,9 @@ struct LoopReport {
   std::uint64_t tactile_frames = 0;
   std::uint64_t tactile_invalid_frames = 0;
   std::uint64_t tactile_restarts = 0;
+  /// Threshold writes the tactile controller refused: its frames come at its own thresholds,
+  /// longer than the line's budget assumes.
+  std::uint64_t tactile_threshold_refusals = 0;
   HandError last_hand_error{};
   bool resumed_grasp = false;  ///< the first readings showed a grasp held from before a restart
 };

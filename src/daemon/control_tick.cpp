@@ -30,6 +30,7 @@ TactileLinkConfig tactile_config(const DaemonConfig& config) {
   t.distal_pad = config.core.hand.distal_pad;
   t.calibration = config.core.tactile;
   t.pad_scale = config.pad_scale;
+  t.controller_threshold = config.controller_threshold;
   return t;
 }
 
@@ -473,6 +474,7 @@ void ControlTick::report(double now_s) {
   r.tactile_frames = tactile_link_.counters().frames;
   r.tactile_invalid_frames = tactile_link_.client().counters().invalid_frames;
   r.tactile_restarts = tactile_link_.counters().restarts;
+  r.tactile_threshold_refusals = tactile_link_.client().counters().threshold_refusals;
   r.last_hand_error = last_hand_error_;
   r.resumed_grasp = resumed_grasp_;
   queues_.reports.try_push(r);  // a full queue means the socket thread has not caught up: skip

@@ -10,9 +10,21 @@ namespace {
 /// The SDH2 finger (0, 1, 2) that carries the planar model's finger `i`.
 constexpr std::size_t sdh2_finger(int i) { return static_cast<std::size_t>((kFingerAxes[i][0] - 1) / 2); }
 
+/// The client's configuration with the thresholds of TactileLinkConfig::controller_threshold.
+dsacon::ClientConfig client_config(const TactileLinkConfig& config) {
+  dsacon::ClientConfig client = config.client;
+  // The pads' texels saturate near 3500, so 4095 keeps an unread matrix at 0 even when loaded.
+  std::array<std::uint16_t, dsacon::kMaxMatrices> thresholds{};
+  thresholds.fill(kMaxTexelValue);
+  for (int i = 0; i < kFingers; ++i)
+    thresholds[dsacon::matrix_index(sdh2_finger(i), dsacon::Part::distal)] = config.controller_threshold;
+  client.thresholds = thresholds;
+  return client;
+}
+
 }  // namespace
 
-TactileLink::TactileLink(const TactileLinkConfig& config) : config_(config), client_(config.client) {
+TactileLink::TactileLink(const TactileLinkConfig& config) : config_(config), client_(client_config(config)) {
   // The scale multiplies the force per count, so the contact threshold (in counts) and the
   // saturation stay the pad's own, and a contact's force, barycenter and area follow as one.
   for (int i = 0; i < kFingers; ++i) {

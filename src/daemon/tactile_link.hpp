@@ -25,6 +25,11 @@ struct TactileLinkConfig {
   /// Each fingertip pad's force scale (paper fingers 0 and 1: SDH2 fingers 0 and 2), applied on
   /// top of `calibration` (DaemonConfig::pad_scale).
   std::array<double, kFingers> pad_scale{1.0, 1.0};
+  /// Set on the controller at every bring-up for the two fingertip matrices (at most
+  /// calibration.contact_threshold: DaemonConfig::controller_threshold); every other matrix gets
+  /// the maximum, 4095, which reads 0 short of full scale: no protocol command leaves a matrix
+  /// out of the frame, so this is how the stream carries only the pads the daemon reads.
+  std::uint16_t controller_threshold = 80;
   /// After the client fails, its bring-up starts again after this.
   double restart_after_s = 1.0;
   /// A stream with no frame for this long starts the bring-up again: over CAN a controller that

@@ -8,7 +8,8 @@ add_executable(daemon_control_tests ${SDH_DAEMON_TEST_DIR}/test_control_lockstep
                ${SDH_DAEMON_TEST_DIR}/test_turn_queue.cpp ${SDH_DAEMON_TEST_DIR}/test_faults.cpp
                ${SDH_DAEMON_TEST_DIR}/test_command_server.cpp
                ${SDH_DAEMON_TEST_DIR}/test_pad_calibration_lockstep.cpp
-               ${SDH_DAEMON_TEST_DIR}/test_joint_plausibility_lockstep.cpp)
+               ${SDH_DAEMON_TEST_DIR}/test_joint_plausibility_lockstep.cpp
+               ${SDH_DAEMON_TEST_DIR}/test_tactile_stream_lockstep.cpp)
 target_compile_definitions(daemon_control_tests PRIVATE
                            SDH_SIM_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/vcan-sim/scenarios")
 # sdh_client: the pad calibration takes the daemon's telemetry as `sdh-teleop calibrate` does.

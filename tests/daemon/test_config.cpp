@@ -70,6 +70,8 @@ TEST_CASE("the shipped configuration file is the built-in defaults", "[config]")
   CHECK(c.core.tactile.contact_threshold == d.core.tactile.contact_threshold);
   CHECK(c.pad_scale == d.pad_scale);
   CHECK(d.pad_scale == std::array<double, 2>{1.0, 1.0});
+  CHECK(c.controller_threshold == d.controller_threshold);
+  CHECK(d.controller_threshold <= d.core.tactile.contact_threshold);
   CHECK(c.socket_path == d.socket_path);
   CHECK(c.max_queued_steps == d.max_queued_steps);
   CHECK(c.recorder_seconds == d.recorder_seconds);
@@ -297,6 +299,9 @@ TEST_CASE("every safety value has a lower and an upper bound, each named with it
       {"[recorder]\nmax_files = 100000\n", "recorder.max_files: must be from 1 to 1000 (got 100000)"},
       {"[recorder]\ndirectory = \"flight\"\n", "recorder.directory: must be an absolute path (got \"flight\")"},
       {"[recorder]\ndirectory = \"\"\n", "recorder.directory: must not be empty"},
+      {"[tactile]\ncontroller_threshold = 4096\n",
+       "bad.toml:2:24: tactile.controller_threshold: must be from 0 to 4095 (got 4096)"},
+      {"[tactile]\ncontroller_threshold = -1\n", "tactile.controller_threshold: must be from 0 to 4095 (got -1)"},
   };
   for (const auto& c : cases) {
     const ConfigResult r = parse(c.text);
@@ -337,6 +342,11 @@ TEST_CASE("what no single key can say is cross-checked, with the place of the ke
        "bad.toml:2:19: params.max_input_age_s: must be at most faults.joint_link_timeout_s (1 s)"},
       {"[socket]\npath = \"/run/sdh-teleop/a-socket-path-far-too-long-for-sun-path-xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx.sock\"\n",
        "bad.toml:2:8: socket.path: is 112 bytes long; a Unix socket path has at most 107"},
+      {"[tactile]\ncontroller_threshold = 81\n",
+       "bad.toml:2:24: tactile.controller_threshold: must be at most tactile.contact_threshold (80): the controller "
+       "would read as 0 texels the daemon counts as contact"},
+      {"[tactile]\ncontact_threshold = 40\n",
+       "tactile.controller_threshold: must be at most tactile.contact_threshold (40)"},
   };
   for (const auto& c : cases) {
     const ConfigResult r = parse(c.text);
@@ -349,6 +359,12 @@ TEST_CASE("what no single key can say is cross-checked, with the place of the ke
       "[links.tactile]\ntransport = \"can\"\ninterface = \"can1\"\nhost_to_hand_id = 0x02A\nhand_to_host_id = 0x02B\n");
   INFO(apart.error);
   CHECK(apart.config);
+  // Both thresholds lowered together, or the controller's to 0 (nothing zeroed), are taken.
+  const ConfigResult lowered = parse("[tactile]\ncontact_threshold = 40\ncontroller_threshold = 40\n");
+  INFO(lowered.error);
+  REQUIRE(lowered.config);
+  CHECK(lowered.config->controller_threshold == 40);
+  CHECK(parse("[tactile]\ncontroller_threshold = 0\n").config);
 }
 
 TEST_CASE("every problem of a file is listed at once, each with file:line", "[config]") {

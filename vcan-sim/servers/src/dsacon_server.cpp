@@ -202,6 +202,8 @@ void DsaconServer::push_frame(double now_s) {
   // A frame is due at once, but waits behind any reply queued before it.
   if (size > 0 && out_.push(std::span(packet_).first(size), now_s)) {
     ++counters_.frames_sent;
+    counters_.frame_bytes += size;
+    counters_.largest_frame_bytes = std::max<std::uint64_t>(counters_.largest_frame_bytes, size);
   } else {
     ++counters_.frames_overrun;
   }

@@ -17,13 +17,24 @@ class MemoryPipe {
    public:
     End(Queue& in, Queue& out) : in_(in), out_(out) {}
     std::size_t receive(std::span<std::uint8_t> bytes) override { return in_.pop(bytes); }
-    std::size_t send(std::span<const std::uint8_t> bytes) override { return out_.push(bytes); }
+    std::size_t send(std::span<const std::uint8_t> bytes) override {
+      const std::size_t n = out_.push(bytes);
+      sent_bytes_ += n;
+      sends_ += n > 0 ? 1 : 0;
+      return n;
+    }
     void service() override {}
     bool connected() const override { return true; }
+    /// What this end has sent, and in how many sends: what a link's load on a bus is figured from
+    /// (a CAN channel cuts each send into frames of up to 8 bytes).
+    std::uint64_t sent_bytes() const { return sent_bytes_; }
+    std::uint64_t sends() const { return sends_; }
 
    private:
     Queue& in_;
     Queue& out_;
+    std::uint64_t sent_bytes_ = 0;
+    std::uint64_t sends_ = 0;
   };
 
   End& host() { return host_; }
