@@ -53,7 +53,10 @@ struct DsaconServerConfig {
   float texel_size_mm = 3.4f;
   float fullscale = 4095.0f;
   float factory_sensitivity = 0.5f;
-  std::uint16_t factory_threshold = 0;  ///< the emulator's choice; the reference gives none
+  /// Texels below a matrix's threshold read 0. The reference gives no factory value; the
+  /// emulator's sits at five σ of its pads' no-load noise (TactileConfig::noise_counts, 4), so
+  /// that an unloaded pad reads 0 as the reference says real pads do, and RLE compresses it.
+  std::uint16_t factory_threshold = 20;
   /// A command whose bytes stop coming for this long is given up (the emulator's receiver has an
   /// inter-byte timeout; the reference gives none): a length field damaged on the line would
   /// otherwise hold every later command back until that many bytes had come, and a client's
@@ -71,6 +74,8 @@ struct DsaconServerCounters {
   std::uint64_t replies = 0;
   std::uint64_t error_replies = 0;    ///< acknowledges with an error code
   std::uint64_t frames_sent = 0;
+  std::uint64_t frame_bytes = 0;          ///< of the frames sent, packets whole (preamble to CRC)
+  std::uint64_t largest_frame_bytes = 0;  ///< the longest frame packet sent
   std::uint64_t frames_dropped = 0;   ///< by the dropout fault
   std::uint64_t frames_overrun = 0;   ///< no room to queue the frame: the host is not reading
   std::uint64_t frames_unheard = 0;   ///< due while nobody was connected: not sent
@@ -104,6 +109,7 @@ class DsaconServer {
   void reply(std::uint8_t command, std::span<const std::uint8_t> payload, double now_s);
   void acknowledge(std::uint8_t command, dsacon::ErrorCode code, double now_s);
   void push_frame(double now_s);
+  void apply_thresholds();
   dsacon::ControllerInfo controller_info() const;
   dsacon::MatrixInfo matrix_info(std::size_t matrix) const;
 
