@@ -319,7 +319,8 @@ bool CommandServer::handle_line(Client& client, std::string_view line, bool too_
   switch (command.verb) {
     case Verb::help: queue_text(client, help_reply()); return true;
     case Verb::status:
-      queue_text(client, command.json ? status_json_reply(telemetry_, report_, counters_) : status_reply(telemetry_));
+      queue_text(client, command.json ? status_json_reply(telemetry_, report_, counters_, settings_.operator_limits)
+                                      : status_reply(telemetry_));
       return true;
     case Verb::watch:
       client.watching = true;

@@ -65,6 +65,8 @@ struct ServerSettings {
   /// clear); empty: every peer may. `control_group` names the group in refusals.
   std::function<bool(const PeerCredentials&)> may_control;
   std::string control_group;
+  /// The configuration's limits, as `status --json` reports them.
+  OperatorLimits operator_limits{};
   /// Seconds on a monotonic clock; empty: CLOCK_MONOTONIC. Tests pass their own.
   std::function<double()> clock;
 };

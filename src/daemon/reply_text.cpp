@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "reply_text.hpp"
 
+#include "sdh/geometry.hpp"
 #include "sdh/link/sdh2_commands.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <string_view>
@@ -132,7 +134,8 @@ std::string watch_line(const Telemetry& telemetry) {
   return std::string(buffer.data(), n);
 }
 
-std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const ServerCounters& server) {
+std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const ServerCounters& server,
+                              const OperatorLimits& limits) {
   std::string record = watch_line(t);
   // The watch record without its closing "}\n", then the two objects only status carries.
   record.resize(record.size() - 2);
@@ -171,6 +174,12 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        field("not_allowed", server.not_allowed) + "," + field("accepts_delayed", server.accepts_delayed) + "," +
        field("log_lines_suppressed", server.log_lines_suppressed) + "," + field("socket_wakeups", server.wakeups) +
        "}";
+  const ManipulationParams& p = limits.params;
+  const auto limit = [](const char* name, double value) { return std::string("\"") + name + "\":" + format("%g", value); };
+  s += ",\"limits\":{" + limit("turn_step_deg", rad_to_deg(p.turn_step_rad)) + "," +
+       limit("friction_coefficient", p.friction_coefficient) + "," + limit("max_squeeze_mm", p.max_squeeze_mm) + "," +
+       limit("max_grip_force_n", p.max_grip_force_n) + "," + limit("max_input_age_s", p.max_input_age_s) + "," +
+       field("max_queued_steps", static_cast<std::uint64_t>(std::max(limits.max_queued_steps, 0))) + "}";
   s += loop.resumed_grasp ? ",\"resumed_grasp\":true}\n" : ",\"resumed_grasp\":false}\n";
   return s;
 }

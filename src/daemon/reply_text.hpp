@@ -8,6 +8,8 @@
 #include "control_messages.hpp"
 #include "telemetry.hpp"
 
+#include "sdh/params.hpp"
+
 #include <cstdint>
 #include <string>
 
@@ -32,6 +34,13 @@ struct ServerCounters {
   std::uint64_t wakeups = 0;              ///< the socket thread's polls: fewer with no client
 };
 
+/// The configured limits an operator works within, for `status --json`'s "limits": the view shows
+/// them beside the live values, and a client judges a reading stale by the age the core does.
+struct OperatorLimits {
+  ManipulationParams params{};
+  int max_queued_steps = 50;  ///< socket.max_queued_steps
+};
+
 /// "tactile_stale,bus_off", or "none".
 std::string fault_names(FaultSet faults);
 /// "name (what makes it present), ...": what `clear` found still there.
@@ -48,8 +57,9 @@ std::string help_reply();
 std::string watch_reply();
 /// `ok state=… grasped=… phi_deg=… force_n=F1,F2 faults=… links=J,T queued=Q`
 std::string status_reply(const Telemetry& telemetry);
-/// `ok {…}`: the watch record, then "loop" and "counters".
-std::string status_json_reply(const Telemetry& telemetry, const LoopReport& loop, const ServerCounters& server);
+/// `ok {…}`: the watch record, then "loop", "counters" and "limits".
+std::string status_json_reply(const Telemetry& telemetry, const LoopReport& loop, const ServerCounters& server,
+                              const OperatorLimits& limits);
 /// The watch record as a JSON line.
 std::string watch_line(const Telemetry& telemetry);
 

@@ -241,6 +241,7 @@ int run(const Arguments& args) {
   limits.max_clients = static_cast<std::size_t>(config.socket_max_clients);
   limits.idle_timeout_s = config.socket_idle_timeout_s;
   limits.max_accepts_per_s = config.socket_max_accepts_per_s;
+  limits.operator_limits = {config.core.params, config.max_queued_steps};
   if (!config.socket_control_group.empty()) {
     const GroupLookup control = look_up_group(config.socket_control_group, "socket.control_group");
     if (!control.gid) {  // checked above; a group removed since

@@ -165,6 +165,8 @@ TEST_CASE("the server answers help, status and bad lines itself, with stable cod
   CHECK(lines[3].rfind("err 2 bad argument '0'", 0) == 0);
   CHECK(lines[4].rfind("ok {\"tick\":0,", 0) == 0);
   CHECK(lines[4].find("\"loop\":{\"rate_hz\":") != std::string::npos);
+  CHECK(lines[4].find("\"limits\":{\"turn_step_deg\":0.25,\"friction_coefficient\":0.4,\"max_squeeze_mm\":6,"
+                      "\"max_grip_force_n\":8,\"max_input_age_s\":0.25,\"max_queued_steps\":50}") != std::string::npos);
   CHECK(lines[4].back() == '}');
   CHECK(rig.requests.empty());
   CHECK(rig.server.counters().bad_lines == 2);
