@@ -158,7 +158,7 @@ class OneShot {
       return;
     }
     // Flushed row by row, so a recording cut short by a kill or a crash is usable up to there.
-    csv_ << csv_row(*parsed.record) << std::flush;
+    csv_ << csv_row(*parsed.record, std::chrono::system_clock::now()) << std::flush;
     if (!csv_) return write_failed();
     ++rows_;
   }

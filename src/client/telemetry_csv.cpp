@@ -3,6 +3,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 
 namespace sdh::client {
 
@@ -45,28 +47,33 @@ class Row {
   bool first_ = true;
 };
 
+/// The hand's axes that the joints_deg and targets_deg arrays hold, in their order.
+constexpr int kAxes[] = {1, 2, 5, 6};
+
 }  // namespace
 
 std::string csv_header() {
   Row h;
   for (const char* name :
-       {"tick", "time_s", "state", "command", "event", "refusal", "grasped", "orientation_deg", "contact_segment_deg",
-        "pad_force_n_1", "pad_force_n_2", "grasp_force_n", "s_f", "s_g", "s_g_turn"}) {
+       {"wall_time_utc", "tick", "time_s", "state", "command", "event", "refusal", "grasped", "orientation_deg",
+        "contact_segment_deg", "pad_force_n_1", "pad_force_n_2", "grasp_force_n", "s_f", "s_g", "s_g_turn"}) {
     h.cell(name);
   }
-  for (const char* array : {"joints_deg", "targets_deg"}) {
-    for (int i = 1; i <= 4; ++i) h.cell(std::string(array) + "_" + std::to_string(i));
+  for (const char* array : {"joint", "target"}) {
+    for (const int axis : kAxes) h.cell(std::string(array) + "_axis" + std::to_string(axis) + "_deg");
   }
   for (const char* name : {"squeeze_mm", "queued_steps", "faults", "joint_link", "tactile_link",
                            "joints_age_s", "tactile_age_s", "contact_along_mm_1", "contact_along_mm_2", "slip",
-                           "slip_distance_mm", "grip_raise_n", "orientation_uncertainty_deg", "orientation_trusted"}) {
+                           "slip_distance_mm", "grip_raise_n", "force_band_min_n", "force_band_max_n",
+                           "orientation_uncertainty_deg", "orientation_trusted"}) {
     h.cell(name);
   }
   return h.finish();
 }
 
-std::string csv_row(const TelemetryRecord& r) {
+std::string csv_row(const TelemetryRecord& r, std::chrono::system_clock::time_point read_at) {
   Row row;
+  row.cell(utc_text(read_at));
   row.count(r.tick);
   row.number(r.time_s);
   row.text(r.state);
@@ -94,9 +101,23 @@ std::string csv_row(const TelemetryRecord& r) {
   row.text(r.slip);
   row.number(r.slip_distance_mm);
   row.number(r.grip_raise_n);
+  row.numbers(r.force_band_n);
   row.number(r.orientation_uncertainty_deg);
   row.flag(r.orientation_trusted);
   return row.finish();
+}
+
+std::string utc_text(std::chrono::system_clock::time_point read_at) {
+  using namespace std::chrono;
+  const auto second = floor<seconds>(read_at);
+  const auto millis = duration_cast<milliseconds>(read_at - second).count();
+  const std::time_t t = system_clock::to_time_t(second);
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", utc.tm_year + 1900, utc.tm_mon + 1,
+                utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec, static_cast<int>(millis));
+  return buffer;
 }
 
 std::string csv_cell(std::string_view text) {

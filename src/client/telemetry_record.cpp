@@ -147,6 +147,7 @@ TelemetryParse parse_telemetry_line(std::string_view line) {
   f.numbers("contact_along_mm", r.contact_along_mm);
   f.slip("slip", r.slip, r.slip_distance_mm);
   f.number("grip_raise_n", r.grip_raise_n);
+  f.numbers("force_band_n", r.force_band_n);
   f.number("orientation_uncertainty_deg", r.orientation_uncertainty_deg);
   f.flag("orientation_trusted", r.orientation_trusted);
   if (!f.error().empty()) return {std::nullopt, f.error()};

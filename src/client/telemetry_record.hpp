@@ -46,6 +46,7 @@ struct TelemetryRecord {
   std::optional<std::string> slip;            ///< the kind of a slip seen that tick; absent (null) when none
   std::optional<double> slip_distance_mm;     ///< how far its contact moved
   std::optional<double> grip_raise_n;         ///< how far slips have raised the force band
+  std::optional<std::array<double, 2>> force_band_n;  ///< [F_min, F_max] the grip is held in now
   std::optional<double> orientation_uncertainty_deg;
   std::optional<bool> orientation_trusted;
 };

@@ -21,9 +21,11 @@ catch_discover_tests(client_tests TEST_PREFIX "client: ")
 add_executable(client_e2e_tests
   ${SDH_CLIENT_TEST_DIR}/client_process.cpp
   ${SDH_CLIENT_TEST_DIR}/fake_daemon.cpp
+  ${SDH_CLIENT_TEST_DIR}/test_plot_capture.cpp
   ${SDH_CLIENT_TEST_DIR}/test_sdh_teleop.cpp
 )
-target_compile_definitions(client_e2e_tests PRIVATE SDH_TELEOP_BINARY="$<TARGET_FILE:sdh-teleop>")
+target_compile_definitions(client_e2e_tests PRIVATE SDH_TELEOP_BINARY="$<TARGET_FILE:sdh-teleop>"
+                           SDH_PLOT_SESSION="${CMAKE_SOURCE_DIR}/tools/demo/plot-session")
 target_link_libraries(client_e2e_tests PRIVATE catch_main Threads::Threads)
 add_dependencies(client_e2e_tests sdh-teleop)
 catch_discover_tests(client_e2e_tests TEST_PREFIX "client e2e: ")

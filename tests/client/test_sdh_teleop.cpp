@@ -9,6 +9,9 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -29,6 +32,19 @@ std::string telemetry_line(int tick, double time_s) {
        "\"squeeze_mm\":0.100,\"queued_steps\":0,\"faults\":[],\"joint_link\":\"up\",\"tactile_link\":\"up\","
        "\"joints_age_s\":0.001,\"tactile_age_s\":0.020}\n";
   return s.str();
+}
+
+/// "2026-03-14T09:26:53.589" (UTC) as seconds since 1970, or NaN when it is not that form.
+double seconds_since_epoch(const std::string& utc) {
+  std::tm t{};
+  int millis = -1;
+  if (std::sscanf(utc.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%3d", &t.tm_year, &t.tm_mon, &t.tm_mday, &t.tm_hour,
+                  &t.tm_min, &t.tm_sec, &millis) != 7) {
+    return std::nan("");
+  }
+  t.tm_year -= 1900;
+  t.tm_mon -= 1;
+  return static_cast<double>(timegm(&t)) + millis / 1000.0;
 }
 
 std::size_t count_lines(const std::string& text) {
@@ -234,13 +250,16 @@ TEST_CASE("record writes a header and one row per line for --seconds of daemon t
   CHECK(r.err == "sdh-teleop: recorded 3 row(s) in " + csv + "\n");
   const std::vector<std::string> rows = lines_of(read_file(csv));
   REQUIRE(rows.size() == 4);
-  CHECK(rows[0].starts_with("tick,time_s,state,"));
-  CHECK(rows[0].find("joints_deg_1,joints_deg_2,joints_deg_3,joints_deg_4") != std::string::npos);
-  CHECK(
-      rows[1] ==
-      "1,10,grasp,none,none,none,1,-1.25,-0.75,2,2.1,2.05,1,1,,-10,20,5,-2.5,-10,20,5,-2.5,0.1,0,,up,up,0.001,0.02"
-      ",,,,,,,");  // the fake daemon's lines carry no contacts along the pads, slip, grip raise or uncertainty
-  CHECK(rows[3].starts_with("3,10.2,"));
+  CHECK(rows[0].starts_with("wall_time_utc,tick,time_s,state,"));
+  CHECK(rows[0].find("joint_axis1_deg,joint_axis2_deg,joint_axis5_deg,joint_axis6_deg") != std::string::npos);
+  // The wall clock is the client's: UTC, to the millisecond, at the time of this run.
+  REQUIRE(rows[1].size() > 25);
+  CHECK(rows[1].substr(23, 2) == "Z,");
+  CHECK(std::abs(seconds_since_epoch(rows[1].substr(0, 23)) - static_cast<double>(std::time(nullptr))) < 60.0);
+  CHECK(rows[1].substr(25) ==
+        "1,10,grasp,none,none,none,1,-1.25,-0.75,2,2.1,2.05,1,1,,-10,20,5,-2.5,-10,20,5,-2.5,0.1,0,,up,up,0.001,0.02"
+        ",,,,,,,,,");  // the fake daemon's lines carry no contacts along the pads, slip, grip raise, band or uncertainty
+  CHECK(rows[3].substr(25).starts_with("3,10.2,"));
   remove_temporary_directory(directory);
 }
 
@@ -259,8 +278,8 @@ TEST_CASE("a killed recording keeps every row received", "[client][e2e]") {
   CHECK(r.signal == SIGKILL);
   const std::vector<std::string> rows = lines_of(read_file(csv));
   REQUIRE(rows.size() == 3);
-  CHECK(rows[1].starts_with("1,0.5,grasp,"));
-  CHECK(rows[2].starts_with("2,0.6,grasp,"));
+  CHECK(rows[1].substr(25).starts_with("1,0.5,grasp,"));
+  CHECK(rows[2].substr(25).starts_with("2,0.6,grasp,"));
   remove_temporary_directory(directory);
 }
 
@@ -280,7 +299,7 @@ TEST_CASE("record skips bad lines with a message and keeps going, a lost daemon 
   CHECK(r.err.find("recorded 2 row(s) in " + csv + "; skipped 2 bad telemetry line(s)") != std::string::npos);
   const std::vector<std::string> rows = lines_of(read_file(csv));
   REQUIRE(rows.size() == 3);
-  CHECK(rows[2].starts_with("4,1.3,"));
+  CHECK(rows[2].substr(25).starts_with("4,1.3,"));
   remove_temporary_directory(directory);
 }
 

@@ -21,7 +21,7 @@ const std::string kFullLine =
     "\"faults\":[\"tactile_stale\",\"bus_off\"],\"joint_link\":\"up\",\"tactile_link\":\"bringup\","
     "\"joints_age_s\":0.002,\"tactile_age_s\":0.250,\"contact_along_mm\":[12.500,30.250],"
     "\"slip\":{\"kind\":\"slide\",\"pad\":1,\"distance_mm\":0.900,\"speed_mm_s\":4.500,\"force_drop_n\":0.100,"
-    "\"along_mm\":[-0.800,-0.900]},\"grip_raise_n\":0.500,\"orientation_uncertainty_deg\":0.750,"
+    "\"along_mm\":[-0.800,-0.900]},\"grip_raise_n\":0.500,\"force_band_n\":[2.000,5.000],\"orientation_uncertainty_deg\":0.750,"
     "\"orientation_trusted\":true}";
 
 }  // namespace
@@ -63,6 +63,9 @@ TEST_CASE("every field of a watch line", "[client][telemetry]") {
   CHECK(r.slip == "slide");
   CHECK(*r.slip_distance_mm == Approx(0.9));
   CHECK(*r.grip_raise_n == Approx(0.5));
+  REQUIRE(r.force_band_n);
+  CHECK((*r.force_band_n)[0] == Approx(2.0));
+  CHECK((*r.force_band_n)[1] == Approx(5.0));
   CHECK(*r.orientation_uncertainty_deg == Approx(0.75));
   CHECK(r.orientation_trusted == true);
 }
