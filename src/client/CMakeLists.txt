@@ -9,11 +9,14 @@ find_package(Curses REQUIRED)
 
 add_library(sdh_client STATIC
   client_options.cpp
+  daemon_limits.cpp
   line_splitter.cpp
   one_shot.cpp
+  orientation_view.cpp
   pad_calibration.cpp
   receive_lines.cpp
   reconnect_backoff.cpp
+  refusal_text.cpp
   reply.cpp
   reply_matcher.cpp
   request.cpp

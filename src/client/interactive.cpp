@@ -44,6 +44,7 @@ class Interactive {
     bool force_draw = true;
     while (!stop.requested()) {
       const Clock::time_point now = Clock::now();
+      model_.set_time(Seconds(now - started_).count());
       if (!connection_ && now >= next_attempt_) try_connect(now);
       if ((model_.changed() && now - last_draw >= kRedrawInterval) || force_draw) {
         screen.draw(model_.rows());
@@ -60,6 +61,7 @@ class Interactive {
 
       // The terminal went away (a closed window): nobody is left to show anything to.
       if ((fds[0].revents & (POLLHUP | POLLERR)) != 0) return kExitOk;
+      model_.set_time(Seconds(Clock::now() - started_).count());
       while (const std::optional<Key> key = screen.read_key()) {
         if (key->kind == Key::Kind::quit) return kExitOk;
         if (key->kind == Key::Kind::resize) force_draw = true;
@@ -81,18 +83,22 @@ class Interactive {
     connection_ = std::move(opened.connection);
     splitter_.reset();
     backoff_.reset();
-    send(model_.on_connected());
+    for (const Request& request : model_.on_connected()) {
+      if (!send(request)) return;
+    }
   }
 
   void on_action(Action action) {
     if (const std::optional<Request> request = model_.on_action(action)) send(*request);
   }
 
-  void send(const Request& request) {
+  /// False when the connection failed and was dropped.
+  bool send(const Request& request) {
     std::string error;
-    if (connection_->send_all(to_line(request), kSendTimeout_s, error)) return;
+    if (connection_->send_all(to_line(request), kSendTimeout_s, error)) return true;
     model_.on_send_failed(request, error);
     drop(error);
+    return false;
   }
 
   void receive() {
@@ -113,6 +119,7 @@ class Interactive {
   ReconnectBackoff backoff_;
   std::optional<UnixConnection> connection_;
   LineSplitter splitter_;
+  const Clock::time_point started_ = Clock::now();
   Clock::time_point next_attempt_ = Clock::now();
 };
 

@@ -3,6 +3,7 @@
 
 #include <curses.h>
 
+#include <algorithm>
 #include <clocale>
 #include <stdexcept>
 #include <string>
@@ -28,14 +29,25 @@ short color_pair(Tone tone) {
 
 SCREEN* g_screen = nullptr;
 
-/// `text` cut into lines of at most `width` bytes, at blanks where there are any, so a long
+/// The bytes of `text`'s first `columns` characters: UTF-8 lead bytes count, continuation bytes
+/// (10xxxxxx) do not. Every character the view writes (°, φ, ±, Δ, μ, ≤, –, arrows) takes one column.
+std::size_t bytes_of_columns(std::string_view text, std::size_t columns) {
+  std::size_t i = 0;
+  for (std::size_t counted = 0; i < text.size(); ++i) {
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) == 0x80) continue;
+    if (counted++ == columns) break;
+  }
+  return i;
+}
+
+/// `text` cut into lines of at most `width` columns, at blanks where there are any, so a long
 /// message (a connection error with its hint) is read whole instead of cut off at the edge.
 std::vector<std::string> wrapped(const std::string& text, std::size_t width) {
   std::vector<std::string> lines;
   std::string_view rest = text;
-  while (rest.size() > width) {
-    std::size_t cut = rest.rfind(' ', width);
-    if (cut == std::string_view::npos || cut == 0) cut = width;
+  for (std::size_t fits; (fits = bytes_of_columns(rest, width)) < rest.size();) {
+    std::size_t cut = rest.rfind(' ', fits);
+    if (cut == std::string_view::npos || cut == 0) cut = fits;
     lines.emplace_back(rest.substr(0, cut));
     rest.remove_prefix(cut);
     while (rest.starts_with(' ')) rest.remove_prefix(1);
@@ -81,12 +93,14 @@ void Screen::draw(const std::vector<ViewRow>& rows) {
   attron(A_BOLD);
   mvaddnstr(0, 1, "sdh-teleop", width - 1);
   attroff(A_BOLD);
-  mvaddnstr(1, 1, kKeyHelp, width - 1);
+  // addnstr counts bytes; the arrows take three each, so the cut is counted in columns.
+  const std::size_t key_columns = static_cast<std::size_t>(std::max(width - 1, 0));
+  mvaddnstr(1, 1, kKeyHelp, static_cast<int>(bytes_of_columns(kKeyHelp, key_columns)));
   int y = 3;
   for (const ViewRow& row : rows) {
     if (y >= LINES) break;
     attron(A_BOLD);
-    mvaddnstr(y, 1, row.label.c_str(), kLabelColumns - 2);
+    mvaddnstr(y, 1, row.label.c_str(), static_cast<int>(bytes_of_columns(row.label, kLabelColumns - 2)));
     attroff(A_BOLD);
     if (width <= kLabelColumns) {
       ++y;

@@ -7,9 +7,11 @@ find_package(Threads REQUIRED)  # the fake daemon plays its script on a thread
 
 add_executable(client_tests
   ${SDH_CLIENT_TEST_DIR}/test_client_options.cpp
+  ${SDH_CLIENT_TEST_DIR}/test_daemon_limits.cpp
   ${SDH_CLIENT_TEST_DIR}/test_line_splitter.cpp
   ${SDH_CLIENT_TEST_DIR}/test_pad_calibration.cpp
   ${SDH_CLIENT_TEST_DIR}/test_reconnect_backoff.cpp
+  ${SDH_CLIENT_TEST_DIR}/test_refusal_text.cpp
   ${SDH_CLIENT_TEST_DIR}/test_reply.cpp
   ${SDH_CLIENT_TEST_DIR}/test_telemetry_csv.cpp
   ${SDH_CLIENT_TEST_DIR}/test_telemetry_record.cpp
@@ -23,6 +25,7 @@ add_executable(client_e2e_tests
   ${SDH_CLIENT_TEST_DIR}/fake_daemon.cpp
   ${SDH_CLIENT_TEST_DIR}/test_plot_capture.cpp
   ${SDH_CLIENT_TEST_DIR}/test_sdh_teleop.cpp
+  ${SDH_CLIENT_TEST_DIR}/test_tui_tmux.cpp
 )
 target_compile_definitions(client_e2e_tests PRIVATE SDH_TELEOP_BINARY="$<TARGET_FILE:sdh-teleop>"
                            SDH_PLOT_SESSION="${CMAKE_SOURCE_DIR}/tools/demo/plot-session")
