@@ -138,12 +138,18 @@ void UiModel::on_line(std::string_view line) {
 void UiModel::on_reply(const Match& m) {
   changed_ = true;
   const std::string command = command_text(*m.request);
+  if (m.line.kind == LineKind::err && m.line.error_code == kErrRefused) {
+    // A refusal is the core's answer, a limit reached or a press that could not go now, not a
+    // fault of the connection or of the daemon: it reads as what it says, not as an error.
+    refusal_ = refusal_text(refusal_of_message(m.line.text));
+    last_reply_ = {command + ": " + refusal_, now_s_};
+    return;
+  }
   if (m.line.kind == LineKind::err) {
     const std::string message = std::string(m.line.text);
     last_reply_ = {command + ": err " + std::to_string(m.line.error_code), now_s_};
     set_error(command + ": err " + std::to_string(m.line.error_code) + " " +
               error_code_name(m.line.error_code) + (message.empty() ? "" : ": " + message));
-    if (m.line.error_code == kErrRefused) refusal_ = refusal_text(refusal_of_message(message));
     return;
   }
   // The view asked for status --json for the limits alone: a kilobyte of JSON is no reply to read.

@@ -118,16 +118,22 @@ TEST_CASE("the last refusal stays until the next command, the last event stays",
   CHECK(value(m, "last event") == "turn_refused at 12.50 s");
 }
 
-TEST_CASE("an err reply is shown with its code name, a refusal also as the refusal", "[client][ui]") {
+TEST_CASE("an err reply is shown with its code name, a refusal as the refusal and no error", "[client][ui]") {
   UiModel m = watching();
   REQUIRE(m.on_action(Action::cw) == Request{Verb::cw, 1});
   m.on_line("err 6 cw 1 refused: not_grasped");
-  CHECK(value(m, "last error") == "cw 1: err 6 refused: cw 1 refused: not_grasped");
-  CHECK(tone(m, "last error") == Tone::alert);
   CHECK(value(m, "refusal") == "refused: nothing grasped");
+  CHECK(value(m, "last reply") == "cw 1: refused: nothing grasped");
+  CHECK(value(m, "last error") == "none");
   REQUIRE(m.on_action(Action::ccw));
   m.on_line("err 6 ccw 1 refused: joint_limit");
   CHECK(value(m, "refusal") == "limit: joint range");
+  CHECK(tone(m, "refusal") == Tone::warning);
+  CHECK(value(m, "last reply") == "ccw 1: limit: joint range");
+  REQUIRE(m.on_action(Action::close));
+  m.on_line("err 5 queue full");
+  CHECK(value(m, "last error") == "close: err 5 queue_full: queue full");
+  CHECK(tone(m, "last error") == Tone::alert);
   REQUIRE(m.on_action(Action::clear));
   m.on_line("err 7 bus_off");
   CHECK(value(m, "last error") == "clear: err 7 fault_persists: bus_off");
