@@ -2,8 +2,8 @@
 #include "config.hpp"
 
 #include "sdh/link/dsacon_commands.hpp"
-#include "sdh/link/sdh2_exchange.hpp"
 
+#include "joint_exchange.hpp"
 #include "listen_socket.hpp"
 #include "sdh/kinematics.hpp"
 
@@ -408,15 +408,15 @@ void check_poses(Section& s, const CoreConfig& core) {
 }
 
 /// What the fault limits must leave the links they watch. The joint link's exchange is built in
-/// (the SDH2's own timings), as is the tactile controller's push rate.
+/// for each transport (joint_exchange.hpp), as is the tactile controller's push rate.
 void check_faults(Section& s, const DaemonConfig& c) {
-  const sdh2::ExchangeConfig joints{};
-  const double recovery_s = joints.binary_timeout_s + joints.drain_s;
+  const double recovery_s = joint_recovery_s(c.joints.transport);
   if (!s.refused("joint_link_timeout_s") && c.joint_link_timeout_s <= recovery_s) {
     s.fail_here("joint_link_timeout_s",
-                "must be above " + format(recovery_s) +
-                    " s, what the joint link takes to recover from one lost reply (its timeout and the drain "
-                    "after it): one lost reply would latch hand_link_timeout");
+                "must be above " + format(recovery_s) + " s, what the joint link takes on " +
+                    (c.joints.transport == Transport::serial ? "RS-232" : "CAN and TCP") +
+                    " to recover from one lost reply (its timeout and the drain after it): one lost reply would "
+                    "latch hand_link_timeout");
   }
   const double two_frames_s = 2.0 / dsacon::kPushFramesPerSecond;
   if (!s.refused("tactile_stale_s") && c.tactile_stale_s <= two_frames_s) {

@@ -61,7 +61,8 @@ struct DaemonConfig {
   /// calibrate` measures it from a known weight (README "Pad calibration").
   std::array<double, kFingers> pad_scale{1.0, 1.0};
   /// No joint reply for this long: fault. Above what one lost reply costs the link (0.1 s for
-  /// the reply, 0.5 s of drain): a single lost frame is ridden through; the core acts on no
+  /// the reply, then the drain: 50 ms on CAN and TCP, 0.5 s on RS-232; joint_exchange.hpp): a
+  /// single lost frame is ridden through, on CAN and TCP up to six in a row; the core acts on no
   /// reading older than max_input_age_s meanwhile.
   double joint_link_timeout_s = 1.0;
   double tactile_stale_s = 0.25;      ///< no tactile frame for this long: fault

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "control_tick.hpp"
 
+#include "joint_exchange.hpp"
+
 #include "sdh/sdh_axes.hpp"
 
 #include <cmath>
@@ -18,10 +20,9 @@ constexpr int kMaxRequestsPerTick = 16;
 /// axis was driven against.
 constexpr double kJointLimitTolerance_deg = 0.5;
 
-/// On RS-232 the SDH2's binary messages carry a CRC16 both ways; on CAN and TCP none.
 JointLinkConfig joint_config(const DaemonConfig& config) {
   JointLinkConfig j;
-  j.exchange.binary_crc = config.joints.transport == Transport::serial ? sdh2::BinaryCrc::crc16 : sdh2::BinaryCrc::none;
+  j.exchange = joint_exchange_config(config.joints.transport);
   return j;
 }
 

@@ -195,9 +195,13 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
       {"[sockets]\npath = \"/tmp/x\"\n", "sockets: is not a known setting"},
       {"[params]\nmin_force_n = 2.5\n", "bad.toml: params.min_force_n must be > 0 and below params.desired_force_n"},
       {"[params]\nlost_force_n = 1.6\n", "params.lost_force_n must be >= 0 and below params.min_force_n"},
-      {"[faults]\njoint_link_timeout_s = 0.5\n",
-       "bad.toml:2:24: faults.joint_link_timeout_s: must be above 0.6 s, what the joint link takes to recover from one "
-       "lost reply"},
+      {"[faults]\njoint_link_timeout_s = 0.15\n",
+       "bad.toml:2:24: faults.joint_link_timeout_s: must be above 0.15 s, what the joint link takes on CAN and TCP to "
+       "recover from one lost reply"},
+      // RS-232 drains 0.5 s after a resync where CAN and TCP drain 50 ms (joint_exchange.hpp).
+      {"[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/ttyUSB1\"\n[faults]\njoint_link_timeout_s = 0.5\n",
+       "bad.toml:5:24: faults.joint_link_timeout_s: must be above 0.6 s, what the joint link takes on RS-232 to recover "
+       "from one lost reply"},
       {"[faults]\ntactile_stale_s = 0.05\n",
        "bad.toml:2:19: faults.tactile_stale_s: must be above 0.0666667 s, two of the tactile controller's frame "
        "intervals"},

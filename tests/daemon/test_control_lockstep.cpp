@@ -133,6 +133,38 @@ TEST_CASE("a silent joint controller latches hand_link_timeout, the object stays
   CHECK_FALSE(rig.dropped());
 }
 
+TEST_CASE("two joint replies lost in a row are ridden through; a link that stays dead latches hand_link_timeout") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  const double latch_s = rig.config.joint_link_timeout_s;
+  // The hand falls silent, and speaks again once the joint link has timed out twice in a row.
+  rig.inject_joint_faults({});
+  const std::uint64_t timeouts = rig.control->joint_link().exchange().counters().timeouts;
+  rig.joint_faults->set_silence({rig.now_s, 1e9});
+  double longest_gap_s = 0.0;
+  const auto watch = [&] {
+    if (rig.control->joint_link().exchange().counters().timeouts == timeouts + 2) rig.joint_faults->set_silence({});
+    longest_gap_s = std::max(longest_gap_s, rig.now_s - rig.control->joint_link().reading_s());
+  };
+  rig.after_tick = watch;
+  rig.after_service = watch;
+  rig.run_for(3.0);
+  CHECK(rig.control->joint_link().exchange().counters().timeouts == timeouts + 2);
+  // Each lost reply costs its 0.1 s timeout and the 50 ms drain on CAN; Schunk's 0.5 s drain made
+  // it 1.2 s.
+  CHECK(longest_gap_s < 0.4);
+  CHECK_FALSE(rig.control->faults().has(Fault::hand_link_timeout));
+  CHECK(rig.state() == State::grasp);
+
+  // Silent for good: the fault comes once no reading has come for joint_link_timeout_s.
+  rig.after_tick = rig.after_service = nullptr;
+  const double silent_from_s = rig.now_s;
+  rig.joint_faults->set_silence({rig.now_s, 1e9});
+  REQUIRE(rig.run_until(2.0, [&] { return rig.control->faults().has(Fault::hand_link_timeout); }));
+  CHECK(rig.now_s - silent_from_s == Approx(latch_s).margin(0.05));
+  CHECK_FALSE(rig.dropped());
+}
+
 TEST_CASE("a silent tactile controller latches tactile_stale: nothing moves until open, which lets go") {
   ControlRig rig("wood_cylinder");
   grasp(rig);

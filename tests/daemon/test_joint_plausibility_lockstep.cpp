@@ -18,8 +18,8 @@ constexpr double kRadToDeg = 57.29577951308232;
 /// 0.07° more or less than the truth in one tick while a step is carried out.
 constexpr double kMaxUnexplainedJump_deg = 0.1;
 /// A tick is judged only when its joint reading and the one of the tick before are this fresh:
-/// after a lost reply (0.6 s without a reading, its timeout and the drain) the estimate catches
-/// up at once with where the fingers went meanwhile, which is no damaged reading believed.
+/// after a lost reply (0.15 s without a reading on CAN, its timeout and the drain) the estimate
+/// catches up at once with where the fingers went meanwhile, which is no damaged reading believed.
 constexpr double kFreshReading_s = 0.05;
 
 /// The largest change of the estimate from one tick to the next beyond the truth's change over
@@ -78,7 +78,7 @@ DamagedSession damaged_session(double rate) {
 }  // namespace
 
 TEST_CASE("joint replies damaged at any rate up to 0.2 a byte never make the estimate jump") {
-  for (const double rate : {0.002, 0.01, 0.05, 0.2}) {
+  for (const double rate : {0.002, 0.01, 0.05, 0.1, 0.2}) {
     INFO("damage rate " << rate);
     const DamagedSession s = damaged_session(rate);
     CHECK(s.bytes_damaged > 50);
@@ -94,9 +94,9 @@ TEST_CASE("a reply in ten damaged is weeded out without a reading fault; most of
   CHECK_FALSE(light.faults.has(Fault::joint_readings_implausible));
   // A damaged status byte is asked about again (sdh2::Exchange) instead of read as a refusal.
   CHECK_FALSE(light.faults.has(Fault::hand_error));
-  // Not hand_link_timeout: two lost replies in a row cost 1.2 s without a reading (each its
-  // 0.1 s timeout and the 0.5 s drain after the resync), past joint_link_timeout_s, and at this
-  // rate that happens within the session.
-  const DamagedSession heavy = damaged_session(0.01);
+  // Not hand_link_timeout: lost `pos` replies cost 0.15 s each on CAN now, but a lost `m` reply
+  // (ASCII, 1 s timeout) in a turn step costs 1.05 s without a reading, and at this rate that
+  // happens within the session.
+  const DamagedSession heavy = damaged_session(0.05);
   CHECK(heavy.faults.has(Fault::joint_readings_implausible));
 }

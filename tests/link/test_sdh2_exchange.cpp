@@ -171,6 +171,24 @@ TEST_CASE("a timeout sends the resync, drains, retries, and the retry succeeds",
   CHECK(c.completed == 1);
 }
 
+TEST_CASE("with the daemon's 50 ms drain on CAN and TCP two lost replies cost 0.3 s, not 1.2 s", "[sdh2][exchange]") {
+  MemoryPipe pipe;
+  FakeHand hand(pipe.hand());
+  // The first two requests are lost; the third is answered.
+  hand.respond = [](const ReceivedRequest&, int i) { return i < 2 ? Answer{} : Answer{kPosReply}; };
+  ExchangeConfig config;
+  config.drain_s = 0.05;
+  Exchange exchange(config);
+  REQUIRE(exchange.submit(binary_read_request(Command::pos, 4)));
+  const auto results = run(exchange, pipe.host(), hand, 0, 1000);
+  REQUIRE(results.size() == 1);
+  CHECK(results[0].result.outcome == Outcome::completed);
+  CHECK(results[0].result.attempts == 3);
+  // Sent at 0, 0.15 and 0.3 s: each lost one its 0.1 s timeout and the drain after it.
+  CHECK(results[0].time_s == Approx(0.3).margin(0.005));
+  CHECK(hand.raw == kPosRead + kResync + kPosRead + kResync + kPosRead);
+}
+
 TEST_CASE("a late reply during the drain is thrown away, not taken for the retry's", "[sdh2][exchange]") {
   MemoryPipe pipe;
   FakeHand hand(pipe.hand());
