@@ -20,9 +20,6 @@ namespace {
 
 /// Bytes read from one client per wake-up: a flooding client cannot starve the others.
 constexpr std::size_t kReadChunk = 4096;
-/// Requests in flight that only stop and open may take: a flood of turns from other clients
-/// cannot keep them from the control thread.
-constexpr std::size_t kControlReserve = 8;
 /// Peers named in a journal summary line, at most.
 constexpr std::size_t kSummaryPeers = 4;
 
@@ -90,6 +87,10 @@ CommandServer::CommandServer(int listen_fd, ControlQueues& queues, ServerSetting
   event.events = EPOLLIN;
   event.data.u64 = 0;  // 0 is the listening socket; clients are numbered from 1
   epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, listen_fd_, &event);
+  // As the configuration bounds them (socket.max_requests_in_flight, socket.stop_open_reserve):
+  // never more in flight than the reply queue holds, and room for a turn beside the reserve.
+  settings_.max_requests_in_flight = std::clamp<std::size_t>(settings_.max_requests_in_flight, 2, ReplyQueue::capacity());
+  settings_.stop_open_reserve = std::clamp<std::size_t>(settings_.stop_open_reserve, 1, settings_.max_requests_in_flight - 1);
   accept_tokens_ = std::max(1.0, settings_.max_accepts_per_s);
   accept_refilled_s_ = now();
 }
@@ -339,7 +340,7 @@ bool CommandServer::handle_line(Client& client, std::string_view line, bool too_
   // reply (which would leave its client waiting for ever); the last few are kept for stop and
   // open. A command that finds no room waits, and its client with it, until a reply makes room.
   const bool control = command.verb == Verb::stop || command.verb == Verb::open;
-  const std::size_t room = ReplyQueue::capacity() - (control ? 0 : kControlReserve);
+  const std::size_t room = settings_.max_requests_in_flight - (control ? 0 : settings_.stop_open_reserve);
   if (request_client_.size() >= room) return false;
   const std::uint64_t id = next_request_++;
   if (!queues_.requests.try_push(OperatorRequest{id, command.verb, command.steps})) {

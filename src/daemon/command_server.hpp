@@ -51,6 +51,11 @@ struct ServerSettings {
   /// Replies one client may have waiting (its commands answered or not yet, not yet written to
   /// its socket); at this many its further commands are not read until some have gone.
   std::size_t max_pending_replies = 32;
+  /// Requests in flight to the control thread, all clients together, at most (no more than the
+  /// reply queue holds, so that the control thread never drops a reply); the last
+  /// stop_open_reserve of them only stop and open may take, so that no flood of turns keeps them out.
+  std::size_t max_requests_in_flight = ReplyQueue::capacity();
+  std::size_t stop_open_reserve = 8;
   /// A client that neither sends a line nor takes what it is sent for this long is disconnected
   /// (socket.idle_timeout_s); one in a control slot after control_idle_timeout_s.
   double idle_timeout_s = 120.0;

@@ -3,6 +3,7 @@
 
 #include "sdh/link/dsacon_commands.hpp"
 
+#include "control_messages.hpp"
 #include "joint_exchange.hpp"
 #include "listen_socket.hpp"
 #include "sdh/kinematics.hpp"
@@ -407,6 +408,44 @@ void check_poses(Section& s, const CoreConfig& core) {
   }
 }
 
+/// The command socket's room for stop: its control slots and the requests in flight kept for stop
+/// and open (README "The command socket").
+void read_socket_reserves(Section& s, DaemonConfig& c) {
+  // At least one control slot, or stop cannot get through with every ordinary slot taken.
+  s.integer("control_slots", c.socket_control_slots, 1, 64);
+  // A control slot is the next operator's last resort: held idle for long it locks them out.
+  s.number("control_idle_timeout_s", c.socket_control_idle_timeout_s, [](double v) { return v >= 1 && v <= 600; },
+           "from 1 to 600");
+  s.integer("max_pending_replies", c.socket_max_pending_replies, 1, 1000);
+  // The reply queue to the socket thread holds 64: more in flight could make the control thread
+  // drop a reply, and leave its client waiting for ever.
+  s.integer("max_requests_in_flight", c.socket_max_requests_in_flight, 2, static_cast<std::int64_t>(ReplyQueue::capacity()));
+  s.integer("stop_open_reserve", c.socket_stop_open_reserve, 1, static_cast<std::int64_t>(ReplyQueue::capacity()) - 1);
+  if (!s.refused("stop_open_reserve") && !s.refused("max_requests_in_flight") &&
+      c.socket_stop_open_reserve >= c.socket_max_requests_in_flight) {
+    s.fail_here("stop_open_reserve", "must be below socket.max_requests_in_flight (" +
+                                         std::to_string(c.socket_max_requests_in_flight) +
+                                         "): turns, close and clear would never get through");
+  }
+}
+
+/// journald drops a service's lines beyond its rate limit (by default 10000 in 30 s), the fault
+/// lines among them: the per-connection lines stay far below it.
+constexpr double kMaxConnectionLinesPerSecond = 100.0;
+
+/// How many per-connection journal lines the socket logs one by one, and in what window.
+void read_socket_journal(Section& s, DaemonConfig& c) {
+  s.integer("log_lines_per_window", c.socket_log_lines_per_window, 1, 10000);
+  s.number("log_window_s", c.socket_log_window_s, [](double v) { return v >= 1 && v <= 3600; }, "from 1 to 3600");
+  if (!s.refused("log_lines_per_window") && !s.refused("log_window_s") &&
+      c.socket_log_lines_per_window > kMaxConnectionLinesPerSecond * c.socket_log_window_s) {
+    s.fail_here("log_lines_per_window",
+                "must be at most " + format(kMaxConnectionLinesPerSecond * c.socket_log_window_s) + " in " +
+                    format(c.socket_log_window_s) + " s (" + format(kMaxConnectionLinesPerSecond) +
+                    " a second): a reconnect loop could trip journald's rate limit and hide the fault lines");
+  }
+}
+
 /// What the fault limits must leave the links they watch. The joint link's exchange is built in
 /// for each transport (joint_exchange.hpp), as is the tactile controller's push rate.
 void check_faults(Section& s, const DaemonConfig& c) {
@@ -499,6 +538,8 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
                   "from 5 to 3600");
     socket.number("max_accepts_per_s", c.socket_max_accepts_per_s, [](double v) { return v >= 1 && v <= 1000; },
                   "from 1 to 1000");
+    read_socket_reserves(socket, c);
+    read_socket_journal(socket, c);
     c.socket_control_group = c.socket_group;
     if (socket.given("control_group")) socket.text("control_group", c.socket_control_group, true);
     // The daemon binds it unless systemd passes the socket: sun_path holds 107 bytes and a NUL.

@@ -75,6 +75,18 @@ struct DaemonConfig {
   int socket_max_clients = 32;
   double socket_idle_timeout_s = 120.0;
   double socket_max_accepts_per_s = 50.0;
+  /// Connections beyond max_clients for stop, open, status and help only, and how soon one of
+  /// them idle is disconnected.
+  int socket_control_slots = 2;
+  double socket_control_idle_timeout_s = 10.0;
+  /// Replies one client may have waiting before it is not read further (back-pressure).
+  int socket_max_pending_replies = 32;
+  /// Requests in flight to the control thread, and how many of those only stop and open take.
+  int socket_max_requests_in_flight = 64;
+  int socket_stop_open_reserve = 8;
+  /// Per-connection journal lines logged one by one in a window; the rest summed up in one line.
+  int socket_log_lines_per_window = 10;
+  double socket_log_window_s = 10.0;
   std::string socket_control_group = "sdh-teleop";
   /// The flight recorder (README "Flight recorder"): the last recorder_seconds of ticks in a ring
   /// of recorder_seconds × loop_rate_hz records (about 0.6 kB each, allocated at start), dumped

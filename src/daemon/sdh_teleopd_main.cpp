@@ -17,6 +17,7 @@
 #include "journal_log.hpp"
 #include "listen_socket.hpp"
 #include "service_notifier.hpp"
+#include "socket_settings.hpp"
 #include "telemetry_log.hpp"
 #include "watchdog_gate.hpp"
 
@@ -237,10 +238,7 @@ int run(const Arguments& args) {
   }
   journal_log(LogEvent::socket_listening, listening.socket->describe());
 
-  ServerSettings limits;
-  limits.max_clients = static_cast<std::size_t>(config.socket_max_clients);
-  limits.idle_timeout_s = config.socket_idle_timeout_s;
-  limits.max_accepts_per_s = config.socket_max_accepts_per_s;
+  ServerSettings limits = socket_settings(config);
   if (!config.socket_control_group.empty()) {
     const GroupLookup control = look_up_group(config.socket_control_group, "socket.control_group");
     if (!control.gid) {  // checked above; a group removed since

@@ -4,6 +4,7 @@
 // the queues is played by the test, which answers requests as the control tick would.
 #include "command_server.hpp"
 #include "line_assembler.hpp"
+#include "socket_settings.hpp"
 
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -260,6 +261,37 @@ TEST_CASE("the last requests in flight are kept for stop and open") {
   rig.answer_taken();
   const auto lines = rig.serve(stopper, 2, ok_reply);
   CHECK(lines == std::vector<std::string>{"ok stop cancelled=0", "ok open"});
+}
+
+TEST_CASE("the socket's configured limits are the server's: requests in flight and those kept for stop and open") {
+  const ConfigResult config = parse_config(
+      "[socket]\nmax_requests_in_flight = 20\nstop_open_reserve = 3\nmax_pending_replies = 500\ncontrol_slots = 5\n"
+      "control_idle_timeout_s = 30\nlog_lines_per_window = 40\nlog_window_s = 60\n"
+      "[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n",
+      "limits.toml");
+  INFO(config.error);
+  REQUIRE(config.config);
+  const ServerSettings settings = socket_settings(*config.config);
+  CHECK(settings.control_slots == 5);
+  CHECK(settings.control_idle_timeout_s == 30.0);
+  CHECK(settings.log_lines_per_window == 40);
+  CHECK(settings.log_window_s == 60.0);
+  Rig rig(settings);
+  TestClient turner(rig.listener.path);
+  TestClient stopper(rig.listener.path);
+  std::string burst;
+  for (int i = 0; i < 40; ++i) burst += "cw\n";
+  turner.send_text(burst);
+  for (int i = 0; i < 20; ++i) rig.server.poll(1);
+  // 20 in flight, 3 of them kept for stop and open: 17 turns go, the rest wait.
+  CHECK(rig.take() == 17);
+  stopper.send_text("stop\nopen\nstop\nopen\n");
+  for (int i = 0; i < 20; ++i) rig.server.poll(1);
+  CHECK(rig.take() == 20);
+  rig.answer_taken();
+  // The second open waited for a reply to make room, and got through then.
+  const auto lines = rig.serve(stopper, 4, ok_reply);
+  CHECK(lines == std::vector<std::string>{"ok stop cancelled=0", "ok open", "ok stop cancelled=0", "ok open"});
 }
 
 TEST_CASE("a client writing 1,000 commands before it reads gets 1,000 replies, in order") {

@@ -295,6 +295,19 @@ TEST_CASE("every safety value has a lower and an upper bound, each named with it
       {"[socket]\nidle_timeout_s = 1\n", "bad.toml:2:18: socket.idle_timeout_s: must be from 5 to 3600 (got 1)"},
       {"[socket]\nmax_clients = 0\n", "socket.max_clients: must be from 1 to 1024 (got 0)"},
       {"[socket]\nmax_accepts_per_s = 1e6\n", "socket.max_accepts_per_s: must be from 1 to 1000 (got 1e+06)"},
+      {"[socket]\ncontrol_slots = 0\n", "bad.toml:2:17: socket.control_slots: must be from 1 to 64 (got 0)"},
+      {"[socket]\ncontrol_slots = 65\n", "socket.control_slots: must be from 1 to 64 (got 65)"},
+      {"[socket]\ncontrol_idle_timeout_s = 0.5\n", "socket.control_idle_timeout_s: must be from 1 to 600 (got 0.5)"},
+      {"[socket]\ncontrol_idle_timeout_s = 601\n", "socket.control_idle_timeout_s: must be from 1 to 600 (got 601)"},
+      {"[socket]\nmax_pending_replies = 0\n", "socket.max_pending_replies: must be from 1 to 1000 (got 0)"},
+      {"[socket]\nmax_pending_replies = 1001\n", "socket.max_pending_replies: must be from 1 to 1000 (got 1001)"},
+      {"[socket]\nmax_requests_in_flight = 1\n", "socket.max_requests_in_flight: must be from 2 to 64 (got 1)"},
+      {"[socket]\nmax_requests_in_flight = 65\n", "socket.max_requests_in_flight: must be from 2 to 64 (got 65)"},
+      {"[socket]\nstop_open_reserve = 0\n", "socket.stop_open_reserve: must be from 1 to 63 (got 0)"},
+      {"[socket]\nstop_open_reserve = 64\n", "socket.stop_open_reserve: must be from 1 to 63 (got 64)"},
+      {"[socket]\nlog_lines_per_window = 0\n", "socket.log_lines_per_window: must be from 1 to 10000 (got 0)"},
+      {"[socket]\nlog_window_s = 0.5\n", "socket.log_window_s: must be from 1 to 3600 (got 0.5)"},
+      {"[socket]\nlog_window_s = 3601\n", "socket.log_window_s: must be from 1 to 3600 (got 3601)"},
       {"[recorder]\nseconds = 0.5\n", "bad.toml:2:11: recorder.seconds: must be from 1 to 60 (got 0.5)"},
       {"[recorder]\nseconds = 3600\n", "recorder.seconds: must be from 1 to 60 (got 3600)"},
       {"[recorder]\nmax_files = 0\n", "recorder.max_files: must be from 1 to 1000 (got 0)"},
@@ -312,6 +325,8 @@ TEST_CASE("every safety value has a lower and an upper bound, each named with it
   const ConfigResult edges = parse(
       "[params]\nfriction_coefficient = 1\nlost_after_s = 0.1\nmax_input_age_s = 1.0\n"
       "[faults]\njoint_link_timeout_s = 5\ntactile_stale_s = 5\n[socket]\nidle_timeout_s = 5\nmax_clients = 1\n"
+      "control_slots = 64\ncontrol_idle_timeout_s = 1\nmax_pending_replies = 1000\nmax_requests_in_flight = 64\n"
+      "stop_open_reserve = 63\nlog_lines_per_window = 1\nlog_window_s = 3600\n"
       "[recorder]\nseconds = 60\nmax_files = 1\n");
   INFO(edges.error);
   CHECK(edges.config);
@@ -339,6 +354,14 @@ TEST_CASE("what no single key can say is cross-checked, with the place of the ke
       {"[links.joints]\ninterface = \"a_very_long_can_name\"\n", "links.joints.interface: 'a_very_long_can_name' is no"},
       {"[params]\nmax_input_age_s = 2\n",
        "bad.toml:2:19: params.max_input_age_s: must be at most faults.joint_link_timeout_s (1 s)"},
+      {"[socket]\nmax_requests_in_flight = 8\n",
+       "bad.toml:1:1: socket.stop_open_reserve: must be below socket.max_requests_in_flight (8): turns, close and "
+       "clear would never get through"},
+      {"[socket]\nmax_requests_in_flight = 16\nstop_open_reserve = 16\n",
+       "bad.toml:3:21: socket.stop_open_reserve: must be below socket.max_requests_in_flight (16)"},
+      {"[socket]\nlog_lines_per_window = 101\nlog_window_s = 1\n",
+       "bad.toml:2:24: socket.log_lines_per_window: must be at most 100 in 1 s (100 a second): a reconnect loop could "
+       "trip journald's rate limit and hide the fault lines"},
       {"[socket]\npath = \"/run/sdh-teleop/a-socket-path-far-too-long-for-sun-path-xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx.sock\"\n",
        "bad.toml:2:8: socket.path: is 112 bytes long; a Unix socket path has at most 107"},
   };
