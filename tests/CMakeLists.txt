@@ -72,6 +72,7 @@ include(${CMAKE_SOURCE_DIR}/vcan-sim/tests/physics/physics_tests.cmake)
 # The daemon's pieces.
 add_executable(daemon_tests daemon/test_bitrate_check.cpp daemon/test_command_line.cpp daemon/test_config.cpp
   daemon/test_flight_recorder.cpp daemon/test_hand_transport.cpp daemon/test_joint_reading_gate.cpp daemon/test_pace.cpp
+  daemon/test_tactile_frame_gate.cpp
   daemon/test_telemetry.cpp)
 target_compile_definitions(daemon_tests PRIVATE SDH_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
 target_include_directories(daemon_tests PRIVATE support)

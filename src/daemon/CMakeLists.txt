@@ -4,7 +4,7 @@
 find_package(tomlplusplus REQUIRED)
 add_library(sdh_daemon STATIC bitrate_check.cpp command_line.cpp command_server.cpp config.cpp control_thread.cpp
   control_tick.cpp dump_writer.cpp faults.cpp flight_file.cpp flight_recorder.cpp hand_transport.cpp joint_link.cpp
-  joint_reading_gate.cpp pace.cpp reply_text.cpp socket_settings.cpp tactile_link.cpp telemetry.cpp turn_queue.cpp)
+  joint_reading_gate.cpp pace.cpp reply_text.cpp socket_settings.cpp tactile_frame_gate.cpp tactile_link.cpp telemetry.cpp turn_queue.cpp)
 target_include_directories(sdh_daemon PUBLIC .)
 target_link_libraries(sdh_daemon PUBLIC sdh_core sdh_rt sdh_link sdh_sdh2 sdh_dsacon sdh_transport
   tomlplusplus::tomlplusplus)

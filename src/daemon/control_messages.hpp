@@ -8,6 +8,7 @@
 #include "faults.hpp"
 #include "joint_link.hpp"
 #include "link_phase.hpp"
+#include "tactile_frame_gate.hpp"
 #include "telemetry.hpp"
 
 #include "sdh/codes.hpp"
@@ -67,6 +68,11 @@ struct LoopReport {
   std::uint64_t tactile_frames = 0;
   std::uint64_t tactile_invalid_frames = 0;
   std::uint64_t tactile_restarts = 0;
+  /// Tactile frames with the last believed one's timestamp (skipped), those not believed
+  /// (TactileFrameGate), and the latest of these.
+  std::uint64_t tactile_frames_repeated = 0;
+  std::uint64_t tactile_frames_rejected = 0;
+  RejectedFrame tactile_last_rejected{};
   HandError last_hand_error{};
   bool resumed_grasp = false;  ///< the first readings showed a grasp held from before a restart
 };

@@ -175,6 +175,9 @@ FaultSet ControlTick::present_causes(double now_s, const LinkIo& joints, const L
   if (2 * joint_link_.reading_gate().rejected_in_window() > kRejectionWindow) {
     causes.add(Fault::joint_readings_implausible);
   }
+  if (2 * tactile_link_.frame_gate().rejected_in_window() > kTactileRejectionWindow) {
+    causes.add(Fault::tactile_frames_implausible);
+  }
   if (hand_refused) causes.add(Fault::hand_error);  // momentary: latched now, and clear finds it gone
   if (ready_ && joint_link_.angles_deg()) {
     const SdhAxesDeg& angles = *joint_link_.angles_deg();
@@ -474,6 +477,9 @@ void ControlTick::report(double now_s) {
   r.tactile_frames = tactile_link_.counters().frames;
   r.tactile_invalid_frames = tactile_link_.client().counters().invalid_frames;
   r.tactile_restarts = tactile_link_.counters().restarts;
+  r.tactile_frames_repeated = tactile_link_.frame_gate().repeated();
+  r.tactile_frames_rejected = tactile_link_.frame_gate().rejected();
+  if (tactile_link_.frame_gate().last_rejection()) r.tactile_last_rejected = *tactile_link_.frame_gate().last_rejection();
   r.last_hand_error = last_hand_error_;
   r.resumed_grasp = resumed_grasp_;
   queues_.reports.try_push(r);  // a full queue means the socket thread has not caught up: skip

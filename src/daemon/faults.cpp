@@ -13,6 +13,7 @@ const char* to_string(Fault fault) {
     case Fault::hand_error: return "hand_error";
     case Fault::joint_limit: return "joint_limit";
     case Fault::joint_readings_implausible: return "joint_readings_implausible";
+    case Fault::tactile_frames_implausible: return "tactile_frames_implausible";
   }
   return "unknown";
 }
@@ -26,6 +27,8 @@ const char* cause_of(Fault fault) {
     case Fault::joint_limit: return "a measured angle is outside the hand's limits";
     case Fault::joint_readings_implausible:
       return "most of the latest joint readings moved further than the hand can between two readings";
+    case Fault::tactile_frames_implausible:
+      return "most of the latest tactile frames went back in time or held texels no pad can measure";
   }
   return "unknown";
 }

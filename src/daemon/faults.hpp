@@ -20,8 +20,10 @@ enum class Fault : std::uint8_t {
   joint_limit = 5,        ///< a measured angle outside p_min/p_max
   /// most of the latest joint readings disagreed with the one before them (JointReadingGate)
   joint_readings_implausible = 6,
+  /// most of the latest tactile frames went back in time or held impossible texels (TactileFrameGate)
+  tactile_frames_implausible = 7,
 };
-constexpr std::size_t kFaultCount = 6;
+constexpr std::size_t kFaultCount = 7;
 
 const char* to_string(Fault fault);
 /// What makes the fault present, for an operator who asks why it does not clear.
@@ -53,6 +55,6 @@ class FaultSet {
 /// Every fault in code order, for iterating.
 constexpr Fault kAllFaults[kFaultCount] = {Fault::hand_link_timeout, Fault::tactile_stale, Fault::bus_off,
                                            Fault::hand_error, Fault::joint_limit,
-                                           Fault::joint_readings_implausible};
+                                           Fault::joint_readings_implausible, Fault::tactile_frames_implausible};
 
 }  // namespace sdh::daemon

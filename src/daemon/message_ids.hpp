@@ -53,6 +53,7 @@ enum class LogEvent : std::uint8_t {
   grasp_resumed,
   joint_crc_errors,
   joint_readings_rejected,
+  tactile_frames_rejected,
   dump_written,
   dump_failed,
   client_connected,
@@ -141,6 +142,8 @@ inline constexpr std::array<LogEventInfo, kLogEventCount> kLogEvents{{
     {LogEvent::joint_crc_errors, "joint_crc_errors", "bdfb5a28e5384ccea66aa4e83950a7d3", LogPriority::warning},
     // joint readings the reading gate did not believe
     {LogEvent::joint_readings_rejected, "joint_readings_rejected", "f75cc05fad734336bcdb5f225a8f0ce5", LogPriority::warning},
+    // tactile frames the frame gate did not believe
+    {LogEvent::tactile_frames_rejected, "tactile_frames_rejected", "3b5b055454b04fb1ae4a60c36c074fb5", LogPriority::warning},
     // a flight recorder dump was written
     {LogEvent::dump_written, "dump_written", "5b1bc73251954d309247c4713bda10e7", LogPriority::notice},
     // a flight recorder dump could not be written

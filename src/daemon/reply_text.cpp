@@ -159,6 +159,8 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        field("joint_readings_rejected", loop.joint_readings_rejected) + "," +
        field("tactile_frames", loop.tactile_frames) + "," + field("tactile_invalid_frames", loop.tactile_invalid_frames) +
        "," + field("tactile_restarts", loop.tactile_restarts) + "," +
+       field("tactile_frames_repeated", loop.tactile_frames_repeated) + "," +
+       field("tactile_frames_rejected", loop.tactile_frames_rejected) + "," +
        field("telemetry_dropped", loop.telemetry_dropped) + "," + field("connections", server.connections) + "," +
        field("clients", server.clients) + "," + field("lines", server.lines) + "," +
        field("bad_lines", server.bad_lines) + "," + field("busy", server.busy) + "," +

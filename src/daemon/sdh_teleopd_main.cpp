@@ -52,8 +52,8 @@ constexpr int kPollMs = 5;
 constexpr double kLinkRetry_s = 2.0;
 /// A link not up for this long is reported (the DSACON32m alone boots in about 8 s).
 constexpr double kSilentLinkReport_s = 15.0;
-/// Replies with a bad CRC16 (RS-232) and joint readings not believed are logged at most this
-/// often, with how many came since.
+/// Replies with a bad CRC16 (RS-232), and joint readings and tactile frames not believed, are
+/// logged at most this often, with how many came since.
 constexpr double kCrcReport_s = 5.0;
 
 struct Arguments {
@@ -158,6 +158,26 @@ std::string rejected_readings_line(const LoopReport& report, std::uint64_t rejec
                 static_cast<unsigned long long>(report.joint_readings_rejected), last.axis, last.value_deg,
                 last.kind == RejectedReading::Kind::too_fast ? "off the reading before it," : "off the way of its move,",
                 last.reference_deg, last.bound_deg);
+  return text;
+}
+
+/// The tactile frames not believed since the last such line, with the latest as evidence.
+std::string rejected_frames_line(const LoopReport& report, std::uint64_t rejected_before) {
+  const RejectedFrame& last = report.tactile_last_rejected;
+  char text[320];
+  const auto count = static_cast<unsigned long long>(report.tactile_frames_rejected - rejected_before);
+  const auto total = static_cast<unsigned long long>(report.tactile_frames_rejected);
+  if (last.kind == RejectedFrame::Kind::backwards) {
+    std::snprintf(text, sizeof text,
+                  "tactile link: %llu frames not believed (%llu in all); the last was stamped %u ms, before the frame "
+                  "believed before it (%u ms): check the tactile controller",
+                  count, total, last.timestamp_ms, last.previous_timestamp_ms);
+  } else {
+    std::snprintf(text, sizeof text,
+                  "tactile link: %llu frames not believed (%llu in all); the last (stamped %u ms) had texel %zu at %u, "
+                  "above the 12 bits a pad measures: check the tactile controller",
+                  count, total, last.timestamp_ms, last.texel, static_cast<unsigned>(last.value));
+  }
   return text;
 }
 
@@ -283,7 +303,8 @@ int run(const Arguments& args) {
                    config.loop_rate_hz);
   bool resumed_logged = false;
   std::uint64_t crc_errors_logged = 0, crc_refusals_logged = 0, rejected_readings_logged = 0;
-  double next_crc_report_s = 0.0, next_rejection_report_s = 0.0;
+  std::uint64_t rejected_frames_logged = 0;
+  double next_crc_report_s = 0.0, next_rejection_report_s = 0.0, next_frame_rejection_report_s = 0.0;
   while (!stop_requested(signal_fd)) {
     server.poll(socket_poll_ms(server.has_clients(), config.loop_rate_hz));
     if (const std::optional<DumpResult> dump = dumps.poll(tick->recorder(), unix_s())) {
@@ -322,6 +343,12 @@ int run(const Arguments& args) {
       journal_log(LogEvent::joint_readings_rejected, rejected_readings_line(report, rejected_readings_logged));
       rejected_readings_logged = report.joint_readings_rejected;
       next_rejection_report_s = now_s() + kCrcReport_s;
+    }
+    if (const LoopReport& report = server.latest_report();
+        report.tactile_frames_rejected != rejected_frames_logged && now_s() >= next_frame_rejection_report_s) {
+      journal_log(LogEvent::tactile_frames_rejected, rejected_frames_line(report, rejected_frames_logged));
+      rejected_frames_logged = report.tactile_frames_rejected;
+      next_frame_rejection_report_s = now_s() + kCrcReport_s;
     }
     if (watchdog && now_s() >= next_watchdog_check_s) {
       next_watchdog_check_s = now_s() + watchdog->check_interval_s();

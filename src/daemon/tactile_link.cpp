@@ -55,6 +55,7 @@ void TactileLink::poll(double now_s, link::ByteChannel& channel) {
   const dsacon::TactileFrame* frame = client_.latest_frame();
   if (!layout_ok_ || frame == nullptr || client_.frame_received_s() == last_frame_s_) return;
   last_frame_s_ = client_.frame_received_s();
+  if (frame_gate_.take(*frame, client_.layout().texel_count(), now_s) != TactileFrameGate::Verdict::believed) return;
   reduce_frame(*frame);
   contacts_s_ = last_frame_s_;
   has_contacts_ = true;
@@ -65,6 +66,7 @@ void TactileLink::restart() {
   ++counters_.restarts;
   failed_at_s_ = -1.0;
   layout_checked_ = false;
+  frame_gate_.restart();
 }
 
 bool TactileLink::layout_matches() const {

@@ -5,9 +5,12 @@
 // fingers 0 and 2, their distal matrices) and when the frame it came from arrived. A failed
 // bring-up, a reconnect or a stream gone silent starts the bring-up again, forever: a tactile
 // controller that boots late or is power-cycled comes back without a restart of the daemon.
+// Only frames the TactileFrameGate believes reach the contacts; the others leave them, and their
+// time, as the last believed frame made them.
 // Never blocks, never allocates.
 
 #include "joint_link.hpp"
+#include "tactile_frame_gate.hpp"
 
 #include "sdh/link/byte_channel.hpp"
 #include "sdh/link/dsacon_client.hpp"
@@ -57,6 +60,8 @@ class TactileLink {
 
   const dsacon::Client& client() const { return client_; }
   const TactileLinkCounters& counters() const { return counters_; }
+  /// The frames not believed (repeats, timestamps going back, texels out of range).
+  const TactileFrameGate& frame_gate() const { return frame_gate_; }
 
  private:
   bool layout_matches() const;
@@ -77,6 +82,7 @@ class TactileLink {
   bool has_contacts_ = false;
   std::array<Contact, kFingers> contacts_{};
   double contacts_s_ = 0.0;
+  TactileFrameGate frame_gate_;
   TactileLinkCounters counters_{};
 };
 

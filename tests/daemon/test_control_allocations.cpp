@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // The control tick allocates nothing on the heap, nor does the links' service between ticks: over
 // a whole session against the emulated hand (bring-up, close, turns both ways, a fault and its
-// clearing, open), counted around each tick and each service only, since the emulator and the
-// test's own bookkeeping may allocate. The flight recorder records every tick, freezes its ring
-// for a fault and a `dump`, and records again once the writer (the socket thread's, here between
-// ticks) has written it.
+// clearing, tactile frames not believed, open), counted around each tick and each service only,
+// since the emulator and the test's own bookkeeping may allocate. The flight recorder records
+// every tick, freezes its ring for a fault and a `dump`, and records again once the writer (the
+// socket thread's, here between ticks) has written it.
 #include "allocation_counter.hpp"
 #include "control_rig.hpp"
 #include "dump_writer.hpp"
@@ -46,6 +46,14 @@ TEST_CASE("the control tick makes no heap allocation over a whole session") {
   rig.tactile_silent = true;
   REQUIRE(rig.run_until(2.0, [&] { return !rig.control->faults().empty(); }));
   CHECK_FALSE(rig.request(Verb::clear).ok);
+  // Frames the frame gate does not believe, and one it skips as sent again.
+  const std::uint32_t stamp_ms = rig.control->tactile_link().client().latest_frame()->timestamp_ms;
+  for (const std::uint32_t stamp : {stamp_ms - 1000, stamp_ms - 967, stamp_ms}) {
+    rig.send_tactile_frame(stamp);
+    rig.run_for(0.05);
+  }
+  CHECK(rig.control->tactile_link().frame_gate().rejected() == 2);
+  CHECK(rig.control->tactile_link().frame_gate().repeated() == 1);
   rig.tactile_silent = false;
   rig.run_for(1.0);
   CHECK(rig.request(Verb::clear).ok);

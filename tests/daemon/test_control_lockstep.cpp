@@ -133,7 +133,7 @@ TEST_CASE("a silent joint controller latches hand_link_timeout, the object stays
   CHECK_FALSE(rig.dropped());
 }
 
-TEST_CASE("two joint replies lost in a row are ridden through; a link that stays dead latches hand_link_timeout") {
+TEST_CASE("two joint replies lost in a row are ridden through, and a link that stays dead latches hand_link_timeout") {
   ControlRig rig("wood_cylinder");
   grasp(rig);
   const double latch_s = rig.config.joint_link_timeout_s;
@@ -184,6 +184,38 @@ TEST_CASE("a silent tactile controller latches tactile_stale: nothing moves unti
   const OperatorReply clear = rig.request(Verb::clear);
   CHECK(clear.error == CommandError::fault_persists);
   CHECK(clear.faults.has(Fault::tactile_stale));
+}
+
+TEST_CASE("tactile frames stamped back in time are not believed, latch tactile_frames_implausible, and clear") {
+  ControlRig rig("wood_cylinder");
+  grasp(rig);
+  const std::uint64_t reduced = rig.control->tactile_link().counters().frames;
+  REQUIRE(rig.control->tactile_link().client().latest_frame());
+  // The controller's clock goes back an hour and runs on from there: its frames, a second of
+  // them at its rate, what the pads feel but stamped before the last frame believed.
+  rig.tactile_silent = true;
+  std::uint32_t stamp_ms = rig.control->tactile_link().client().latest_frame()->timestamp_ms - 3'600'000;
+  for (int i = 0; i < 30; ++i) {
+    rig.send_tactile_frame(stamp_ms += 33);
+    rig.run_for(1.0 / 30.0);
+  }
+  const TactileFrameGate& gate = rig.control->tactile_link().frame_gate();
+  CHECK(gate.rejected() == 30);
+  REQUIRE(gate.last_rejection());
+  CHECK(gate.last_rejection()->kind == RejectedFrame::Kind::backwards);
+  CHECK(rig.control->tactile_link().counters().frames == reduced);  // none reached the contacts
+  CHECK(rig.control->faults().has(Fault::tactile_frames_implausible));
+  CHECK(rig.control->faults().has(Fault::tactile_stale));  // and the contacts grew old
+  CHECK(rig.request(Verb::clear).error == CommandError::fault_persists);
+  CHECK_FALSE(rig.dropped());
+
+  // The controller's own frames again: once most of the last 32 are believed, clear takes.
+  rig.tactile_silent = false;
+  rig.run_for(1.5);
+  CHECK(gate.rejected() == 30);
+  CHECK(rig.request(Verb::clear).ok);
+  CHECK(rig.control->faults().empty());
+  CHECK_FALSE(rig.dropped());
 }
 
 TEST_CASE("with the joint controller silent, open is refused too: nothing could carry it") {

@@ -16,6 +16,7 @@ TEST_CASE("fault codes are stable") {
   CHECK(static_cast<int>(Fault::hand_error) == 4);
   CHECK(static_cast<int>(Fault::joint_limit) == 5);
   CHECK(static_cast<int>(Fault::joint_readings_implausible) == 6);
+  CHECK(static_cast<int>(Fault::tactile_frames_implausible) == 7);
 }
 
 TEST_CASE("a fault set names its faults in code order") {

@@ -68,7 +68,8 @@ TEST_CASE("priorities follow the severity policy") {
   for (const LogEvent e : {LogEvent::joint_link_lost, LogEvent::joint_link_silent, LogEvent::tactile_link_lost,
                            LogEvent::tactile_link_silent, LogEvent::object_lost, LogEvent::slip,
                            LogEvent::close_timeout, LogEvent::move_timeout, LogEvent::joint_crc_errors,
-                           LogEvent::joint_readings_rejected, LogEvent::axes_command_dropped,
+                           LogEvent::joint_readings_rejected, LogEvent::tactile_frames_rejected,
+                           LogEvent::axes_command_dropped,
                            LogEvent::realtime_degraded, LogEvent::joint_bitrate_warning}) {
     INFO(to_string(e));
     CHECK(priority(e) == LogPriority::warning);
