@@ -88,7 +88,7 @@ TEST_CASE("joint replies damaged at any rate up to 0.2 a byte never make the est
   }
 }
 
-TEST_CASE("a reply in ten damaged is weeded out without a reading fault; most of them damaged latch one") {
+TEST_CASE("a reply in ten damaged is weeded out without a reading fault, and most of them damaged latch one") {
   // 0.002 a byte damages about one `pos` reply in ten: the readings between carry the link on.
   const DamagedSession light = damaged_session(0.002);
   CHECK_FALSE(light.faults.has(Fault::joint_readings_implausible));

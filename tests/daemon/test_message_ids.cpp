@@ -91,7 +91,7 @@ TEST_CASE("priorities follow the severity policy") {
   for (const LogEventInfo& e : kLogEvents) CHECK(e.priority != LogPriority::debug);
 }
 
-TEST_CASE("an entry of a kind carries its ID and priority; its stderr line is the same as before") {
+TEST_CASE("an entry of a kind carries its ID and priority, and its stderr line is the same as before") {
   std::vector<std::string> ids;
   std::vector<LogPriority> priorities;
   std::vector<std::string> keys;

@@ -135,7 +135,7 @@ TEST_CASE("a reply with a good CRC parses in any chunking, its CRC not taken for
   }
 }
 
-TEST_CASE("a reply with a bad CRC is counted and never believed; the next good one parses", "[sdh2][crc]") {
+TEST_CASE("a reply with a bad CRC is counted and never believed, and the next good one parses", "[sdh2][crc]") {
   // A value's bit flipped, the CRC's own bytes flipped, the status flipped to another valid code.
   const std::vector<Bytes> bad{flipped(kPosReplyCrc, 9, 0x01), flipped(kPosReplyCrc, 32, 0xFF),
                                flipped(kPosReplyCrc, 33, 0x10), flipped(kPosReplyCrc, 3, 0x18)};
@@ -157,7 +157,7 @@ TEST_CASE("a reply with a bad CRC is counted and never believed; the next good o
   }
 }
 
-TEST_CASE("a reply cut short waits for its CRC; one without a CRC is no reply on RS-232", "[sdh2][crc]") {
+TEST_CASE("a reply cut short waits for its CRC, and one without a CRC is no reply on RS-232", "[sdh2][crc]") {
   ReplyParser parser(BinaryCrc::crc16);
   // All but the CRC's last byte: nothing yet.
   CHECK(replies(parser, Bytes(kPosReplyCrc.begin(), kPosReplyCrc.end() - 1), 7).empty());
