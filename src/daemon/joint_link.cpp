@@ -296,8 +296,13 @@ JointReadingGate::Motion JointLink::possible_motion(double now_s) const {
   // A move's end by `m` is the firmware's plan; the fingers reach it a little later.
   constexpr double kMoveEndAllowance_s = 0.2;
   const bool moving = targets_pending() || axes_ == AxesState::powering || now_s < move_end_s_ + kMoveEndAllowance_s;
-  if (!moving) return {};
-  return {move_velocities_deg_s_, &moved_command_deg_, &command_deg_};
+  JointReadingGate::Motion motion;
+  motion.limit_speed_deg_s = velocity_limits_deg_s_;
+  if (!moving) return motion;
+  motion.speed_deg_s = move_velocities_deg_s_;
+  motion.from_targets_deg = &moved_command_deg_;
+  motion.to_targets_deg = &command_deg_;
+  return motion;
 }
 
 void JointLink::take_move_duration(const sdh2::Reply& reply, double now_s) {

@@ -48,7 +48,7 @@ bool JointReadingGate::take(const SdhAxesDeg& reading, double now_s, const Motio
     // A second opinion only when the reading before was not believed itself: two in a row.
     if (why && !previous_believed_) {
       const std::optional<RejectedReading> with_previous = disagreement(reading, now_s, previous_, previous_s_, motion, false);
-      if (!with_previous) why.reset();
+      if (!with_previous && within_reach(reading, now_s, motion)) why.reset();
     }
     if (why) {
       believed = false;
@@ -69,6 +69,18 @@ bool JointReadingGate::take(const SdhAxesDeg& reading, double now_s, const Motio
   window_bits_ = (window_bits_ << 1) | (believed ? 0u : 1u);
   if (window_fill_ < kRejectionWindow) ++window_fill_;
   return believed;
+}
+
+bool JointReadingGate::within_reach(const SdhAxesDeg& reading, double now_s, const Motion& motion) const {
+  const double elapsed_s = std::max(0.0, now_s - believed_s_) + kReadingJitter_s;
+  for (int axis = 0; axis < kSdhAxes; ++axis) {
+    const double limit = motion.limit_speed_deg_s[axis];
+    if (limit <= 0.0) continue;
+    if (!(std::abs(reading[axis] - believed_[axis]) <= kStillReadingTolerance_deg + kSpeedMargin * limit * elapsed_s)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 int JointReadingGate::rejected_in_window() const {

@@ -5,7 +5,8 @@
 // had: one came back with its values moved by one axis, and the orientation estimate jumped 4.5°
 // and stayed there while the object had not moved. A reading is believed when it agrees with the
 // last one believed, or with the one just before it when that one was not believed (two readings
-// in a row that agree are the hand, after a gap or a move the gate did not follow). Agreeing means every axis
+// in a row that agree are the hand, after a gap or a move the gate did not follow, if it can have
+// got there from the last believed at its fastest). Agreeing means every axis
 // within what it can have moved between the two: at the speed the daemon set for its moves while
 // one may be under way, and no further than between where it was and where it was told to go (the
 // ramp profile does not overshoot), and since the last believed reading by no more than its
@@ -62,6 +63,11 @@ class JointReadingGate {
     SdhAxesDeg speed_deg_s{};
     const SdhAxesDeg* from_targets_deg = nullptr;  ///< null: the hand is still
     const SdhAxesDeg* to_targets_deg = nullptr;
+    /// The fastest each axis can move at all (the firmware's `vlim`), still or not; zero: not known.
+    /// Two readings in a row that agree are believed only within its reach of the last believed:
+    /// two replies damaged alike (a byte shifted into the next axis's value of a still hand) agree
+    /// with each other, and had moved the estimate 4.6°.
+    SdhAxesDeg limit_speed_deg_s{};
   };
 
   /// Whether to believe `reading`, which arrived at `now_s`.
@@ -78,6 +84,8 @@ class JointReadingGate {
   /// A reading agrees with the last believed one only by moving no more than the targets did.
   static std::optional<RejectedReading> disagreement(const SdhAxesDeg& reading, double now_s, const SdhAxesDeg& earlier,
                                                      double earlier_s, const Motion& motion, bool earlier_believed);
+  /// Whether the hand can have gone from the last believed reading to `reading` by `now_s`.
+  bool within_reach(const SdhAxesDeg& reading, double now_s, const Motion& motion) const;
 
   SdhAxesDeg previous_{};
   SdhAxesDeg believed_{};

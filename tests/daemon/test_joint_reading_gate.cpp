@@ -82,6 +82,24 @@ TEST_CASE("two readings in a row that agree are believed, wherever the hand went
   CHECK(gate.take(hand_at(20.01), 1.012, {}));
 }
 
+TEST_CASE("two readings in a row that agree are not believed beyond the hand's reach of the last believed") {
+  // Two replies damaged alike: a still hand at 10° read twice at 21° on one axis, 6 ms apart.
+  JointReadingGate::Motion still;
+  still.limit_speed_deg_s = hand_at(200.0);
+  JointReadingGate gate = started();
+  SdhAxesDeg shifted = hand_at(10.0);
+  shifted[6] = 21.0;
+  CHECK_FALSE(gate.take(shifted, 0.006, still));
+  // 1.25 × 200 °/s over 12 ms and the 10 ms of jitter: 5.5°, not 11°.
+  CHECK_FALSE(gate.take(shifted, 0.012, still));
+  REQUIRE(gate.last_rejection());
+  CHECK(gate.last_rejection()->axis == 6);
+  CHECK(gate.take(hand_at(10.0), 0.018, still));
+  // Where the hand can have gone since, two in a row are believed as before.
+  CHECK_FALSE(gate.take(shifted, 1.0, still));
+  CHECK(gate.take(shifted, 1.006, still));
+}
+
 TEST_CASE("the share rejected counts over the last 64 readings, from the 64th on") {
   JointReadingGate gate = started();
   SdhAxesDeg damaged = hand_at(10.0);
