@@ -68,7 +68,8 @@ struct DaemonConfig {
   /// link").
   std::uint16_t controller_threshold = 80;
   /// No joint reply for this long: fault. Above what one lost reply costs the link (0.1 s for
-  /// the reply, 0.5 s of drain): a single lost frame is ridden through; the core acts on no
+  /// the reply, then the drain: 50 ms on CAN and TCP, 0.5 s on RS-232; joint_exchange.hpp): a
+  /// single lost frame is ridden through, on CAN and TCP up to six in a row; the core acts on no
   /// reading older than max_input_age_s meanwhile.
   double joint_link_timeout_s = 1.0;
   double tactile_stale_s = 0.25;      ///< no tactile frame for this long: fault
@@ -81,6 +82,18 @@ struct DaemonConfig {
   int socket_max_clients = 32;
   double socket_idle_timeout_s = 120.0;
   double socket_max_accepts_per_s = 50.0;
+  /// Connections beyond max_clients for stop, open, status and help only, and how soon one of
+  /// them idle is disconnected.
+  int socket_control_slots = 2;
+  double socket_control_idle_timeout_s = 10.0;
+  /// Replies one client may have waiting before it is not read further (back-pressure).
+  int socket_max_pending_replies = 32;
+  /// Requests in flight to the control thread, and how many of those only stop and open take.
+  int socket_max_requests_in_flight = 64;
+  int socket_stop_open_reserve = 8;
+  /// Per-connection journal lines logged one by one in a window; the rest summed up in one line.
+  int socket_log_lines_per_window = 10;
+  double socket_log_window_s = 10.0;
   std::string socket_control_group = "sdh-teleop";
   /// The flight recorder (README "Flight recorder"): the last recorder_seconds of ticks in a ring
   /// of recorder_seconds × loop_rate_hz records (about 0.6 kB each, allocated at start), dumped

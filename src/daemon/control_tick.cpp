@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "control_tick.hpp"
 
+#include "joint_exchange.hpp"
+
 #include "sdh/sdh_axes.hpp"
 
 #include <cmath>
@@ -18,10 +20,9 @@ constexpr int kMaxRequestsPerTick = 16;
 /// axis was driven against.
 constexpr double kJointLimitTolerance_deg = 0.5;
 
-/// On RS-232 the SDH2's binary messages carry a CRC16 both ways; on CAN and TCP none.
 JointLinkConfig joint_config(const DaemonConfig& config) {
   JointLinkConfig j;
-  j.exchange.binary_crc = config.joints.transport == Transport::serial ? sdh2::BinaryCrc::crc16 : sdh2::BinaryCrc::none;
+  j.exchange = joint_exchange_config(config.joints.transport);
   return j;
 }
 
@@ -174,6 +175,9 @@ FaultSet ControlTick::present_causes(double now_s, const LinkIo& joints, const L
   }
   if (2 * joint_link_.reading_gate().rejected_in_window() > kRejectionWindow) {
     causes.add(Fault::joint_readings_implausible);
+  }
+  if (2 * tactile_link_.frame_gate().rejected_in_window() > kTactileRejectionWindow) {
+    causes.add(Fault::tactile_frames_implausible);
   }
   if (hand_refused) causes.add(Fault::hand_error);  // momentary: latched now, and clear finds it gone
   if (ready_ && joint_link_.angles_deg()) {
@@ -475,6 +479,9 @@ void ControlTick::report(double now_s) {
   r.tactile_invalid_frames = tactile_link_.client().counters().invalid_frames;
   r.tactile_restarts = tactile_link_.counters().restarts;
   r.tactile_threshold_refusals = tactile_link_.client().counters().threshold_refusals;
+  r.tactile_frames_repeated = tactile_link_.frame_gate().repeated();
+  r.tactile_frames_rejected = tactile_link_.frame_gate().rejected();
+  if (tactile_link_.frame_gate().last_rejection()) r.tactile_last_rejected = *tactile_link_.frame_gate().last_rejection();
   r.last_hand_error = last_hand_error_;
   r.resumed_grasp = resumed_grasp_;
   queues_.reports.try_push(r);  // a full queue means the socket thread has not caught up: skip
