@@ -8,8 +8,8 @@ namespace sdh::client {
 
 namespace {
 
-// The limits are the refusals the demo's session judge counts as "the object reached a limit"
-// (tools/demo/session_record.py, LIMIT_REFUSALS); keep the two lists together.
+// The limits are the refusals every session judge counts as "the object reached a limit"
+// (tests/acceptance.toml); the client's tests hold the two lists together.
 constexpr std::array<std::pair<std::string_view, std::string_view>, 12> kTexts{{
     {"friction", "limit: friction cone"},
     {"joint_limit", "limit: joint range"},

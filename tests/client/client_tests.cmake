@@ -17,7 +17,7 @@ add_executable(client_tests
   ${SDH_CLIENT_TEST_DIR}/test_telemetry_record.cpp
   ${SDH_CLIENT_TEST_DIR}/test_ui_model.cpp
 )
-target_link_libraries(client_tests PRIVATE sdh_client sdh_version catch_main)
+target_link_libraries(client_tests PRIVATE sdh_client sdh_version sdh_acceptance catch_main)
 catch_discover_tests(client_tests TEST_PREFIX "client: ")
 
 add_executable(client_e2e_tests
