@@ -72,10 +72,11 @@ include(${CMAKE_SOURCE_DIR}/vcan-sim/tests/physics/physics_tests.cmake)
 
 # The daemon's pieces.
 add_executable(daemon_tests daemon/test_bitrate_check.cpp daemon/test_command_line.cpp daemon/test_config.cpp
-  daemon/test_flight_recorder.cpp daemon/test_hand_transport.cpp daemon/test_joint_reading_gate.cpp daemon/test_pace.cpp
+  daemon/test_fault_table.cpp daemon/test_flight_recorder.cpp daemon/test_hand_transport.cpp daemon/test_joint_reading_gate.cpp daemon/test_pace.cpp
   daemon/test_tactile_frame_gate.cpp
   daemon/test_telemetry.cpp)
-target_compile_definitions(daemon_tests PRIVATE SDH_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config")
+target_compile_definitions(daemon_tests PRIVATE SDH_CONFIG_DIR="${CMAKE_SOURCE_DIR}/config"
+                                                SDH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(daemon_tests PRIVATE support)
 target_link_libraries(daemon_tests PRIVATE sdh_daemon catch_main)
 catch_discover_tests(daemon_tests TEST_PREFIX "daemon: ")
@@ -89,6 +90,7 @@ include(demo/demo.cmake)
 include(cli/cli.cmake)
 include(man/man.cmake)
 include(package/package.cmake)
+include(format/format.cmake)
 
 # What the tests labelled threads run (the daemon's real-time and socket threads together, and the
 # queue between them), and nothing else: the ThreadSanitizer pass of CI (.ci/run) builds just this.

@@ -26,7 +26,7 @@ TEST_CASE("child: a program that is not there is an error naming it") {
   CHECK(started.error == "cannot start sdh-no-such-program: posix_spawnp: No such file or directory");
 }
 
-TEST_CASE("child: one still running at the deadline is killed; SIGINT ends one early, even if ignored here") {
+TEST_CASE("child: one still running at the deadline is killed, and SIGINT ends one early, even if ignored here") {
   CapturedChild::Started sleeper = CapturedChild::start({"sleep", "600"});
   REQUIRE(sleeper.child);
   CHECK_FALSE(sleeper.child->wait_for_exit(0));

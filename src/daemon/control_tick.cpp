@@ -356,18 +356,11 @@ void ControlTick::answer_clear(const OperatorRequest& request) {
 }
 
 bool ControlTick::may_step(Command command) const {
-  if (faults_.empty()) return true;
-  // Whatever is latched, the operator can let go of the object while the joint link can carry the
-  // open targets: a silent tactile controller, a refused request or a finger past its limit
-  // (opening stays within the limits) must not leave an object held with no way to release it.
-  // Nothing else moves until clear.
   const bool releasing = command == Command::open || core_.state() == State::open;
-  return releasing && joint_link_carries();
+  return may_move(faults_, releasing, joint_link_carries());
 }
 
-bool ControlTick::joint_link_carries() const {
-  return joint_link_.phase() == LinkPhase::up && !causes_.has(Fault::hand_link_timeout) && !causes_.has(Fault::bus_off);
-}
+bool ControlTick::joint_link_carries() const { return daemon::joint_link_carries(joint_link_.phase(), causes_); }
 
 OperatorReply ControlTick::reply_to(const OperatorRequest& request) const {
   OperatorReply r;

@@ -5,6 +5,8 @@
 // always learns that something happened even when it was brief. While any fault is latched the
 // daemon commands no motion: the hand holds still with whatever it grasps.
 
+#include "link_phase.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -51,6 +53,20 @@ class FaultSet {
   }
   std::uint8_t bits_ = 0;
 };
+
+/// Whether the joint link can carry targets: it is up, and neither silent nor on a controller in
+/// bus-off now (`present`: the faults whose causes are present).
+constexpr bool joint_link_carries(LinkPhase joint_phase, const FaultSet& present) {
+  return joint_phase == LinkPhase::up && !present.has(Fault::hand_link_timeout) && !present.has(Fault::bus_off);
+}
+
+/// The release rule. With faults latched, the only motion is letting go (`releasing`: an open asked
+/// for, or one under way), and only while the joint link carries it: a silent tactile controller,
+/// a refused request or a finger past its limit (opening stays within the limits) must not leave an
+/// object held with no way to release it. Nothing else moves until clear.
+constexpr bool may_move(const FaultSet& latched, bool releasing, bool link_carries) {
+  return latched.empty() || (releasing && link_carries);
+}
 
 /// Every fault in code order, for iterating.
 constexpr Fault kAllFaults[kFaultCount] = {Fault::hand_link_timeout, Fault::tactile_stale, Fault::bus_off,

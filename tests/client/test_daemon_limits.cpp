@@ -19,7 +19,7 @@ TEST_CASE("the limits of a status --json reply", "[client][limits]") {
   CHECK(limits->max_queued_steps == 20u);
 }
 
-TEST_CASE("no limits from an older daemon or a garbled reply; a wrong limit stays unknown", "[client][limits]") {
+TEST_CASE("no limits from an older daemon or a garbled reply, and a wrong limit stays unknown", "[client][limits]") {
   CHECK_FALSE(parse_daemon_limits("{\"tick\":3}"));
   CHECK_FALSE(parse_daemon_limits("{\"limits\":[1,2]}"));
   CHECK_FALSE(parse_daemon_limits("state=init"));

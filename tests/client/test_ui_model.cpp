@@ -402,7 +402,7 @@ TEST_CASE("the force band and the configured limits are shown", "[client][ui]") 
   CHECK(value(m, "last reply") == "watch: ok watch");
 }
 
-TEST_CASE("replies and errors expire; the view redraws when they do", "[client][ui]") {
+TEST_CASE("replies and errors expire, and the view redraws when they do", "[client][ui]") {
   UiModel m = watching();
   REQUIRE(m.on_action(Action::clear));
   m.on_line("err 7 bus_off");
