@@ -5,3 +5,8 @@ add_executable(robustness_tests ${CMAKE_CURRENT_LIST_DIR}/test_robustness.cpp)
 target_link_libraries(robustness_tests PRIVATE sdh_robustness catch_main)
 # Label long: minutes under the sanitizers, and the same code as the short tests (see .ci/run).
 catch_discover_tests(robustness_tests TEST_PREFIX "robustness: " PROPERTIES LABELS long TIMEOUT 300)
+
+# One episode, seconds: not long, so it runs with the short tests.
+add_executable(press_log_tests ${CMAKE_CURRENT_LIST_DIR}/test_press_log.cpp)
+target_link_libraries(press_log_tests PRIVATE sdh_robustness catch_main)
+catch_discover_tests(press_log_tests TEST_PREFIX "robustness: " PROPERTIES TIMEOUT 120)

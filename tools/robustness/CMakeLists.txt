@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # Seeded randomized episodes on the lockstep rig and the robustness figures; shared by
 # sdh-robustness (scripts/robustness) and its ctest tests.
-add_library(sdh_robustness STATIC episode_plan.cpp episode.cpp figures.cpp)
+add_library(sdh_robustness STATIC episode_plan.cpp episode.cpp figures.cpp press_log.cpp)
 target_include_directories(sdh_robustness PUBLIC .)
 target_link_libraries(sdh_robustness PUBLIC sdh_lockstep sdh_acceptance)
 

@@ -88,6 +88,8 @@ class Episode {
     press_slip_kinds_ = 0;
     press_slip_mm_ = {};
     press_cone_use_ = 0.0;
+    press_turn_deg_ = 0.0;
+    press_refusal_ = Refusal::none;
     before_truth_deg_ = rad_to_deg(rig_->simulator.truth().object_angle_rad);
     before_estimate_deg_ = rig_->telemetry().orientation_deg;
   }
@@ -103,7 +105,9 @@ class Episode {
                                                 std::max(press_slip_mm_[0], press_slip_mm_[1]),
                                                 std::abs(estimate_deg - rotation_deg),
                                                 rig_->telemetry().orientation_uncertainty_deg,
-                                                rig_->telemetry().orientation_trusted, press_cone_use_});
+                                                rig_->telemetry().orientation_trusted, press_cone_use_,
+                                                press_turn_deg_, press_refusal_, slip_seen_mm_});
+    slip_seen_mm_ = 0.0;
     result_.min_rotation_deg = std::min(result_.min_rotation_deg, rotation_deg);
     result_.max_rotation_deg = std::max(result_.max_rotation_deg, rotation_deg);
   }
@@ -119,12 +123,14 @@ class Episode {
     if (out.slip.detected()) {
       press_events_ |= 1u << static_cast<unsigned>(Event::slip);
       press_slip_kinds_ |= 1u << static_cast<unsigned>(out.slip.kind);
+      slip_seen_mm_ += out.slip.distance_mm;
     }
     // The truth's slip speed sampled each control tick: what the pads would feel as shear.
     const double tick_s = 1.0 / rig_->config.loop_rate_hz;
     press_slip_mm_[0] += truth.pads[1].slip_mm_s * tick_s;
     press_slip_mm_[1] += truth.pads[3].slip_mm_s * tick_s;
     if (out.event == Event::grasped) {
+      slip_seen_mm_ = 0.0;  // the core's uncertainty starts afresh at the grasp
       grasped_truth_deg_ = rad_to_deg(truth.object_angle_rad);
       grasped_at_s_ = rig_->now_s;
 
@@ -151,12 +157,16 @@ class Episode {
     }
     if (out.event == Event::turn_started) {
       ++result_.turns_executed;
+      press_turn_deg_ += rad_to_deg(rig_->config.core.params.turn_step_rad);
       if (out.planned_friction) {
         const FrictionCheck& f = *out.planned_friction;
         press_cone_use_ = std::max(f.normal_angle_rad[0], f.normal_angle_rad[1]) / f.cone_half_angle_rad;
       }
     }
-    if (out.event == Event::turn_refused) ++result_.refusals[static_cast<std::size_t>(out.refusal)];
+    if (out.event == Event::turn_refused) {
+      ++result_.refusals[static_cast<std::size_t>(out.refusal)];
+      press_refusal_ = out.refusal;
+    }
   }
 
   EpisodeResult finish(Ending ending) {
@@ -177,6 +187,9 @@ class Episode {
   std::uint32_t press_slip_kinds_ = 0;
   std::array<double, 2> press_slip_mm_{};  ///< each distal pad's true slip over the press
   double press_cone_use_ = 0.0;
+  double press_turn_deg_ = 0.0;
+  Refusal press_refusal_ = Refusal::none;
+  double slip_seen_mm_ = 0.0;  ///< the slips the core saw since the last judged press
 };
 
 }  // namespace

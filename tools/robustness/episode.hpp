@@ -56,6 +56,13 @@ struct PressRecord {
   /// Of the turn executed in the press: the larger contact's angle to its normal over the cone's
   /// half-angle (S_G holds below 1); 0 when none was executed.
   double cone_use = 0.0;
+  /// The inputs of the core's uncertainty, so that its model can be fitted offline: the turn it
+  /// executed in the press (|Δφ| commanded; 0 when refused), why it refused one (Refusal::none
+  /// when it did not), and the distance the slips it saw moved a contact, since the last judged
+  /// press (the first press's from the grasp on, as the core counts them).
+  double turn_deg = 0.0;
+  Refusal refusal = Refusal::none;
+  double slip_seen_mm = 0.0;
 
   bool saw(Event e) const { return (events >> static_cast<unsigned>(e) & 1u) != 0; }
   bool saw(SlipKind k) const { return (slip_kinds >> static_cast<unsigned>(k) & 1u) != 0; }

@@ -90,6 +90,7 @@ void Row::add(const EpisodeResult& result) {
     }
     if (p.error_deg > p.uncertainty_deg + kEstimateResolutionDeg) ++error_beyond_uncertainty;
     if (p.error_deg >= kEstimateBoundDeg && p.trusted) ++trusted_beyond_bound;
+    trusted_presses += p.trusted ? 1 : 0;
     const bool seen = p.saw(Event::slip);
     if (p.slip_deg() > kSlipDeg || p.true_slip_mm > kSlidMm) {
       ++slips_to_find;
@@ -211,10 +212,11 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
                f.episodes_beyond_bound, f.grasped);
   const Row& all = f.all;
   std::fprintf(out, "  estimate honesty:    error beyond its reported uncertainty (+%.2f°) after %d presses (%.2f%%); "
-                    "%.0f° or more off while trusted after %d\n",
+                    "%.0f° or more off while trusted after %d; trusted after %.1f%%\n",
                kEstimateResolutionDeg, all.error_beyond_uncertainty,
                all.presses_judged > 0 ? 100.0 * all.error_beyond_uncertainty / all.presses_judged : 0.0,
-               kEstimateBoundDeg, all.trusted_beyond_bound);
+               kEstimateBoundDeg, all.trusted_beyond_bound,
+               all.presses_judged > 0 ? 100.0 * all.trusted_presses / all.presses_judged : 0.0);
   std::fprintf(out, "  slip detector:       saw %d of the %d presses that slipped (%.0f° or %.1f mm by the truth); "
                     "%.2f false alarms per 1,000 presses\n",
                all.slips_found, all.slips_to_find, kSlipDeg, kSlidMm,

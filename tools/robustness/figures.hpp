@@ -79,9 +79,11 @@ struct Row {
   std::array<int, kSlipKinds> false_alarms_by_kind{};
   /// Whether the estimate's reported uncertainty tells the truth: presses after which the error
   /// exceeded the uncertainty (by more than kEstimateResolutionDeg), and after which it was
-  /// kEstimateBoundDeg or more while the core still called the estimate trusted.
+  /// kEstimateBoundDeg or more while the core still called the estimate trusted; and after how
+  /// many it called it trusted at all (an uncertainty honest only by being always huge is useless).
   int error_beyond_uncertainty = 0;
   int trusted_beyond_bound = 0;
+  int trusted_presses = 0;
 
   void add(const EpisodeResult& result);
 };

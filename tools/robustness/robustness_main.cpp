@@ -4,9 +4,10 @@
 // check, the pad-edge bound and slip handling off. Exits 1 when an object fell in the main run.
 //
 //   sdh-robustness [--draw v1|wide] [--episodes N] [--first I] [--seed S] [--jobs J] [--control-episodes M]
-//                  [--no-friction-check] [--no-pad-edge] [--no-slip-handling] [--verbose]
+//                  [--no-friction-check] [--no-pad-edge] [--no-slip-handling] [--press-log FILE] [--verbose]
 
 #include "figures.hpp"
+#include "press_log.hpp"
 #include "sdh/cli/checks.hpp"
 #include "sdh/cli/parse.hpp"
 #include "sdh/version.hpp"
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   int control_episodes = 100;
   bool verbose = false;
+  std::string press_log;
   Draw draw = Draw::wide;
   CLI::App app{"Seeded randomized grasp-and-turn episodes on the emulated hand, and the robustness figures",
                "sdh-robustness"};
@@ -104,6 +106,9 @@ int main(int argc, char** argv) {
                  "(0: none)")
       ->check(sdh::cli::range(0, 1000000));
   app.add_flag("--verbose", verbose, "one line per episode");
+  app.add_option("--press-log", press_log,
+                 "write one CSV row per judged press of the main run to this file (what the core's uncertainty "
+                 "is made of, what it reported, the truth's error), to fit the uncertainty model offline");
   // One protection off in the main run shows what it buys (the control turns all of them off).
   EpisodeOptions protections;
   app.add_flag("!--no-friction-check", protections.enforce_friction_check, "the main run without the friction check");
@@ -115,9 +120,17 @@ int main(int argc, char** argv) {
                  "the episode set: wide (default; nine families, 12–56 mm, 15–300 g, mu 0.40–0.9, the "
                  "hand-over that waits for the weight) or v1 (the first draw, as its figures were measured)")
       ->transform(CLI::CheckedTransformer(draws, CLI::ignore_case));
-  app.footer("Exit status: 0 when no object fell in the main run, 1 when one did, 2 for a bad command line.");
+  app.footer("Exit status: 0 when no object fell in the main run, 1 when one did, 2 for a bad command line or a press log that "
+             "cannot be written.");
   if (const std::optional<int> exit_status = sdh::cli::parse_or_exit_status(app, argc, argv, "sdh-robustness")) {
     return *exit_status;
+  }
+
+  // Opened before the run, so that a path that cannot be written fails at once.
+  std::FILE* log = nullptr;
+  if (!press_log.empty() && (log = std::fopen(press_log.c_str(), "w")) == nullptr) {
+    std::fprintf(stderr, "sdh-robustness: --press-log: cannot write %s\n", press_log.c_str());
+    return 2;
   }
 
   std::vector<EpisodePlan> plans;
@@ -133,6 +146,14 @@ int main(int argc, char** argv) {
                 protections.enforce_slip_handling ? "" : " slip handling");
   }
   const Run run = run_all(checked, protections, jobs);
+  if (log != nullptr) {
+    write_press_log_header(log);
+    for (std::size_t i = 0; i < run.plans.size(); ++i) write_press_log_rows(log, run.plans[i], run.results[i]);
+    if (std::fclose(log) != 0) {
+      std::fprintf(stderr, "sdh-robustness: --press-log: writing %s failed\n", press_log.c_str());
+      return 2;
+    }
+  }
   Figures figures = figures_of(run, verbose);
   const bool all_on = protections.enforce_friction_check && protections.enforce_pad_edge && protections.enforce_slip_handling;
   print(stdout, all_on ? "with every protection (the controller as it ships)" : "with the protections named above off",
