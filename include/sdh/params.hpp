@@ -101,12 +101,17 @@ struct ManipulationParams {
   double carry_force_n = 5.5;
   /// The estimate's uncertainty: a fraction of each executed step's turn, growing with how near
   /// the friction cone's edge the step was planned (the larger contact angle over α: 0 on the
-  /// normal, 1 at the edge), and per millimetre a detected slip moved a contact. The estimate is
-  /// not trusted beyond `trusted_uncertainty_rad`.
-  double uncertainty_per_turn = 0.05;
-  double uncertainty_per_turn_at_cone_edge = 0.6;
-  double uncertainty_per_slip_mm_rad = deg_to_rad(0.5);
-  double trusted_uncertainty_rad = deg_to_rad(2.0);
+  /// normal, 1 at the edge), a fraction of each step the friction check refused, and per
+  /// millimetre a detected slip moved a contact. Fitted to the emulator's wide draw so that the
+  /// error stays within the uncertainty + 0.25° after 97% of the presses (README, "Robustness on
+  /// the emulator"; tools/robustness/fit-uncertainty). The estimate is not trusted beyond
+  /// `trusted_uncertainty_rad`: 2° less the 0.25° the error may exceed the uncertainty by, so that
+  /// a trusted estimate as honest as its uncertainty is less than 2° off.
+  double uncertainty_per_turn = 0.01;
+  double uncertainty_per_turn_at_cone_edge = 1.7;
+  double uncertainty_per_friction_refusal = 0.1;
+  double uncertainty_per_slip_mm_rad = deg_to_rad(1.0);
+  double trusted_uncertainty_rad = deg_to_rad(1.75);
 };
 
 struct CoreConfig {

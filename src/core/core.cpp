@@ -509,14 +509,20 @@ void Core::run_turn(const Inputs& in, const Measurement& m, double turn_rad, Out
     planned.normal[i] = tip_direction_to_world(then, rolled.normal);
   }
   out.planned_friction = check_friction(planned.point, planned.normal, p.friction_coefficient);
-  if (p.enforce_friction_check && !out.planned_friction->holds) return refuse(Refusal::friction);
+  if (p.enforce_friction_check && !out.planned_friction->holds) {
+    // Held at the cone's edge, with the operator pushing on, the object creeps as the force is
+    // regulated: on the emulator's wide draw a press refused here moved it unseen by some 3/4 of
+    // what an executed step's slip moved it.
+    uncertainty_rad_ += p.uncertainty_per_friction_refusal * std::abs(turn_rad);
+    return refuse(Refusal::friction);
+  }
 
   step_squeezed_ = squeeze != squeeze_mm_;
   squeeze_mm_ = squeeze;
   set_targets(next, out);
   out.event = Event::turn_started;
-  // Steps slip more the nearer the cone's edge they are planned (on the emulator's wide draw the
-  // per-step error grew from 5% of the step well inside the cone to some 40% at its edge).
+  // Steps slip more the nearer the cone's edge they are planned (fitted on the emulator's wide
+  // draw: tools/robustness/fit-uncertainty, README "Robustness on the emulator").
   const FrictionCheck& cone = *out.planned_friction;
   const double cone_use = std::max(cone.normal_angle_rad[0], cone.normal_angle_rad[1]) / cone.cone_half_angle_rad;
   uncertainty_rad_ += (p.uncertainty_per_turn + p.uncertainty_per_turn_at_cone_edge * cone_use) * std::abs(turn_rad);

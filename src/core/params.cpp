@@ -93,6 +93,8 @@ const char* first_config_error(const CoreConfig& config) {
     return "params.uncertainty_per_turn must be >= 0";
   if (!(p.uncertainty_per_turn_at_cone_edge >= 0.0 && std::isfinite(p.uncertainty_per_turn_at_cone_edge)))
     return "params.uncertainty_per_turn_at_cone_edge must be >= 0";
+  if (!(p.uncertainty_per_friction_refusal >= 0.0 && std::isfinite(p.uncertainty_per_friction_refusal)))
+    return "params.uncertainty_per_friction_refusal must be >= 0";
   if (!(p.uncertainty_per_slip_mm_rad >= 0.0 && std::isfinite(p.uncertainty_per_slip_mm_rad)))
     return "params.uncertainty_per_slip_mm_deg must be >= 0";
   if (!positive(p.trusted_uncertainty_rad)) return "params.trusted_uncertainty_deg must be > 0";

@@ -312,6 +312,7 @@ void read_params(Section s, CoreConfig& core) {
   s.number("carry_force_n", p.carry_force_n, within(0, 20), "from 0 to 20");
   s.number("uncertainty_per_turn", p.uncertainty_per_turn, non_negative, ">= 0");
   s.number("uncertainty_per_turn_at_cone_edge", p.uncertainty_per_turn_at_cone_edge, non_negative, ">= 0");
+  s.number("uncertainty_per_friction_refusal", p.uncertainty_per_friction_refusal, non_negative, ">= 0");
   s.scaled("uncertainty_per_slip_mm_deg", p.uncertainty_per_slip_mm_rad, deg_to_rad(1.0), non_negative, ">= 0");
   s.scaled("trusted_uncertainty_deg", p.trusted_uncertainty_rad, deg_to_rad(1.0), positive, "> 0");
   s.refuse_unknown();

@@ -517,6 +517,7 @@ TEST_CASE("turn refusals carry their reason", "[state_machine]") {
       const Outputs out = rig.step();
       CHECK(out.refusal == Refusal::joint_limit);
       CHECK(out.state == State::grasp);
+      CHECK(out.orientation_uncertainty_rad == 0.0);  // only the friction check's refusals add to it
     }
   }
   SECTION("pads tilted to the edge of the friction cone: both turns refused for friction") {
@@ -527,6 +528,8 @@ TEST_CASE("turn refusals carry their reason", "[state_machine]") {
     rig.grasp(2.2, 10.0);
     REQUIRE(rig.last.current_friction.holds);
     CHECK(rad_to_deg(rig.last.current_friction.normal_angle_rad[0]) == Approx(21.75));
+    const ManipulationParams& p = rig.config.params;
+    double uncertainty_rad = rig.last.orientation_uncertainty_rad;
     for (const Command dir : {Command::turn_cw, Command::turn_ccw}) {
       rig.step(dir);
       const Outputs out = rig.step();
@@ -534,6 +537,10 @@ TEST_CASE("turn refusals carry their reason", "[state_machine]") {
       REQUIRE(out.planned_friction);
       CHECK_FALSE(out.planned_friction->holds);
       CHECK(out.state == State::grasp);
+      // Held at the cone's edge the object creeps unseen: each refusal adds to the uncertainty.
+      CHECK(out.orientation_uncertainty_rad ==
+            Approx(uncertainty_rad + p.uncertainty_per_friction_refusal * p.turn_step_rad));
+      uncertainty_rad = out.orientation_uncertainty_rad;
     }
   }
 }

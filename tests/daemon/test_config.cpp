@@ -64,6 +64,7 @@ TEST_CASE("the shipped configuration file is the built-in defaults", "[config]")
   CHECK(p.carry_force_n == q.carry_force_n);
   CHECK(p.uncertainty_per_turn == q.uncertainty_per_turn);
   CHECK(p.uncertainty_per_turn_at_cone_edge == q.uncertainty_per_turn_at_cone_edge);
+  CHECK(p.uncertainty_per_friction_refusal == q.uncertainty_per_friction_refusal);
   CHECK(p.uncertainty_per_slip_mm_rad == Approx(q.uncertainty_per_slip_mm_rad));
   CHECK(p.trusted_uncertainty_rad == Approx(q.trusted_uncertainty_rad));
   CHECK(c.core.tactile.pressure_n_per_mm2_per_count == Approx(d.core.tactile.pressure_n_per_mm2_per_count).epsilon(1e-5));

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The press log (sdh-robustness --press-log) is what the uncertainty model is fitted to
-// (tools/robustness/fit-uncertainty): its columns must be what the core adds up, press by press,
+// (tools/robustness/fit-uncertainty): its columns must be what the core adds up, press by press
+// (the turn executed and its cone use, a turn the friction check refused, the slips seen),
 // so that summing them again with the core's coefficients gives the uncertainty the core reported.
 #include "press_log.hpp"
 
@@ -82,7 +83,9 @@ TEST_CASE("the press log's turns, cone use and slips seen sum to the uncertainty
       CHECK(turn_deg == 0.0);
       refused += row[column("refusal")].empty() ? 0 : 1;
     }
+    const double refused_deg = row[column("refusal")] == "friction" ? rad_to_deg(p.turn_step_rad) : 0.0;
     sum_deg += (p.uncertainty_per_turn + p.uncertainty_per_turn_at_cone_edge * cone_use) * turn_deg +
+               p.uncertainty_per_friction_refusal * refused_deg +
                rad_to_deg(p.uncertainty_per_slip_mm_rad) * std::stod(row[column("slip_seen_mm")]);
     INFO("press " << row[column("press")]);
     CHECK(std::stod(row[column("uncertainty_deg")]) == Approx(sum_deg).margin(1e-6));
