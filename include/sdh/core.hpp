@@ -13,6 +13,7 @@
 #include "sdh/tactile.hpp"
 
 #include <array>
+#include <limits>
 #include <optional>
 
 namespace sdh {
@@ -29,6 +30,12 @@ struct Inputs {
   /// they have, fingers standing still do not mean a move has ended, and no tactile frame shows
   /// their effect. Callers that cannot tell leave it false.
   bool targets_pending = false;
+  /// When the hand's move to the latest targets ends, from time_s, by the duration its controller
+  /// reported (the SDH2 answers `m` with it): positive while it runs, negative once it has ended.
+  /// Meaningful only while targets_pending is false. With it a turn step ends once the move has
+  /// ended, the fingers were seen still and two tactile frames since agree, instead of after the
+  /// settle window; callers that cannot tell leave it NaN, and the settle window alone ends a move.
+  double move_ends_in_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Outputs {
@@ -121,6 +128,10 @@ class Core {
   bool object_lost(const Inputs& in, const Measurement& m);
   void lose_object(const Inputs& in, Outputs& out);
   bool settled(const Inputs& in);
+  /// Whether the move is over by the hand's own account (see Inputs::move_ends_in_s): ended, two
+  /// joint readings since then that agree, and two tactile frames taken since the first of them
+  /// whose contacts agree.
+  bool move_ended(const Inputs& in);
   void await_targets(const Inputs& in);
   void set_targets(const OpposedJoints& targets, Outputs& out);
   /// The one place targets_ changes, so that target_poses_ always goes with it.
@@ -153,6 +164,15 @@ class Core {
 
   OpposedJoints settle_reference_{};
   double settle_since_s_ = 0.0;
+  /// move_ended(): the first joint reading taken after the move ended (or after the fingers last
+  /// moved beyond settle_tolerance_rad since), and when it was taken.
+  OpposedJoints still_reference_{};
+  double still_since_s_ = 0.0;
+  bool have_still_reference_ = false;
+  /// The first tactile frame taken since then: when, and where its contacts were along the pads.
+  double still_frame_s_ = 0.0;
+  std::array<double, kFingers> still_along_mm_{};
+  bool have_still_frame_ = false;
 
   SlipDetector slip_detector_;
   double last_frame_s_ = -1e300;   ///< when the last tactile frame the detector saw was taken

@@ -56,6 +56,10 @@ struct ManipulationParams {
   double pose_tolerance_rad = deg_to_rad(1.0);
   /// A motion has settled when no joint has moved more than `settle_tolerance_rad` for
   /// `settle_time_s`. Pressing fingers never reach their targets, so settling ends a step.
+  /// A hand that reports when its move ends (Inputs::move_ends_in_s) ends a step sooner: once
+  /// that time has passed, two readings since agree within `settle_tolerance_rad`, and two tactile
+  /// frames taken since the first of them agree on the contacts; the settle window still ends one
+  /// that does not.
   double settle_tolerance_rad = deg_to_rad(0.2);
   double settle_time_s = 0.15;
   double move_timeout_s = 3.0;

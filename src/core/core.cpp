@@ -15,6 +15,10 @@ namespace {
 /// Frames the slip watch judges at a grip loosened for a turn before the turn goes ahead: 0.2 s
 /// at the pads' 30 frames a second, after the reference's.
 constexpr int kLoosenedFramesJudged = 6;
+/// Two tactile frames agree that the contacts are still when neither moved more than this along its
+/// pad between them: four times the emulator's noise at rest (0.05 mm), less than half of what a
+/// step of 0.25° rolls a contact on a flat side (some 0.5 mm).
+constexpr double kStillContactMm = 0.2;
 
 bool finite(const OpposedJoints& q) {
   for (const FingerJoints& f : q) {
@@ -271,6 +275,7 @@ void Core::enter(State next, const Inputs& in) {
   state_entered_s_ = in.time_s;
   settle_reference_ = in.joints;
   settle_since_s_ = in.time_s;
+  have_still_reference_ = false;
   lost_suspected_ = false;
 }
 
@@ -531,6 +536,7 @@ void Core::await_targets(const Inputs& in) {
   // the next step was then planned from fingers still on their way.
   settle_reference_ = in.joints;
   settle_since_s_ = in.time_s;
+  have_still_reference_ = false;
   tactile_current_from_s_ = std::max(tactile_current_from_s_, in.time_s + config_.params.settle_time_s);
 }
 
@@ -544,9 +550,55 @@ bool Core::settled(const Inputs& in) {
   return in.time_s - settle_since_s_ >= config_.params.settle_time_s;
 }
 
+bool Core::move_ended(const Inputs& in) {
+  const ManipulationParams& p = config_.params;
+  if (in.targets_pending || !std::isfinite(in.move_ends_in_s) || !finite(in.joints) ||
+      in.joints_age_s < 0.0 || in.joints_age_s > p.max_input_age_s) {
+    return false;
+  }
+  // Only readings taken after the hand's move ended count: one taken before may show fingers that
+  // stand still between the ramp's samples, or before the move began.
+  const double reading_s = in.time_s - in.joints_age_s;
+  if (reading_s < in.time_s + in.move_ends_in_s) return false;
+  // A finger pressed on the object may still give after its ramp: the fingers are still once two
+  // readings agree, and frames taken since the first of them show the contacts where the move
+  // left them (the rolling is measured on them, and the next step planned from them).
+  if (!have_still_reference_ || max_joint_difference(in.joints, still_reference_) > p.settle_tolerance_rad) {
+    still_reference_ = in.joints;
+    still_since_s_ = reading_s;
+    have_still_reference_ = true;
+    have_still_frame_ = false;
+    return false;
+  }
+  const double frame_s = in.time_s - in.tactile_age_s;
+  if (reading_s <= still_since_s_ || frame_s < still_since_s_) return false;
+  // The object may roll on under fingers already still (a heavy one settling into the grasp): ended
+  // on the first frame, the next step was planned from contacts on their way, and nearly twice as
+  // many presses turned the object otherwise than estimated. So two frames must agree.
+  const auto contacts_near = [&] {
+    for (int i = 0; i < kFingers; ++i) {
+      if (!in.contacts[i].present || std::abs(in.contacts[i].along_mm - still_along_mm_[i]) > kStillContactMm) return false;
+    }
+    return true;
+  };
+  if (have_still_frame_ && frame_s > still_frame_s_ && contacts_near()) return true;
+  if (!have_still_frame_ || frame_s > still_frame_s_) {
+    for (int i = 0; i < kFingers; ++i) still_along_mm_[i] = in.contacts[i].along_mm;
+    still_frame_s_ = frame_s;
+    have_still_frame_ = true;
+  }
+  return false;
+}
+
 void Core::run_move(const Inputs& in, const Measurement& m, Outputs& out) {
   if (object_lost(in, m)) return lose_object(in, out);
-  if (settled(in)) {
+  // The hand's own account of its move ends it as soon as the frames show its effect; the settle
+  // window remains for callers without one, and bounds a move whose readings never agree.
+  const bool ended = move_ended(in);
+  const bool still = settled(in);
+  if (ended || still) {
+    // Frames taken from here on show the grasp as the move left it.
+    const double current_from_s = ended ? still_since_s_ : in.time_s;
     out.event = Event::move_done;
     // The rolling is measured on a frame taken once the fingers were still; an older one keeps
     // the last step's estimate.
@@ -554,7 +606,7 @@ void Core::run_move(const Inputs& in, const Measurement& m, Outputs& out) {
     // neither judged nor kept.
     if (step_squeezed_) {
       have_rolling_ = false;
-    } else if (m.both && in.time_s - in.tactile_age_s >= settle_since_s_) {
+    } else if (m.both && in.time_s - in.tactile_age_s >= (ended ? still_since_s_ : settle_since_s_)) {
       std::array<double, kFingers> rolled{};
       for (int i = 0; i < kFingers; ++i) rolled[i] = turn_sense_ * (in.contacts[i].along_mm - along_at_turn_mm_[i]);
       // A non-slipping object rolls on the pads from one step to the next much as it did in the
@@ -568,7 +620,7 @@ void Core::run_move(const Inputs& in, const Measurement& m, Outputs& out) {
       have_rolling_ = true;
     }
     last_regulation_s_ = in.time_s;
-    tactile_current_from_s_ = in.time_s;
+    tactile_current_from_s_ = current_from_s;
     enter(State::grasp, in);
   } else if (in.time_s - state_entered_s_ >= config_.params.move_timeout_s) {
     out.event = Event::move_timeout;

@@ -143,6 +143,12 @@ Inputs ControlTick::make_inputs(double now_s) const {
   Inputs in;
   in.time_s = now_s;
   in.targets_pending = joint_link_.targets_pending();
+  // The end of the move `m` started, by the duration it answered (timed from its reply, a reply's
+  // latency after the hand began): with it the core ends a turn step when the hand is done, not
+  // after a settle window.
+  if (const TargetsProgress& progress = joint_link_.progress(); progress.moved > 0) {
+    in.move_ends_in_s = progress.move_end_s - now_s;
+  }
   constexpr double kNever = std::numeric_limits<double>::infinity();
   if (const auto& angles = joint_link_.angles_deg()) {
     in.joints = planar_from_axes_deg(*angles);

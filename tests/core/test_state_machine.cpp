@@ -296,6 +296,81 @@ TEST_CASE("a move settles only once the hand has its targets, timed from then", 
   CHECK(ended == Event::move_timeout);
 }
 
+namespace {
+
+/// Steps a rig in S_move whose hand reports its move to end `ends_after_s` from now, until the
+/// move is over or `limit_s` has passed; returns how long it took.
+double end_reported_move(Rig& rig, double ends_after_s, double limit_s = 1.0) {
+  const double end_s = rig.in.time_s + ends_after_s;
+  const double from_s = rig.in.time_s;
+  while (rig.core.state() == State::move && rig.in.time_s - from_s < limit_s) {
+    rig.in.move_ends_in_s = end_s - (rig.in.time_s + 0.01);
+    rig.step();
+  }
+  return rig.in.time_s - from_s;
+}
+
+}  // namespace
+
+TEST_CASE("a move the hand reports ended is over once two readings and then two frames agree", "[state_machine]") {
+  // Readings and frames every step: the first reading after the move's end, the second agrees, a
+  // frame since then, and the next agrees.
+  Rig rig;
+  drive_to(rig, State::move);
+  CHECK(end_reported_move(rig, 0.025) == Approx(0.05).margin(0.005));
+  CHECK(rig.last.event == Event::move_done);
+  REQUIRE(rig.config.params.settle_time_s > 0.1);
+  // The frames it ended on show the move's effect: the next step is planned on them at once.
+  rig.step(Command::turn_ccw);
+  CHECK(rig.step().event == Event::turn_started);
+
+  // Frames 45 ms old: it waits for one taken since the fingers were seen still.
+  Rig late;
+  drive_to(late, State::move);
+  late.in.tactile_age_s = 0.045;
+  CHECK(end_reported_move(late, 0.025) == Approx(0.09).margin(0.005));
+
+  // Fingers that still give after the move's end: it waits until two readings agree.
+  Rig giving;
+  drive_to(giving, State::move);
+  const double end_s = giving.in.time_s + 0.02;
+  for (int i = 0; i < 10; ++i) {
+    giving.in.move_ends_in_s = end_s - (giving.in.time_s + 0.01);
+    giving.in.joints[0].distal_rad += deg_to_rad(0.5);
+    REQUIRE(giving.step().state == State::move);
+  }
+  // The last of them is the first still reading: the next one agrees with it.
+  CHECK(end_reported_move(giving, end_s - giving.in.time_s) == Approx(0.02).margin(0.005));
+  // An object that rolls on under still fingers: it waits until two frames agree.
+  Rig rolling;
+  drive_to(rolling, State::move);
+  const double rolling_end_s = rolling.in.time_s + 0.005;
+  for (int i = 0; i < 10; ++i) {
+    rolling.in.move_ends_in_s = rolling_end_s - (rolling.in.time_s + 0.01);
+    for (Contact& c : rolling.in.contacts) c.along_mm += 0.3;
+    REQUIRE(rolling.step().state == State::move);
+  }
+  CHECK(end_reported_move(rolling, rolling_end_s - rolling.in.time_s) == Approx(0.01).margin(0.005));
+}
+
+TEST_CASE("a move the hand reports is not over before its end, nor while the hand lacks the targets", "[state_machine]") {
+  // Fingers still and frames fresh all along: the move lasts as long as the hand said.
+  Rig rig;
+  drive_to(rig, State::move);
+  CHECK(end_reported_move(rig, 0.095) == Approx(0.12).margin(0.005));
+  // Targets not yet taken: the move's end reported is the last move's, and says nothing.
+  Rig pending;
+  drive_to(pending, State::move);
+  pending.in.targets_pending = true;
+  pending.in.move_ends_in_s = -1.0;
+  REQUIRE(pending.run_for(0.5).state == State::move);
+  // Readings older than the move's end do not count.
+  Rig old;
+  drive_to(old, State::move);
+  old.in.joints_age_s = 0.03;
+  CHECK(end_reported_move(old, 0.015) == Approx(0.07).margin(0.005));
+}
+
 TEST_CASE("a force adjustment's tactile frames count only from settle_time after the hand has it", "[state_machine]") {
   Rig rig;
   rig.grasp(2.2);

@@ -360,7 +360,10 @@ TEST_CASE("each turn step's stages in the telemetry follow one another, as the h
     CHECK(pace.move_end_s - pace.answered_s < 0.5);
     CHECK(pace.frame_s >= pace.move_end_s);
     CHECK(pace.frame_s - pace.move_end_s < 0.1);  // 30 frames a second
-    CHECK(pace.ready_s >= pace.answered_s + rig.config.core.params.settle_time_s - tick_s);
+    // Over when the hand's move is and a second frame agrees with the first since (33 ms later), not
+    // after the settle window.
+    CHECK(pace.ready_s >= pace.frame_s + 0.02);
+    CHECK(pace.ready_s < pace.answered_s + rig.config.core.params.settle_time_s);
     CHECK(pace.ready_s == Approx(rig.telemetry().time_s).margin(tick_s));
   }
 }
