@@ -103,11 +103,7 @@ CapturedChild::Started CapturedChild::start(const std::vector<std::string>& argv
 }
 
 CapturedChild::CapturedChild(CapturedChild&& other) noexcept
-    : pid_(other.pid_),
-      pidfd_(other.pidfd_),
-      out_fd_(other.out_fd_),
-      err_fd_(other.err_fd_),
-      exit_(other.exit_) {
+    : pid_(other.pid_), pidfd_(other.pidfd_), out_fd_(other.out_fd_), err_fd_(other.err_fd_), exit_(other.exit_) {
   other.pid_ = -1;
   other.pidfd_ = other.out_fd_ = other.err_fd_ = -1;
 }

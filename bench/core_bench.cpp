@@ -22,7 +22,8 @@ struct Readings {
     const FingerJoints q{deg_to_rad(-5.0), deg_to_rad(15.0)};
     in.joints = {q, q};
     for (Pad& pad : pads) {
-      synthesize_pad(config.hand.distal_pad, config.tactile, ContactBlob{.along_mm = 24.0, .force_n = 2.6}, pad, &rng, 8.0);
+      synthesize_pad(config.hand.distal_pad, config.tactile, ContactBlob{.along_mm = 24.0, .force_n = 2.6}, pad, &rng,
+                     8.0);
     }
     reduce();
   }

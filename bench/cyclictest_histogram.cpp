@@ -61,8 +61,8 @@ CyclictestParse parse_cyclictest_histogram(std::string_view output) {
     pos = end + 1;
     ++line_number;
     const auto fail = [&](const std::string& what) {
-      return CyclictestParse{nullptr, "cyclictest output line " + std::to_string(line_number) + ": " + what +
-                                          ": '" + std::string(raw) + "'"};
+      return CyclictestParse{nullptr, "cyclictest output line " + std::to_string(line_number) + ": " + what + ": '" +
+                                          std::string(raw) + "'"};
     };
     const std::string_view line = trim(raw);
     if (line.empty()) continue;
@@ -95,8 +95,7 @@ CyclictestParse parse_cyclictest_histogram(std::string_view output) {
       return fail("neither a comment nor a bin line 'µs count'");
     }
     if (bin >= static_cast<std::uint64_t>(rt::LatencyHistogram::kBins)) {
-      return fail("a bin beyond the " + std::to_string(rt::LatencyHistogram::kBins) +
-                  " µs the histogram holds");
+      return fail("a bin beyond the " + std::to_string(rt::LatencyHistogram::kBins) + " µs the histogram holds");
     }
     if (static_cast<std::int64_t>(bin) <= last_bin) {
       return fail("a bin out of order, after bin " + std::to_string(last_bin));
@@ -122,12 +121,12 @@ CyclictestParse parse_cyclictest_histogram(std::string_view output) {
   }
   const auto max_us = static_cast<std::int64_t>(*max.value);
   if (!filled.empty() && filled.back().first > max_us) {
-    return inconsistent("bin " + std::to_string(filled.back().first) +
-                        " has cycles but '# Max Latencies:' says " + std::to_string(max_us));
+    return inconsistent("bin " + std::to_string(filled.back().first) + " has cycles but '# Max Latencies:' says " +
+                        std::to_string(max_us));
   }
   if (*overflows.value > 0 && max_us <= last_bin) {
-    return inconsistent("overflows are beyond bin " + std::to_string(last_bin) +
-                        " but '# Max Latencies:' says " + std::to_string(max_us));
+    return inconsistent("overflows are beyond bin " + std::to_string(last_bin) + " but '# Max Latencies:' says " +
+                        std::to_string(max_us));
   }
 
   auto h = std::make_unique<CyclictestHistogram>();

@@ -20,8 +20,7 @@ std::string one_line(std::string text) {
 }  // namespace
 
 CyclictestSide::CyclictestSide(const LoopLatencyOptions& options) : options_(options) {
-  CapturedChild::Started started =
-      CapturedChild::start(cyclictest_command(options, rt::LatencyHistogram::kBins));
+  CapturedChild::Started started = CapturedChild::start(cyclictest_command(options, rt::LatencyHistogram::kBins));
   if (!started.child) {
     problem_ = started.error + " (cyclictest is in Debian's rt-tests; scripts/install-deps installs it)";
     return;

@@ -57,12 +57,11 @@ void GraspTurnTick::take_tactile_frame(double time_s) {
   }
   // Frames come on the controller's own clock: the next one a period after the last was due, or
   // a period from now after a gap.
-  next_frame_s_ = have_frame_ && time_s - next_frame_s_ < kFramePeriod_s ? next_frame_s_ + kFramePeriod_s
-                                                                        : time_s + kFramePeriod_s;
+  next_frame_s_ =
+      have_frame_ && time_s - next_frame_s_ < kFramePeriod_s ? next_frame_s_ + kFramePeriod_s : time_s + kFramePeriod_s;
   const std::array<Contact, kFingers> truth = plant_.contacts();
   for (int i = 0; i < kFingers; ++i) {
-    const test::ContactBlob blob{.along_mm = truth[i].along_mm,
-                                 .force_n = truth[i].present ? truth[i].force_n : 0.0};
+    const test::ContactBlob blob{.along_mm = truth[i].along_mm, .force_n = truth[i].present ? truth[i].force_n : 0.0};
     test::synthesize_pad(config_.hand.distal_pad, config_.tactile, blob, pads_[i], &rng_, kTexelNoiseCounts);
     in_.contacts[i] = process_pad(config_.hand.distal_pad, config_.tactile, pads_[i]);
   }

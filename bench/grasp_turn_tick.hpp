@@ -23,10 +23,10 @@ namespace sdh::bench {
 struct TickCounts {
   std::uint64_t ticks = 0;
   std::uint64_t tactile_frames = 0;  ///< ticks that took a new frame of both pads
-  std::uint64_t grasps = 0;         ///< Event::grasped
-  std::uint64_t turns_started = 0;  ///< Event::turn_started
-  std::uint64_t turns_refused = 0;  ///< Event::turn_refused
-  std::uint64_t opened = 0;         ///< Event::opened
+  std::uint64_t grasps = 0;          ///< Event::grasped
+  std::uint64_t turns_started = 0;   ///< Event::turn_started
+  std::uint64_t turns_refused = 0;   ///< Event::turn_refused
+  std::uint64_t opened = 0;          ///< Event::opened
 };
 
 class GraspTurnTick {

@@ -76,9 +76,8 @@ std::string format_latency_table(const std::vector<LatencyColumn>& columns) {
   row("p50 µs", percentile(0.5));
   row("p99 µs", percentile(0.99));
   row("p99.9 µs", percentile(0.999));
-  row("max µs", from_histogram([](const rt::LatencyHistogram& h) {
-        return number(static_cast<double>(h.max_ns()) / 1000.0, 1);
-      }));
+  row("max µs", from_histogram(
+                    [](const rt::LatencyHistogram& h) { return number(static_cast<double>(h.max_ns()) / 1000.0, 1); }));
   const std::string beyond = "beyond " + std::to_string(rt::LatencyHistogram::kBins / 1000) + " ms";
   row(beyond, from_histogram([](const rt::LatencyHistogram& h) { return std::to_string(h.overflow()); }));
   row("overruns", [&](const LatencyColumn& c) { return count(c.overruns); });

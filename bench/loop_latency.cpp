@@ -49,23 +49,19 @@ void install_stop_handlers() {
 
 const char* to_string(rt::RealtimeMode mode) {
   switch (mode) {
-    case rt::RealtimeMode::enforce:
-      return "enforce";
-    case rt::RealtimeMode::warn:
-      return "warn";
-    case rt::RealtimeMode::ignore:
-      return "ignore";
+    case rt::RealtimeMode::enforce: return "enforce";
+    case rt::RealtimeMode::warn: return "warn";
+    case rt::RealtimeMode::ignore: return "ignore";
   }
   return "?";
 }
 
 int run(const LoopLatencyOptions& options) {
   const std::int64_t period_ns = period_us(options) * 1000;
-  std::printf(
-      "sdh-loop-latency: %g Hz (period %lld µs), SCHED_FIFO priority %d, CPU %s, %d s, real-time %s\n",
-      options.rate_hz, static_cast<long long>(period_us(options)), options.priority,
-      options.cpu >= 0 ? std::to_string(options.cpu).c_str() : "not pinned", options.seconds,
-      to_string(options.realtime));
+  std::printf("sdh-loop-latency: %g Hz (period %lld µs), SCHED_FIFO priority %d, CPU %s, %d s, real-time %s\n",
+              options.rate_hz, static_cast<long long>(period_us(options)), options.priority,
+              options.cpu >= 0 ? std::to_string(options.cpu).c_str() : "not pinned", options.seconds,
+              to_string(options.realtime));
   std::fflush(stdout);
 
   // Everything the loop touches exists before memory is locked; cyclictest starts before this
@@ -104,8 +100,8 @@ int run(const LoopLatencyOptions& options) {
   std::vector<LatencyColumn> columns = {
       {"loop wake-up", &stats.wakeup_latency, stats.overruns, stats.skipped_periods, ours},
       {"loop time", &stats.loop_time, std::nullopt, std::nullopt, ours},
-      {"cyclictest", cyclictest.histogram() ? &cyclictest.histogram()->latency : nullptr, std::nullopt,
-       std::nullopt, cyclictest.settings()},
+      {"cyclictest", cyclictest.histogram() ? &cyclictest.histogram()->latency : nullptr, std::nullopt, std::nullopt,
+       cyclictest.settings()},
   };
   std::printf("\n%s\n", format_latency_table(columns).c_str());
   if (!cyclictest.problem().empty()) {
@@ -113,10 +109,11 @@ int run(const LoopLatencyOptions& options) {
   }
   const TickCounts& done = tick->counts();
   const auto n = [](std::uint64_t count) { return static_cast<unsigned long long>(count); };
-  std::printf("control tick: %llu ticks (%llu with a tactile frame), %llu grasps, %llu turns started, "
-              "%llu refused, %llu releases\n",
-              n(done.ticks), n(done.tactile_frames), n(done.grasps), n(done.turns_started), n(done.turns_refused),
-              n(done.opened));
+  std::printf(
+      "control tick: %llu ticks (%llu with a tactile frame), %llu grasps, %llu turns started, "
+      "%llu refused, %llu releases\n",
+      n(done.ticks), n(done.tactile_frames), n(done.grasps), n(done.turns_started), n(done.turns_refused),
+      n(done.opened));
   if (g_interrupted.load()) {
     std::printf("interrupted before %d s: the figures cover the time measured\n", options.seconds);
   }
@@ -126,8 +123,7 @@ int run(const LoopLatencyOptions& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const ParsedLoopLatencyOptions parsed =
-      parse_loop_latency_options(std::vector<std::string>(argv + 1, argv + argc));
+  const ParsedLoopLatencyOptions parsed = parse_loop_latency_options(std::vector<std::string>(argv + 1, argv + argc));
   if (!parsed.options) {
     if (!parsed.error.empty()) std::fprintf(stderr, "sdh-loop-latency: %s\n", parsed.error.c_str());
     std::fprintf(parsed.error.empty() ? stdout : stderr, "%s", kLoopLatencyUsage);

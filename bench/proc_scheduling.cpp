@@ -55,8 +55,7 @@ std::optional<ThreadScheduling> parse_thread_stat(std::string_view stat) {
     rest.remove_prefix(end);
   }
   if (policy < 0 || rt_priority < 0) return std::nullopt;
-  return ThreadScheduling{static_cast<pid_t>(tid), static_cast<int>(policy), static_cast<int>(rt_priority),
-                          ""};
+  return ThreadScheduling{static_cast<pid_t>(tid), static_cast<int>(policy), static_cast<int>(rt_priority), ""};
 }
 
 std::string status_field(std::string_view status, std::string_view name) {

@@ -21,8 +21,8 @@ void BM_SimulatorHoldingGrasp(benchmark::State& state) {
   for (auto _ : state) sim.step(kStepS);
   if (sim.truth().dropped) state.SkipWithError("the object fell");
   // Simulated seconds per second: the real-time factor.
-  state.counters["real_time_factor"] = benchmark::Counter(kStepS * static_cast<double>(state.iterations()),
-                                                         benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(kStepS * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimulatorHoldingGrasp)->Unit(benchmark::kMicrosecond);
 

@@ -40,8 +40,8 @@ std::string describe_frame(const dsacon::TactileFrame& frame, const dsacon::Sens
     const auto texels = dsacon::matrix_texels(frame, layout, m);
     const auto touched = std::count_if(texels.begin(), texels.end(), [](std::uint16_t v) { return v > 10; });
     if (touched == 0) continue;
-    s << (any ? "," : ":") << " matrix " << m << " (finger " << m / 2 << (m % 2 ? " distal" : " proximal")
-      << ") " << touched << " texels, peak " << *std::max_element(texels.begin(), texels.end());
+    s << (any ? "," : ":") << " matrix " << m << " (finger " << m / 2 << (m % 2 ? " distal" : " proximal") << ") "
+      << touched << " texels, peak " << *std::max_element(texels.begin(), texels.end());
     any = true;
   }
   if (!any) s << ": no contact";
@@ -85,7 +85,8 @@ void BusDecoder::requests_to_hand(double t, std::vector<DecodedMessage>& out) {
       if (r.axis != sdh2::kAllAxes) s << "(" << int(r.axis) << ")";
       if (r.value_count > 0) append_values(s, r.values.data(), r.value_count);
     }
-    if (r.error != sdh2::ReturnCode::ok) s << " -> the hand answers E" << int(r.error) << " " << sdh2::to_string(r.error);
+    if (r.error != sdh2::ReturnCode::ok)
+      s << " -> the hand answers E" << int(r.error) << " " << sdh2::to_string(r.error);
     out.push_back({t, "host>hand", s.str()});
   }
 }
@@ -104,9 +105,7 @@ void BusDecoder::replies_to_host(double t, std::vector<DecodedMessage>& out) {
         if (r.axis != sdh2::kAllAxes) s << "(" << int(r.axis) << ")";
         if (!r.text_view().empty()) s << "=" << r.text_view();
         break;
-      case sdh2::ReplyKind::error:
-        s << "E" << int(r.status) << " " << sdh2::to_string(r.status);
-        break;
+      case sdh2::ReplyKind::error: s << "E" << int(r.status) << " " << sdh2::to_string(r.status); break;
     }
     out.push_back({t, "hand>host", s.str()});
   }
@@ -130,7 +129,8 @@ void BusDecoder::tactile_packets(double t, bool to_host, std::vector<DecodedMess
     } else {
       s << dsacon::command_name(packet->command);
       if (to_host) {
-        if (payload.size() >= 2) s << " " << dsacon::error_code_name(static_cast<std::uint16_t>(payload[0] | payload[1] << 8));
+        if (payload.size() >= 2)
+          s << " " << dsacon::error_code_name(static_cast<std::uint16_t>(payload[0] | payload[1] << 8));
         if (command == dsacon::Command::controller_info) {
           if (const auto info = dsacon::decode_controller_info(payload)) {
             s << " serial " << info->serial_no << " sw " << info->sw_version << " status 0x" << std::hex
@@ -166,9 +166,10 @@ std::vector<std::string> BusDecoder::summary() const {
   a << "host>hand:    " << q.ascii_requests << " ascii and " << q.binary_requests << " binary requests, "
     << q.unknown_commands + q.malformed_requests + q.non_finite_requests << " refused, " << q.frames.garbage_bytes
     << " garbage bytes";
-  b << "hand>host:    " << r.ascii_replies << " ascii and " << r.binary_replies << " binary replies, " << r.error_replies
-    << " errors, " << r.debug_lines << " debug lines, " << r.malformed_lines + r.unknown_names + r.bad_number_lines
-    << " bad lines, " << r.frames.garbage_bytes << " garbage bytes";
+  b << "hand>host:    " << r.ascii_replies << " ascii and " << r.binary_replies << " binary replies, "
+    << r.error_replies << " errors, " << r.debug_lines << " debug lines, "
+    << r.malformed_lines + r.unknown_names + r.bad_number_lines << " bad lines, " << r.frames.garbage_bytes
+    << " garbage bytes";
   c << "host>tactile: " << tq.packets << " packets, " << tq.crc_errors << " CRC errors, " << tq.garbage_bytes
     << " garbage bytes";
   d << "tactile>host: " << tr.packets << " packets (" << tactile_frames_ << " frames, " << invalid_tactile_frames_

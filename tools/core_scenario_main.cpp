@@ -18,10 +18,11 @@ using namespace sdh::test;
 namespace {
 
 int usage() {
-  std::fprintf(stderr, "usage: sdh-core-scenario [--width MM] [--tilts DEG DEG] [--quiet]\n"
-                       "  --width MM        slab width between the pads (default 30)\n"
-                       "  --tilts DEG DEG   tilt of the face each finger meets, from vertical (default 3 -2)\n"
-                       "  --quiet           print the summary only\n");
+  std::fprintf(stderr,
+               "usage: sdh-core-scenario [--width MM] [--tilts DEG DEG] [--quiet]\n"
+               "  --width MM        slab width between the pads (default 30)\n"
+               "  --tilts DEG DEG   tilt of the face each finger meets, from vertical (default 3 -2)\n"
+               "  --quiet           print the summary only\n");
   return 2;
 }
 
@@ -60,15 +61,14 @@ int main(int argc, char** argv) {
   }
 
   const std::vector<Presses> session = {
-      {Command::close, 1},    {Command::turn_ccw, 100}, {Command::turn_cw, 200},
-      {Command::turn_ccw, 1}, {Command::turn_cw, 1},    {Command::turn_ccw, 1},
-      {Command::turn_cw, 1},  {Command::open, 1},
+      {Command::close, 1},   {Command::turn_ccw, 100}, {Command::turn_cw, 200}, {Command::turn_ccw, 1},
+      {Command::turn_cw, 1}, {Command::turn_ccw, 1},   {Command::turn_cw, 1},   {Command::open, 1},
   };
   std::printf("sdh-core-scenario: slab %.1f mm wide, faces tilted %.1f° and %.1f°, 100 Hz\n", object.width_mm,
               rad_to_deg(object.face_tilt_rad[0]), rad_to_deg(object.face_tilt_rad[1]));
   std::printf("session: close, ccw x100, cw x200, ccw cw ccw cw, open\n\n");
-  std::printf("%6s %8s %-9s %-8s %-15s %-16s %8s %8s %7s\n", "step", "time_s", "last_key", "state",
-              "event", "refusal", "phi_deg", "true_deg", "F_N");
+  std::printf("%6s %8s %-9s %-8s %-15s %-16s %8s %8s %7s\n", "step", "time_s", "last_key", "state", "event", "refusal",
+              "phi_deg", "true_deg", "F_N");
 
   Refusal last_refusal = Refusal::none;
   Command last_key = Command::none;
@@ -90,9 +90,9 @@ int main(int argc, char** argv) {
       print = o.event != Event::none && o.event != Event::move_done;
     }
     if (print && !quiet) {
-      std::printf("%6d %8.2f %-9s %-8s %-15s %-16s %8.3f %8.3f %7.2f\n", st.step, st.step * tick_s,
-                  to_string(last_key), to_string(o.state), to_string(o.event), to_string(o.refusal),
-                  rad_to_deg(o.orientation_rad), rad_to_deg(st.true_orientation_rad), o.grasp_force_n);
+      std::printf("%6d %8.2f %-9s %-8s %-15s %-16s %8.3f %8.3f %7.2f\n", st.step, st.step * tick_s, to_string(last_key),
+                  to_string(o.state), to_string(o.event), to_string(o.refusal), rad_to_deg(o.orientation_rad),
+                  rad_to_deg(st.true_orientation_rad), o.grasp_force_n);
     }
   });
 

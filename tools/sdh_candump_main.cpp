@@ -124,8 +124,7 @@ struct Arguments {
 std::optional<Arguments> parse_arguments(int argc, char** argv, int& status) {
   Arguments a;
   std::string joint_ids, tactile_ids;
-  CLI::App app{"What the SDH2's CAN bus says, as protocol messages: a candump -L log, or live traffic.",
-               "sdh-candump"};
+  CLI::App app{"What the SDH2's CAN bus says, as protocol messages: a candump -L log, or live traffic.", "sdh-candump"};
   app.set_version_flag("--version", std::string("sdh-candump ") + kVersion, "print the version and exit");
   const auto ids_check = [](std::string& text) {
     link::CanStreamIds ids{};

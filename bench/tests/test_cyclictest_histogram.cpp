@@ -88,8 +88,7 @@ TEST_CASE("cyclictest with more overflows than it lists: the 'others' note is a 
 }
 
 TEST_CASE("cyclictest output: bins, overflows at the maximum, comments skipped") {
-  const CyclictestParse parsed =
-      parse_cyclictest_histogram(small_histogram("# a note cyclictest may add\n\n"));
+  const CyclictestParse parsed = parse_cyclictest_histogram(small_histogram("# a note cyclictest may add\n\n"));
   REQUIRE(parsed.histogram);
   const sdh::rt::LatencyHistogram& h = parsed.histogram->latency;
   CHECK(h.count() == 5);

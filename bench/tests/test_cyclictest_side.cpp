@@ -56,10 +56,9 @@ TEST_CASE("cyclictest not installed: the problem says so and where it comes from
   ::setenv("PATH", "/nonexistent", 1);
   CyclictestSide side(unprivileged(1));
   ::setenv("PATH", path.c_str(), 1);
-  CHECK(
-      side.problem() ==
-      "cannot start cyclictest: posix_spawnp: No such file or directory (cyclictest is in Debian's rt-tests; "
-      "scripts/install-deps installs it)");
+  CHECK(side.problem() ==
+        "cannot start cyclictest: posix_spawnp: No such file or directory (cyclictest is in Debian's rt-tests; "
+        "scripts/install-deps installs it)");
   side.wait_until_measuring(kGenerous_ms);
   side.finish(false, kGenerous_ms);
   CHECK_FALSE(side.histogram());

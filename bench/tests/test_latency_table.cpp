@@ -64,9 +64,8 @@ TEST_CASE("latency table: a percentile never reads above the maximum rounded up 
   // The loop's own: 7.3 µs in bin 7, upper edge 8 µs, which is also the maximum rounded up.
   sdh::rt::LatencyHistogram fraction;
   for (int i = 0; i < 10; ++i) fraction.record(7'300);
-  const std::string table =
-      format_latency_table({{"cyclictest", &whole_us, std::nullopt, std::nullopt, std::nullopt},
-                            {"loop", &fraction, std::nullopt, std::nullopt, std::nullopt}});
+  const std::string table = format_latency_table({{"cyclictest", &whole_us, std::nullopt, std::nullopt, std::nullopt},
+                                                  {"loop", &fraction, std::nullopt, std::nullopt, std::nullopt}});
   CHECK(row(table, "p50 µs") == Cells{"1675", "8"});
   CHECK(row(table, "max µs") == Cells{"1675.0", "7.3"});
   CHECK(row(table, "SCHED_FIFO") == Cells{"-", "-"});

@@ -47,8 +47,7 @@ TEST_CASE("loop latency options refuse what cannot be measured, naming the optio
   CHECK(error_of({"--priority", "100"}) == "bad value for --priority: '100' (expected 1-99)");
   CHECK(error_of({"--cpu", "-1"}) == "bad value for --cpu: '-1' (expected a CPU number)");
   CHECK(error_of({"--seconds", "2.5"}) == "bad value for --seconds: '2.5' (expected 1-86400 whole seconds)");
-  CHECK(error_of({"--realtime", "always"}) ==
-        "bad value for --realtime: 'always' (expected enforce, warn or ignore)");
+  CHECK(error_of({"--realtime", "always"}) == "bad value for --realtime: 'always' (expected enforce, warn or ignore)");
   CHECK(error_of({"--bogus", "1"}) == "unknown option --bogus");
   // --help is no error: no options and no message.
   const ParsedLoopLatencyOptions help = parse_loop_latency_options({"--help"});
@@ -64,10 +63,10 @@ TEST_CASE("cyclictest runs one thread with the loop's period, priority, duration
   o.priority = 70;
   o.cpu = 1;
   o.seconds = 12;
-  CHECK(cyclictest_command(o, 500) == Args{"cyclictest", "-q", "-t", "1", "-i", "1000", "-D", "12", "-h",
-                                           "500", "-p", "70", "-m", "-a", "1"});
+  CHECK(cyclictest_command(o, 500) ==
+        Args{"cyclictest", "-q", "-t", "1", "-i", "1000", "-D", "12", "-h", "500", "-p", "70", "-m", "-a", "1"});
   // ignore: the loop stays SCHED_OTHER and unlocked, so does cyclictest.
   o.realtime = RealtimeMode::ignore;
-  CHECK(cyclictest_command(o, 500) == Args{"cyclictest", "-q", "-t", "1", "-i", "1000", "-D", "12", "-h",
-                                           "500", "--policy=other", "-a", "1"});
+  CHECK(cyclictest_command(o, 500) ==
+        Args{"cyclictest", "-q", "-t", "1", "-i", "1000", "-D", "12", "-h", "500", "--policy=other", "-a", "1"});
 }

@@ -53,8 +53,7 @@ bool each_attribute(Bytes area, const char* where, std::string& error, Take&& ta
               " are left";
       return false;
     }
-    take(attribute.rta_type & NLA_TYPE_MASK,
-         area.subspan(offset + RTA_LENGTH(0), attribute.rta_len - RTA_LENGTH(0)));
+    take(attribute.rta_type & NLA_TYPE_MASK, area.subspan(offset + RTA_LENGTH(0), attribute.rta_len - RTA_LENGTH(0)));
     offset += RTA_ALIGN(attribute.rta_len);
     if (offset > area.size()) break;  // the last attribute's padding may be left out
   }
@@ -94,8 +93,7 @@ ParsedLinkInfo parse_link_reply(Bytes bytes) {
     if (body.size() < sizeof(nlmsgerr)) return {std::nullopt, "truncated netlink error message"};
     const int error_number = -read_as<nlmsgerr>(body).error;
     if (error_number == 0) return {std::nullopt, "an acknowledgement where the link was expected"};
-    return {std::nullopt, std::string("the kernel refused the request: ") + std::strerror(error_number),
-            error_number};
+    return {std::nullopt, std::string("the kernel refused the request: ") + std::strerror(error_number), error_number};
   }
   if (header.nlmsg_type != RTM_NEWLINK) {
     return {std::nullopt, "netlink message of type " + std::to_string(header.nlmsg_type) + ", not RTM_NEWLINK"};
@@ -106,18 +104,18 @@ ParsedLinkInfo parse_link_reply(Bytes bytes) {
   info.up = (read_as<ifinfomsg>(body).ifi_flags & IFF_UP) != 0;
   std::string error;
   Bytes can_data;
-  const bool ok = each_attribute(body.subspan(NLMSG_ALIGN(sizeof(ifinfomsg))), "RTM_NEWLINK", error,
-                                 [&](unsigned type, Bytes payload) {
-    if (type == IFLA_IFNAME) {
-      info.name = text_of(payload);
-    } else if (type == IFLA_LINKINFO) {
-      // A malformed nested attribute leaves `error` set, which refuses the whole reply below.
-      each_attribute(payload, "IFLA_LINKINFO", error, [&](unsigned inner, Bytes inner_payload) {
-        if (inner == IFLA_INFO_KIND) info.kind = text_of(inner_payload);
-        if (inner == IFLA_INFO_DATA) can_data = inner_payload;
+  const bool ok = each_attribute(
+      body.subspan(NLMSG_ALIGN(sizeof(ifinfomsg))), "RTM_NEWLINK", error, [&](unsigned type, Bytes payload) {
+        if (type == IFLA_IFNAME) {
+          info.name = text_of(payload);
+        } else if (type == IFLA_LINKINFO) {
+          // A malformed nested attribute leaves `error` set, which refuses the whole reply below.
+          each_attribute(payload, "IFLA_LINKINFO", error, [&](unsigned inner, Bytes inner_payload) {
+            if (inner == IFLA_INFO_KIND) info.kind = text_of(inner_payload);
+            if (inner == IFLA_INFO_DATA) can_data = inner_payload;
+          });
+        }
       });
-    }
-  });
   if (!ok || !error.empty()) return {std::nullopt, error};
   // IFLA_INFO_DATA's attributes are numbered per kind: they are the CAN ones only on a "can" link.
   if (info.kind == "can" && !take_can_data(can_data, info, error)) return {std::nullopt, error};

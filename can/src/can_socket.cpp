@@ -46,8 +46,8 @@ std::string can_socket_refused_message(const std::string& interface, int error) 
   if (error != EAFNOSUPPORT) {
     return system_error("CAN interface " + interface + ": cannot open a raw CAN socket", error);
   }
-  return "CAN interface " + interface + ": this kernel has no CAN support (a raw CAN socket: " +
-         std::strerror(error) + "): load it with `sudo modprobe -a can_raw" + (is_virtual(interface) ? " vcan" : "") +
+  return "CAN interface " + interface + ": this kernel has no CAN support (a raw CAN socket: " + std::strerror(error) +
+         "): load it with `sudo modprobe -a can_raw" + (is_virtual(interface) ? " vcan" : "") +
          "` (`lsmod | grep can` shows what is loaded); a kernel built without CAN (CONFIG_CAN_RAW), as in some "
          "containers and virtual machines, cannot reach a CAN bus at all: run on the hand's PC, or reach the "
          "emulator on TCP. See the README's Bring-up checklist";

@@ -178,7 +178,8 @@ void Client::on_reply(std::span<const std::uint8_t> payload, double now_s) {
       if (const std::optional<ControllerInfo> info = decode_controller_info(payload)) {
         controller_info_ = *info;
         state_ = ClientState::querying_sensor;
-        send_request(request_sensor_info(), Command::sensor_info, now_s, config_.reply_timeout_s, config_.reply_retries);
+        send_request(request_sensor_info(), Command::sensor_info, now_s, config_.reply_timeout_s,
+                     config_.reply_retries);
         return;
       }
       break;
@@ -222,8 +223,7 @@ void Client::on_reply(std::span<const std::uint8_t> payload, double now_s) {
       return;
     case ClientState::flushing:
     case ClientState::streaming:
-    case ClientState::failed:
-      return;  // awaiting_reply() kept these out
+    case ClientState::failed: return;  // awaiting_reply() kept these out
   }
   ++counters_.bad_replies;
   attempt_failed(now_s, ClientFailure::bad_reply);
@@ -251,7 +251,8 @@ void Client::poll(double now_s, link::ByteChannel& channel) {
     // Drop whatever partial packet the parser was holding from before the flush.
     parser_.reset();
     state_ = ClientState::querying_controller;
-    send_request(request_controller_info(), Command::controller_info, now_s, config_.reply_timeout_s, config_.reply_retries);
+    send_request(request_controller_info(), Command::controller_info, now_s, config_.reply_timeout_s,
+                 config_.reply_retries);
   } else if (awaiting_reply() && now_s >= reply_deadline_s_) {
     // The reply may sit behind a damaged packet whose declared length never came: give that up
     // first, so that a reply already here is not asked for twice.

@@ -39,8 +39,9 @@ RequestPacket request_read_threshold(std::uint8_t matrix) {
 
 RequestPacket request_configure_acquisition(const AcquisitionConfig& config) {
   std::array<std::uint8_t, 3> payload{};
-  payload[0] = static_cast<std::uint8_t>((config.acquire ? kAcquireOn : 0) | (config.single_shot ? kAcquireSingleShot : 0) |
-                                         (config.rle ? kAcquireRle : 0));
+  payload[0] =
+      static_cast<std::uint8_t>((config.acquire ? kAcquireOn : 0) | (config.single_shot ? kAcquireSingleShot : 0) |
+                                (config.rle ? kAcquireRle : 0));
   put_u16(payload, 1, config.rate);
   return make_request(Command::configure_acquisition, payload);
 }
@@ -50,7 +51,8 @@ RequestPacket request_stop_acquisition() {
 }
 
 std::uint8_t setting_flags_byte(const SettingFlags& flags) {
-  return static_cast<std::uint8_t>((flags.persistent ? kSettingPersistent : 0) | (flags.all_matrices ? kSettingAllMatrices : 0) |
+  return static_cast<std::uint8_t>((flags.persistent ? kSettingPersistent : 0) |
+                                   (flags.all_matrices ? kSettingAllMatrices : 0) |
                                    (flags.reset_to_factory ? kSettingResetToFactory : 0));
 }
 

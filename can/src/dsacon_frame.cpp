@@ -7,9 +7,12 @@ namespace sdh::dsacon {
 namespace {
 
 constexpr std::array<MatrixSize, kMaxMatrices> kSdh2Matrices{{
-    {kPadCols, kProximalRows}, {kPadCols, kDistalRows},
-    {kPadCols, kProximalRows}, {kPadCols, kDistalRows},
-    {kPadCols, kProximalRows}, {kPadCols, kDistalRows},
+    {kPadCols, kProximalRows},
+    {kPadCols, kDistalRows},
+    {kPadCols, kProximalRows},
+    {kPadCols, kDistalRows},
+    {kPadCols, kProximalRows},
+    {kPadCols, kDistalRows},
 }};
 
 // Calls emit(value, count) for each RLE unit of `texels`: maximal runs, split at kMaxRleRun.
@@ -60,7 +63,8 @@ bool SensorLayout::assign(std::span<const MatrixSize> matrices) {
 std::span<const std::uint16_t> matrix_texels(const TactileFrame& frame, const SensorLayout& layout, std::size_t m) {
   if (m >= layout.matrix_count()) return {};
   const MatrixSize size = layout.size(m);
-  return std::span<const std::uint16_t>(frame.texels).subspan(layout.texel_offset(m), std::size_t{size.cells_x} * size.cells_y);
+  return std::span<const std::uint16_t>(frame.texels)
+      .subspan(layout.texel_offset(m), std::size_t{size.cells_x} * size.cells_y);
 }
 
 const char* frame_error_name(FrameError error) {
@@ -92,7 +96,8 @@ FrameError decode_frame(std::span<const std::uint8_t> payload, const SensorLayou
       const std::uint16_t unit = get_u16(data, at);
       const std::size_t count = unit >> 12;
       if (count > texel_count - decoded) return FrameError::rle_too_many_texels;
-      for (std::size_t i = 0; i < count; ++i) out.texels[decoded + i] = static_cast<std::uint16_t>(unit & kMaxFrameTexelValue);
+      for (std::size_t i = 0; i < count; ++i)
+        out.texels[decoded + i] = static_cast<std::uint16_t>(unit & kMaxFrameTexelValue);
       decoded += count;
     }
     if (decoded != texel_count) return FrameError::rle_too_few_texels;

@@ -26,8 +26,8 @@ std::size_t PacketParser::push(std::span<const std::uint8_t> bytes) {
   if (begin_ > 0) {
     // Only a partial candidate (or a preamble prefix) remains: move it to the front so that
     // a whole packet fits behind it.
-    std::copy(buffer_.begin() + static_cast<std::ptrdiff_t>(begin_), buffer_.begin() + static_cast<std::ptrdiff_t>(end_),
-              buffer_.begin());
+    std::copy(buffer_.begin() + static_cast<std::ptrdiff_t>(begin_),
+              buffer_.begin() + static_cast<std::ptrdiff_t>(end_), buffer_.begin());
     end_ -= begin_;
     begin_ = 0;
   }

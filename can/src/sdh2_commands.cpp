@@ -9,13 +9,50 @@ namespace {
 
 // Indexed by code − kFirstCommandCode, in the firmware's order.
 constexpr std::array<const char*, kLastCommandCode - kFirstCommandCode + 1> kCommandNames{
-    "v",        "vel",      "rvel",     "pos",          "state",     "p",        "a",
-    "m",        "stop",     "vp",       "con",          "tpap",      "tvav",     "vlim",
-    "alim",     "pos_save", "ref",      "temp",         "id",        "sn",       "ver",
-    "ver_date", "soc",      "soc_date", "numaxis",      "p_min",     "p_max",    "p_offset",
-    "get_duration",         "igrip",    "ihold",        "selgrip",   "grip",     "pid",
-    "kv",       "ilim",     "power",    "demo",         "user_errors",           "terminal",
-    "debug",    "use_fixed_length",     "change_rs232", "change_channel",
+    "v",
+    "vel",
+    "rvel",
+    "pos",
+    "state",
+    "p",
+    "a",
+    "m",
+    "stop",
+    "vp",
+    "con",
+    "tpap",
+    "tvav",
+    "vlim",
+    "alim",
+    "pos_save",
+    "ref",
+    "temp",
+    "id",
+    "sn",
+    "ver",
+    "ver_date",
+    "soc",
+    "soc_date",
+    "numaxis",
+    "p_min",
+    "p_max",
+    "p_offset",
+    "get_duration",
+    "igrip",
+    "ihold",
+    "selgrip",
+    "grip",
+    "pid",
+    "kv",
+    "ilim",
+    "power",
+    "demo",
+    "user_errors",
+    "terminal",
+    "debug",
+    "use_fixed_length",
+    "change_rs232",
+    "change_channel",
 };
 
 constexpr std::array<const char*, kReturnCodeCount> kReturnCodeNames{
@@ -78,10 +115,8 @@ bool has_binary_form(Command command) {
     case Command::tpap:
     case Command::tvav:
     case Command::ilim:
-    case Command::power:
-      return true;
-    default:
-      return false;
+    case Command::power: return true;
+    default: return false;
   }
 }
 
@@ -92,10 +127,8 @@ bool has_text_reply(Command command) {
     case Command::soc:
     case Command::soc_date:
     case Command::id:
-    case Command::sn:
-      return true;
-    default:
-      return false;
+    case Command::sn: return true;
+    default: return false;
   }
 }
 

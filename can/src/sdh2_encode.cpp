@@ -69,8 +69,7 @@ std::size_t encode_ascii_axis_read(std::span<std::uint8_t> out, Command command,
   return w.written();
 }
 
-std::size_t encode_ascii_axis_write(std::span<std::uint8_t> out, Command command, std::uint8_t axis,
-                                    double value) {
+std::size_t encode_ascii_axis_write(std::span<std::uint8_t> out, Command command, std::uint8_t axis, double value) {
   if (!valid(command) || axis >= kAxisCount) return 0;
   TextWriter w(out);
   w.put(to_string(command));

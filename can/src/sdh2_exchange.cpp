@@ -162,8 +162,9 @@ void Exchange::dispatch(const Reply& reply, double now_s, std::optional<Result>&
     ++counters_.unexpected_replies;
     return;
   }
-  const bool crc_refusal = reply.status == ReturnCode::crc_error &&
-                           (reply.kind == ReplyKind::error || (reply.kind == ReplyKind::binary && is_reply_to_current(reply)));
+  const bool crc_refusal =
+      reply.status == ReturnCode::crc_error &&
+      (reply.kind == ReplyKind::error || (reply.kind == ReplyKind::binary && is_reply_to_current(reply)));
   if (crc_refusal) {
     // The hand heard something else than was sent: a transmission error, retried as a lost reply.
     ++counters_.crc_refusals;
@@ -208,8 +209,7 @@ bool Exchange::is_reply_to_current(const Reply& reply) const {
   return reply.kind == ReplyKind::ascii && reply.axis == current_.axis;
 }
 
-void Exchange::finish(Outcome outcome, ReturnCode firmware_code, const Reply& reply,
-                      std::optional<Result>& result) {
+void Exchange::finish(Outcome outcome, ReturnCode firmware_code, const Reply& reply, std::optional<Result>& result) {
   result = Result{current_.tag, current_.command, outcome, firmware_code, attempts_, reply};
   if (outcome == Outcome::completed) ++counters_.completed;
   if (outcome == Outcome::firmware_error) ++counters_.firmware_errors;

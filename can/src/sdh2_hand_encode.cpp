@@ -55,8 +55,7 @@ std::size_t encode_ascii_reply(std::span<std::uint8_t> out, Command command, std
   return w.written();
 }
 
-std::size_t encode_ascii_axis_reply(std::span<std::uint8_t> out, Command command, std::uint8_t axis,
-                                    double value) {
+std::size_t encode_ascii_axis_reply(std::span<std::uint8_t> out, Command command, std::uint8_t axis, double value) {
   if (!valid(command) || axis >= kAxisCount) return 0;
   TextWriter w(out);
   w.put_upper(to_string(command));

@@ -44,9 +44,8 @@ bool RequestParser::read_line(std::string_view line, ReceivedRequest& request) {
   if (parts->has_axis) {
     const std::optional<std::uint8_t> axis = parse_axis(parts->axis_text);
     if (!axis) {
-      const bool all_digits = !parts->axis_text.empty() &&
-                              std::all_of(parts->axis_text.begin(), parts->axis_text.end(),
-                                          [](char c) { return c >= '0' && c <= '9'; });
+      const bool all_digits = !parts->axis_text.empty() && std::all_of(parts->axis_text.begin(), parts->axis_text.end(),
+                                                                       [](char c) { return c >= '0' && c <= '9'; });
       refuse(request, all_digits ? ReturnCode::index_out_of_bounds : ReturnCode::cmd_format_error);
       return true;
     }

@@ -41,8 +41,8 @@ void TextWriter::put_number(double value) {
     return;
   }
   std::array<char, 32> digits{};
-  const auto [end, error] = std::to_chars(digits.data(), digits.data() + digits.size(), value,
-                                          std::chars_format::fixed, kWrittenDecimals);
+  const auto [end, error] =
+      std::to_chars(digits.data(), digits.data() + digits.size(), value, std::chars_format::fixed, kWrittenDecimals);
   if (error != std::errc{}) {
     ok_ = false;
     return;
@@ -129,8 +129,7 @@ std::optional<CommandLine> split_command_line(std::string_view line, bool upper_
 }
 
 std::optional<std::uint8_t> parse_axis(std::string_view digits) {
-  if (digits.size() != 1 || digits[0] < '0' || digits[0] >= static_cast<char>('0' + kAxisCount))
-    return std::nullopt;
+  if (digits.size() != 1 || digits[0] < '0' || digits[0] >= static_cast<char>('0' + kAxisCount)) return std::nullopt;
   return static_cast<std::uint8_t>(digits[0] - '0');
 }
 

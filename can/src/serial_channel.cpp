@@ -59,8 +59,8 @@ std::string SerialByteChannel::supported_bauds() {
 
 SerialByteChannel::Opened SerialByteChannel::open(const std::string& device, std::uint32_t baud, Timing timing) {
   if (!supports_baud(baud)) {
-    return {std::nullopt, "serial " + device + ": " + std::to_string(baud) + " baud is not supported (" +
-                              supported_bauds() + ")"};
+    return {std::nullopt,
+            "serial " + device + ": " + std::to_string(baud) + " baud is not supported (" + supported_bauds() + ")"};
   }
   SerialByteChannel channel(device, baud, timing);
   const double now_s = monotonic_s();
@@ -92,9 +92,7 @@ SerialByteChannel::~SerialByteChannel() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::size_t SerialByteChannel::send(std::span<const std::uint8_t> bytes) {
-  return connected() ? tx_.push(bytes) : 0;
-}
+std::size_t SerialByteChannel::send(std::span<const std::uint8_t> bytes) { return connected() ? tx_.push(bytes) : 0; }
 
 void SerialByteChannel::service() {
   const double now_s = monotonic_s();

@@ -10,13 +10,13 @@ namespace sdh {
 
 /// The seven states of the paper's Fig. 2.
 enum class State : std::uint8_t {
-  init = 0,       ///< no object held; waiting for close
-  close = 1,      ///< closing until both pads feel the desired force
-  open = 2,       ///< opening to the open pose, releasing whatever is held
-  grasp = 3,      ///< object held, force regulated, waiting for a command
-  turn_cw = 4,    ///< computing the next clockwise step
-  turn_ccw = 5,   ///< computing the next counter-clockwise step
-  move = 6,       ///< executing a computed step
+  init = 0,      ///< no object held; waiting for close
+  close = 1,     ///< closing until both pads feel the desired force
+  open = 2,      ///< opening to the open pose, releasing whatever is held
+  grasp = 3,     ///< object held, force regulated, waiting for a command
+  turn_cw = 4,   ///< computing the next clockwise step
+  turn_ccw = 5,  ///< computing the next counter-clockwise step
+  move = 6,      ///< executing a computed step
 };
 
 /// The operator's four keys, and "nothing this step".

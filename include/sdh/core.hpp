@@ -19,11 +19,11 @@
 namespace sdh {
 
 struct Inputs {
-  double time_s = 0.0;           ///< monotonic time of this step; any origin
-  OpposedJoints joints{};        ///< measured joint angles, planar model (see sdh_axes.hpp)
-  double joints_age_s = 0.0;     ///< how old `joints` is at time_s
+  double time_s = 0.0;                       ///< monotonic time of this step; any origin
+  OpposedJoints joints{};                    ///< measured joint angles, planar model (see sdh_axes.hpp)
+  double joints_age_s = 0.0;                 ///< how old `joints` is at time_s
   std::array<Contact, kFingers> contacts{};  ///< fingertip pads of finger 0 and finger 1
-  double tactile_age_s = 0.0;    ///< how old `contacts` is at time_s
+  double tactile_age_s = 0.0;                ///< how old `contacts` is at time_s
   Command command = Command::none;
   /// The latest targets have not reached the hand yet: a slow link, or a hand still carrying out
   /// its last move, makes them wait (on the SDH2 until `p` and then `m` are answered). Until
@@ -40,27 +40,27 @@ struct Inputs {
 
 struct Outputs {
   State state = State::init;
-  OpposedJoints targets{};       ///< joint targets to hold or move to
-  bool targets_changed = false;  ///< true when `targets` differ from the previous step's
+  OpposedJoints targets{};          ///< joint targets to hold or move to
+  bool targets_changed = false;     ///< true when `targets` differ from the previous step's
   Command command = Command::none;  ///< the command this step received
   Refusal refusal = Refusal::none;  ///< why this step's command or computed turn was not done
   Event event = Event::none;
 
-  bool inputs_fresh = false;  ///< readings were recent and finite
-  bool both_contacts = false; ///< both fingertip pads feel contact (and inputs are fresh)
+  bool inputs_fresh = false;   ///< readings were recent and finite
+  bool both_contacts = false;  ///< both fingertip pads feel contact (and inputs are fresh)
   std::array<Vec2, kFingers> contact_points_mm{Vec2::Zero(), Vec2::Zero()};  ///< P1, P2 in Σ_O
-  double grasp_force_n = 0.0;       ///< F_k (eq 15)
-  double contact_distance_mm = 0.0; ///< d_k (eq 18)
-  bool force_signal = false;        ///< S_F: F_k > F_d
-  FrictionCheck current_friction{}; ///< of the measured configuration
+  double grasp_force_n = 0.0;                                                ///< F_k (eq 15)
+  double contact_distance_mm = 0.0;                                          ///< d_k (eq 18)
+  bool force_signal = false;                                                 ///< S_F: F_k > F_d
+  FrictionCheck current_friction{};                                          ///< of the measured configuration
   /// S_G of the turn computed this step; empty when none got that far (no turn asked for, or
   /// refused before: stale readings, no contact, out of reach).
   std::optional<FrictionCheck> planned_friction;
 
-  bool grasp_established = false;  ///< an orientation reference exists
-  double orientation_rad = 0.0;    ///< φ: last estimate since the grasp, cw negative
-  double contact_segment_rad = 0.0; ///< the paper's φ: the contact segment's turn since the grasp
-  double squeeze_mm = 0.0;         ///< how far the targets sit inside the object
+  bool grasp_established = false;    ///< an orientation reference exists
+  double orientation_rad = 0.0;      ///< φ: last estimate since the grasp, cw negative
+  double contact_segment_rad = 0.0;  ///< the paper's φ: the contact segment's turn since the grasp
+  double squeeze_mm = 0.0;           ///< how far the targets sit inside the object
   /// Each pad's contact along its surface from the joint end (c_x), as measured; 0 without one.
   std::array<double, kFingers> contact_along_mm{};
 
@@ -154,7 +154,7 @@ class Core {
   /// How far each contact rolled along its pad in the last turn step, per counter-clockwise step.
   std::array<double, kFingers> rolling_mm_per_step_{};
   std::array<double, kFingers> along_at_turn_mm_{};  ///< where the contacts were when it began
-  double turn_sense_ = 1.0;                           ///< +1 counter-clockwise, −1 clockwise
+  double turn_sense_ = 1.0;                          ///< +1 counter-clockwise, −1 clockwise
   double last_regulation_s_ = 0.0;
   /// A tactile frame shows the grasp as it is only when taken at or after this: the end of the
   /// last move, or the last force adjustment plus settle_time_s.
@@ -175,15 +175,15 @@ class Core {
   bool have_still_frame_ = false;
 
   SlipDetector slip_detector_;
-  double last_frame_s_ = -1e300;   ///< when the last tactile frame the detector saw was taken
-  OpposedJoints slip_joints_{};    ///< the joints the contacts are watched at; moved, they start afresh
-  bool have_rolling_ = false;      ///< rolling_mm_per_step_ was measured on a step of this grasp
+  double last_frame_s_ = -1e300;  ///< when the last tactile frame the detector saw was taken
+  OpposedJoints slip_joints_{};   ///< the joints the contacts are watched at; moved, they start afresh
+  bool have_rolling_ = false;     ///< rolling_mm_per_step_ was measured on a step of this grasp
   double grip_raise_n_ = 0.0;
-  bool squeeze_now_ = false;       ///< a slip asks for the force regulation without waiting
+  bool squeeze_now_ = false;  ///< a slip asks for the force regulation without waiting
   double slip_quiet_until_s_ = -1e300;
-  double slip_sense_ = 0.0;        ///< the sense turns are refused in after a slip; 0 both
-  bool loosened_for_turn_ = false; ///< the pending turn loosened the grip; it waits for the watch
-  bool step_squeezed_ = false;     ///< the step being made squeezed too
+  double slip_sense_ = 0.0;         ///< the sense turns are refused in after a slip; 0 both
+  bool loosened_for_turn_ = false;  ///< the pending turn loosened the grip; it waits for the watch
+  bool step_squeezed_ = false;      ///< the step being made squeezed too
   double uncertainty_rad_ = 0.0;
 };
 

@@ -27,7 +27,6 @@ FrictionCheck check_friction(const std::array<Vec2, 2>& contact, const std::arra
 /// the triangle (C_i, P_i, P_j). The printed equations also subtract the distal joint angle,
 /// which cannot appear: the triangle and the pad both live in Σt. Eq (25): the contact holds
 /// when π/2 − α < ω < π/2 + α. Used to cross-check check_friction().
-double flat_contact_omega(const VirtualLink& link, double distal_joint_to_other_contact_mm,
-                          double contact_distance_mm);
+double flat_contact_omega(const VirtualLink& link, double distal_joint_to_other_contact_mm, double contact_distance_mm);
 
 }  // namespace sdh

@@ -25,23 +25,23 @@ constexpr double rad_to_deg(double rad) { return rad * 180.0 / std::numbers::pi;
 
 /// Side profile of the fingertip pad in Σt (paper Fig. 4b): a flat part followed by an arc.
 struct FingertipPadShape {
-  double flat_start_x_mm = 17.5;   ///< where texel row 1 begins, measured along Σt's x axis
-  double flat_y_mm = 15.0;         ///< height of the flat part above the distal link axis
-  double flat_length_mm = 16.0;    ///< texel rows 1–5
+  double flat_start_x_mm = 17.5;  ///< where texel row 1 begins, measured along Σt's x axis
+  double flat_y_mm = 15.0;        ///< height of the flat part above the distal link axis
+  double flat_length_mm = 16.0;   ///< texel rows 1–5
   double arc_radius_mm = 60.0;
   Vec2 arc_center_mm{33.5, -45.0};  ///< K; the arc joins the flat part tangentially at x = 33.5
-  double arc_length_mm = 28.2;     ///< texel rows 6–13
+  double arc_length_mm = 28.2;      ///< texel rows 6–13
 
   double surface_length_mm() const { return flat_length_mm + arc_length_mm; }
 };
 
 /// Texel grid of one DSA 9205 matrix as the DSACON32m reports it: texel index = row·cols + col.
 struct PadLayout {
-  int rows = 13;            ///< along the finger
-  int cols = 6;             ///< across the finger
-  double pitch_mm = 3.4;    ///< texel size both ways: 44.2 mm / 13 rows, 20.4 mm / 6 columns
-  bool row0_at_tip = false; ///< true when row 0 is the row farthest from the joint
-  int narrow_rows = 0;      ///< rows at the tip end where only the central `narrow_cols` exist
+  int rows = 13;             ///< along the finger
+  int cols = 6;              ///< across the finger
+  double pitch_mm = 3.4;     ///< texel size both ways: 44.2 mm / 13 rows, 20.4 mm / 6 columns
+  bool row0_at_tip = false;  ///< true when row 0 is the row farthest from the joint
+  int narrow_rows = 0;       ///< rows at the tip end where only the central `narrow_cols` exist
   int narrow_cols = 4;
 
   int texel_count() const { return rows * cols; }

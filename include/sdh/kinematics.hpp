@@ -65,8 +65,7 @@ Vec2 tip_point_to_world(const FingerPose& pose, const Vec2& tip_point_mm);
 Vec2 tip_direction_to_world(const FingerPose& pose, const Vec2& tip_direction);
 
 /// The contact point in Σ_O for joints `q` and the contact's virtual link.
-Vec2 forward_contact(const HandGeometry& hand, int finger, const FingerJoints& q,
-                     const VirtualLink& link);
+Vec2 forward_contact(const HandGeometry& hand, int finger, const FingerJoints& q, const VirtualLink& link);
 
 enum class IkStatus : std::uint8_t {
   ok = 0,
@@ -81,8 +80,7 @@ struct IkSolution {
 
 /// Joint angles that put the pad point at the end of `link` onto `target_mm` (Σ_O). Targets
 /// that cannot be reached within the limits are reported as such; nothing is clamped.
-IkSolution inverse_contact(const HandGeometry& hand, int finger, const Vec2& target_mm,
-                           const VirtualLink& link);
+IkSolution inverse_contact(const HandGeometry& hand, int finger, const Vec2& target_mm, const VirtualLink& link);
 
 bool within_joint_limits(const HandGeometry& hand, const FingerJoints& q);
 

@@ -56,10 +56,10 @@ struct SlipParams {
 /// One detection, with its evidence.
 struct SlipReport {
   SlipKind kind = SlipKind::none;
-  int pad = -1;                ///< the pad that moved farthest: 0 or 1 (finger 0, finger 2)
-  double distance_mm = 0.0;    ///< how far its contact moved on the pad (force_drop: 0)
-  double speed_mm_s = 0.0;     ///< distance over the time since the contacts began to move
-  double force_drop_n = 0.0;   ///< how far the grasp force fell in that time
+  int pad = -1;                      ///< the pad that moved farthest: 0 or 1 (finger 0, finger 2)
+  double distance_mm = 0.0;          ///< how far its contact moved on the pad (force_drop: 0)
+  double speed_mm_s = 0.0;           ///< distance over the time since the contacts began to move
+  double force_drop_n = 0.0;         ///< how far the grasp force fell in that time
   std::array<double, 2> along_mm{};  ///< each contact's motion along its pad (towards the tip +)
 
   bool detected() const { return kind != SlipKind::none; }

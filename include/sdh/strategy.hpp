@@ -13,9 +13,9 @@ namespace sdh {
 inline double grasp_force(double force_1_n, double force_2_n) { return 0.5 * (force_1_n + force_2_n); }
 
 struct ForceBand {
-  double min_n;          ///< F_min
-  double max_n;          ///< F_max
-  double step_mm;        ///< λ: how far the distance shrinks at or below F_min
+  double min_n;    ///< F_min
+  double max_n;    ///< F_max
+  double step_mm;  ///< λ: how far the distance shrinks at or below F_min
   /// How far it grows at or above F_max: a fraction of λ, because releasing is the direction that
   /// drops the object. Near a pad's joint end the grip is stiff (about 3 N per mm on the
   /// emulator), and a whole λ there took a grasp from just above F_max to well below F_min.
@@ -34,7 +34,6 @@ double segment_angle(const Vec2& p1, const Vec2& p2);
 /// P1 and P2 whose diameter is the next distance, with the segment turned by `turn_rad`.
 /// The paper writes the segment's angle as the object orientation φ, which is only true when the
 /// grasp started with a horizontal segment; here the measured segment angle is used.
-std::array<Vec2, 2> next_contact_points(const Vec2& p1, const Vec2& p2, double next_distance_mm,
-                                        double turn_rad);
+std::array<Vec2, 2> next_contact_points(const Vec2& p1, const Vec2& p2, double next_distance_mm, double turn_rad);
 
 }  // namespace sdh

@@ -28,14 +28,14 @@ struct TactileCalibration {
 
 /// What one pad feels.
 struct Contact {
-  bool present = false;      ///< false: "no contact" and the fields below are zero
-  double force_n = 0.0;      ///< total normal force: Σ pressure · texel area over contacted texels
-  double along_mm = 0.0;     ///< barycenter along the surface from the joint end (the paper's c_x)
-  double across_mm = 0.0;    ///< barycenter across the pad from its centre line (c_y)
-  double area_mm2 = 0.0;     ///< contacted texels · texel area
-  int texels = 0;            ///< contacted texels
-  int saturated = 0;         ///< contacted texels at or above the saturation value
-  int invalid = 0;           ///< texels above 12 bits or outside the pad's shape but non-zero
+  bool present = false;    ///< false: "no contact" and the fields below are zero
+  double force_n = 0.0;    ///< total normal force: Σ pressure · texel area over contacted texels
+  double along_mm = 0.0;   ///< barycenter along the surface from the joint end (the paper's c_x)
+  double across_mm = 0.0;  ///< barycenter across the pad from its centre line (c_y)
+  double area_mm2 = 0.0;   ///< contacted texels · texel area
+  int texels = 0;          ///< contacted texels
+  int saturated = 0;       ///< contacted texels at or above the saturation value
+  int invalid = 0;         ///< texels above 12 bits or outside the pad's shape but non-zero
 };
 
 /// Reduces a pad's texels (index = row·cols + col, `layout.texel_count()` of them) to a contact.

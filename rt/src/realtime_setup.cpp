@@ -64,8 +64,8 @@ RealtimeReport apply_realtime_settings(const RealtimeSettings& settings) {
       report.memory_locked = true;
     } else {
       ::munlockall();
-      note(report, "mlockall with a heap reserve of " + std::to_string(settings.heap_reserve_bytes >> 20) +
-                       " MiB", ENOMEM, "raise LimitMEMLOCK= or grant CAP_IPC_LOCK; memory left unlocked");
+      note(report, "mlockall with a heap reserve of " + std::to_string(settings.heap_reserve_bytes >> 20) + " MiB",
+           ENOMEM, "raise LimitMEMLOCK= or grant CAP_IPC_LOCK; memory left unlocked");
     }
   } else {
     note(report, "mlockall", errno, "raise LimitMEMLOCK= or grant CAP_IPC_LOCK");

@@ -33,16 +33,15 @@ Exit statuses:
 
 ParsedOptions parse_client_options(const std::vector<std::string>& args, const char* socket_from_env) {
   ClientOptions o;
-  o.socket_path =
-      socket_from_env != nullptr && *socket_from_env != '\0' ? socket_from_env : kDefaultSocketPath;
+  o.socket_path = socket_from_env != nullptr && *socket_from_env != '\0' ? socket_from_env : kDefaultSocketPath;
 
   CLI::App app{
       "The operator's client of sdh-teleopd: one command for a script, the telemetry as JSON lines or "
       "CSV, or the interactive view.",
       "sdh-teleop"};
-  app.add_option("--socket", o.socket_path,
-                 std::string("the daemon's command socket (default: $SDH_TELEOP_SOCKET, else ") +
-                     kDefaultSocketPath + ")");
+  app.add_option(
+      "--socket", o.socket_path,
+      std::string("the daemon's command socket (default: $SDH_TELEOP_SOCKET, else ") + kDefaultSocketPath + ")");
   app.add_option("--timeout", o.timeout_s, "seconds to wait for a reply (default 5)")
       ->type_name("S")
       ->check(sdh::cli::above(0));
@@ -123,8 +122,8 @@ ParsedOptions parse_client_options(const std::vector<std::string>& args, const c
     if (seconds_option->count() > 0) o.record_seconds = seconds;
   } else {
     o.mode = Mode::command;
-    for (const Verb verb :
-         {Verb::close, Verb::open, Verb::cw, Verb::ccw, Verb::stop, Verb::status, Verb::clear, Verb::help, Verb::dump}) {
+    for (const Verb verb : {Verb::close, Verb::open, Verb::cw, Verb::ccw, Verb::stop, Verb::status, Verb::clear,
+                            Verb::help, Verb::dump}) {
       if (name == to_string(verb)) o.request.verb = verb;
     }
     o.request.steps = o.request.verb == Verb::cw ? cw_steps : o.request.verb == Verb::ccw ? ccw_steps : 1;

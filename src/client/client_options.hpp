@@ -28,7 +28,7 @@ struct ClientOptions {
   Request request;  ///< command mode; watch and record send `watch`
   std::string record_path;
   std::optional<double> record_seconds;  ///< of daemon time; none: until stopped
-  PadCalibrationRequest calibration;      ///< calibrate mode
+  PadCalibrationRequest calibration;     ///< calibrate mode
 };
 
 struct ParsedOptions {

@@ -29,9 +29,7 @@ constexpr auto kRedrawInterval = std::chrono::milliseconds(50);
 /// A command must not freeze the view when the daemon stops reading.
 constexpr double kSendTimeout_s = 1.0;
 
-Clock::duration after(double seconds) {
-  return std::chrono::duration_cast<Clock::duration>(Seconds(seconds));
-}
+Clock::duration after(double seconds) { return std::chrono::duration_cast<Clock::duration>(Seconds(seconds)); }
 
 class Interactive {
  public:
@@ -102,8 +100,7 @@ class Interactive {
   }
 
   void receive() {
-    const Received r =
-        receive_lines(*connection_, splitter_, [this](std::string_view line) { model_.on_line(line); });
+    const Received r = receive_lines(*connection_, splitter_, [this](std::string_view line) { model_.on_line(line); });
     if (r.status == UnixConnection::ReadStatus::closed) drop("the daemon closed the connection");
     if (r.status == UnixConnection::ReadStatus::failed) drop(r.error);
   }

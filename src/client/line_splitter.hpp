@@ -19,8 +19,7 @@ constexpr std::size_t kMaxReceivedLineBytes = 64 * 1024;
 
 class LineSplitter {
  public:
-  explicit LineSplitter(std::size_t max_line_bytes = kMaxReceivedLineBytes)
-      : max_line_bytes_(max_line_bytes) {}
+  explicit LineSplitter(std::size_t max_line_bytes = kMaxReceivedLineBytes) : max_line_bytes_(max_line_bytes) {}
 
   /// Takes the next bytes of the stream and calls `on_line` with every line they complete, in
   /// order, without its `\n` and a `\r` before it. Returns how many overlong lines were skipped

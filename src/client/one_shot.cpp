@@ -59,8 +59,7 @@ class OneShot {
       return kExitConnectionLost;
     }
     matcher_.sent(options_.request);
-    const auto reply_deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.timeout_s);
+    const auto reply_deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.timeout_s);
 
     LineSplitter splitter;
     while (!status_) {
@@ -75,8 +74,8 @@ class OneShot {
       }
       pollfd p{connection.fd(), POLLIN, 0};
       // A plain command waits in slices of at most a second; the deadline is checked above.
-      const int ready = stop ? stop->wait(&p, 1, wait_s)
-                             : ::poll(&p, 1, static_cast<int>(std::min(wait_s, 1.0) * 1000.0) + 1);
+      const int ready =
+          stop ? stop->wait(&p, 1, wait_s) : ::poll(&p, 1, static_cast<int>(std::min(wait_s, 1.0) * 1000.0) + 1);
       if (stop && stop->requested()) return finish(options_.mode == Mode::calibrate ? interrupted() : kExitOk);
       if (ready < 0 && errno != EINTR) {
         err_ << "sdh-teleop: waiting for the daemon failed: " << std::strerror(errno) << '\n';
@@ -84,8 +83,7 @@ class OneShot {
       }
       if (ready <= 0) continue;
 
-      const Received r =
-          receive_lines(connection, splitter, [this](std::string_view line) { on_line(line); });
+      const Received r = receive_lines(connection, splitter, [this](std::string_view line) { on_line(line); });
       if (r.overlong_lines > 0) {
         err_ << "sdh-teleop: skipped " << r.overlong_lines << " line(s) longer than " << kMaxReceivedLineBytes
              << " bytes\n";
@@ -93,9 +91,9 @@ class OneShot {
       if (status_) break;
       if (r.status == UnixConnection::ReadStatus::closed || r.status == UnixConnection::ReadStatus::failed) {
         err_ << "sdh-teleop: " << (r.status == UnixConnection::ReadStatus::failed ? r.error + ": " : "")
-             << (awaiting_reply() ? "the daemon closed the connection before replying to '" +
-                                        command_text(options_.request) + "'"
-                                  : std::string("the daemon closed the connection"))
+             << (awaiting_reply()
+                     ? "the daemon closed the connection before replying to '" + command_text(options_.request) + "'"
+                     : std::string("the daemon closed the connection"))
              << '\n';
         return finish(kExitConnectionLost);
       }
@@ -112,8 +110,8 @@ class OneShot {
     switch (m.outcome) {
       case MatchOutcome::answered: return on_reply(m);
       case MatchOutcome::mismatched:
-        err_ << "sdh-teleop: the daemon's reply " << quoted(line) << " does not answer '"
-             << command_text(*m.request) << "'\n";
+        err_ << "sdh-teleop: the daemon's reply " << quoted(line) << " does not answer '" << command_text(*m.request)
+             << "'\n";
         status_ = kExitBadReply;
         return;
       case MatchOutcome::unsolicited:

@@ -27,20 +27,20 @@ constexpr double kMaxPadScale = 4.0;
 constexpr double kMaxSpread = 0.03;
 
 struct PadCalibrationRequest {
-  int finger = 0;         ///< the SDH2 finger whose fingertip pad carries the weight: 0 or 2
+  int finger = 0;  ///< the SDH2 finger whose fingertip pad carries the weight: 0 or 2
   double mass_g = 0.0;
-  double seconds = 5.0;   ///< of the daemon's time, from the first reading taken
+  double seconds = 5.0;  ///< of the daemon's time, from the first reading taken
 };
 
 struct PadCalibrationResult {
-  std::string error;        ///< why there is no scale; empty when there is one
-  int readings = 0;         ///< telemetry records averaged
-  double span_s = 0.0;      ///< the daemon time they cover
-  double expected_n = 0.0;  ///< m·g
-  double mean_n = 0.0;      ///< the pad's force as the daemon reported it (with old_scale)
-  double spread = 0.0;      ///< standard deviation over mean
-  double old_scale = 1.0;   ///< the scale the daemon read the pad with
-  double scale = 0.0;       ///< the new scale: expected_n / (mean_n / old_scale)
+  std::string error;                  ///< why there is no scale; empty when there is one
+  int readings = 0;                   ///< telemetry records averaged
+  double span_s = 0.0;                ///< the daemon time they cover
+  double expected_n = 0.0;            ///< m·g
+  double mean_n = 0.0;                ///< the pad's force as the daemon reported it (with old_scale)
+  double spread = 0.0;                ///< standard deviation over mean
+  double old_scale = 1.0;             ///< the scale the daemon read the pad with
+  double scale = 0.0;                 ///< the new scale: expected_n / (mean_n / old_scale)
   std::array<double, 2> pad_scale{};  ///< the configuration's new tactile.pad_scale
   bool ok() const { return error.empty(); }
 };

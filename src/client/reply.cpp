@@ -42,9 +42,8 @@ DaemonLine classify_line(std::string_view line) {
 const char* error_code_name(int code) {
   // Indexed by code; README, "The command socket".
   static constexpr std::array<const char*, 12> kNames{
-      "unknown",    "unknown_command", "bad_argument",   "line_too_long", "faulted",
-      "queue_full", "refused",         "fault_persists", "not_ready",     "busy",
-      "not_allowed", "dump_failed",
+      "unknown", "unknown_command", "bad_argument", "line_too_long", "faulted",     "queue_full",
+      "refused", "fault_persists",  "not_ready",    "busy",          "not_allowed", "dump_failed",
   };
   return code > 0 && code < static_cast<int>(kNames.size()) ? kNames[code] : "unknown";
 }

@@ -62,10 +62,10 @@ std::string csv_header() {
   for (const char* array : {"joint", "target"}) {
     for (const int axis : kAxes) h.cell(std::string(array) + "_axis" + std::to_string(axis) + "_deg");
   }
-  for (const char* name : {"squeeze_mm", "queued_steps", "faults", "joint_link", "tactile_link",
-                           "joints_age_s", "tactile_age_s", "contact_along_mm_1", "contact_along_mm_2", "slip",
-                           "slip_distance_mm", "grip_raise_n", "force_band_min_n", "force_band_max_n",
-                           "orientation_uncertainty_deg", "orientation_trusted"}) {
+  for (const char* name :
+       {"squeeze_mm", "queued_steps", "faults", "joint_link", "tactile_link", "joints_age_s", "tactile_age_s",
+        "contact_along_mm_1", "contact_along_mm_2", "slip", "slip_distance_mm", "grip_raise_n", "force_band_min_n",
+        "force_band_max_n", "orientation_uncertainty_deg", "orientation_trusted"}) {
     h.cell(name);
   }
   return h.finish();

@@ -100,9 +100,7 @@ class FieldReader {
     out = v.get<double>();
     return true;
   }
-  void fail(const char* name, const std::string& what) {
-    error_ = std::string("field '") + name + "': " + what;
-  }
+  void fail(const char* name, const std::string& what) { error_ = std::string("field '") + name + "': " + what; }
 
   const json& object_;
   std::string error_;

@@ -87,8 +87,7 @@ void UiModel::on_disconnected(const std::string& reason) {
 void UiModel::on_unreachable(const std::string& reason) {
   changed_ = true;
   ++failed_attempts_;
-  connection_text_ =
-      "daemon not reachable, retrying (attempt " + std::to_string(failed_attempts_) + "): " + reason;
+  connection_text_ = "daemon not reachable, retrying (attempt " + std::to_string(failed_attempts_) + "): " + reason;
 }
 
 int UiModel::waiting_turn_steps() const { return queued_steps_ + matcher_.unanswered_turn_steps(); }
@@ -128,8 +127,7 @@ void UiModel::on_line(std::string_view line) {
   switch (m.outcome) {
     case MatchOutcome::answered: return on_reply(m);
     case MatchOutcome::mismatched:
-      return set_error("reply '" + std::string(line) + "' does not answer '" + command_text(*m.request) +
-                       "'");
+      return set_error("reply '" + std::string(line) + "' does not answer '" + command_text(*m.request) + "'");
     case MatchOutcome::unsolicited: return set_error("a reply to no command: '" + std::string(line) + "'");
     case MatchOutcome::telemetry: return on_telemetry(line);
   }
@@ -148,8 +146,8 @@ void UiModel::on_reply(const Match& m) {
   if (m.line.kind == LineKind::err) {
     const std::string message = std::string(m.line.text);
     last_reply_ = {command + ": err " + std::to_string(m.line.error_code), now_s_};
-    set_error(command + ": err " + std::to_string(m.line.error_code) + " " +
-              error_code_name(m.line.error_code) + (message.empty() ? "" : ": " + message));
+    set_error(command + ": err " + std::to_string(m.line.error_code) + " " + error_code_name(m.line.error_code) +
+              (message.empty() ? "" : ": " + message));
     return;
   }
   // The view asked for status --json for the limits alone: a kilobyte of JSON is no reply to read.
@@ -244,8 +242,8 @@ std::vector<ViewRow> UiModel::rows() const {
   if (!phi.note.empty()) orientation += "  " + phi.note;
   const bool phi_stale = grasped && (joints_stale || tactile_stale);
   orientation += stale_mark(phi_stale);
-  rows.push_back({"orientation φ", orientation,
-                  untrusted || phi.restarted || phi_stale ? Tone::warning : Tone::normal});
+  rows.push_back(
+      {"orientation φ", orientation, untrusted || phi.restarted || phi_stale ? Tone::warning : Tone::normal});
 
   const auto pad = [&](std::size_t i) {
     return t.pad_force_n ? std::optional<double>((*t.pad_force_n)[i]) : std::nullopt;
@@ -275,8 +273,8 @@ std::vector<ViewRow> UiModel::rows() const {
   const bool slipping = grasped && !t.s_g.value_or(true);
   rows.push_back({"S_F / S_G", yes_no(t.s_f) + " / " + yes_no(t.s_g) + stale_mark(tactile_stale),
                   slipping || tactile_stale ? Tone::warning : Tone::normal});
-  rows.push_back({"joints 1 2 5 6", angles(t.joints_deg) + stale_mark(joints_stale),
-                  joints_stale ? Tone::warning : Tone::normal});
+  rows.push_back(
+      {"joints 1 2 5 6", angles(t.joints_deg) + stale_mark(joints_stale), joints_stale ? Tone::warning : Tone::normal});
   rows.push_back({"targets", angles(t.targets_deg), Tone::normal});
 
   std::string faults = kAbsent;
@@ -305,9 +303,9 @@ std::vector<ViewRow> UiModel::rows() const {
     const bool up = t.joint_link.value_or("") == "up" && t.tactile_link.value_or("") == "up";
     links_tone = up && !joints_stale && !tactile_stale ? Tone::good : Tone::warning;
   }
-  rows.push_back({"links",
-                  link("joint", t.joint_link, t.joints_age_s) + "   " + link("tactile", t.tactile_link, t.tactile_age_s),
-                  links_tone});
+  rows.push_back(
+      {"links", link("joint", t.joint_link, t.joints_age_s) + "   " + link("tactile", t.tactile_link, t.tactile_age_s),
+       links_tone});
 
   // What the first command will do, since bring-up moves nothing.
   std::string axes = text(t.axes);
@@ -329,8 +327,8 @@ std::vector<ViewRow> UiModel::rows() const {
   std::string limits = kAbsent;
   if (limits_) {
     const DaemonLimits& l = *limits_;
-    limits = "Δφ " + fixed(l.turn_step_deg, 2, "°") + "/step  μ " + fixed(l.friction_coefficient, 2) +
-             "  squeeze ≤ " + fixed(l.max_squeeze_mm, 1, " mm") + "  grip ≤ " + fixed(l.max_grip_force_n, 1, " N");
+    limits = "Δφ " + fixed(l.turn_step_deg, 2, "°") + "/step  μ " + fixed(l.friction_coefficient, 2) + "  squeeze ≤ " +
+             fixed(l.max_squeeze_mm, 1, " mm") + "  grip ≤ " + fixed(l.max_grip_force_n, 1, " N");
   }
   rows.push_back({"limits", limits, Tone::normal});
 
@@ -341,8 +339,7 @@ std::vector<ViewRow> UiModel::rows() const {
               std::to_string(kMaxWaitingTurnSteps) + " waited)";
   }
   rows.push_back({"queued", queued, Tone::normal});
-  rows.push_back(
-      {"refusal", refusal_.empty() ? "none" : refusal_, refusal_.empty() ? Tone::normal : Tone::warning});
+  rows.push_back({"refusal", refusal_.empty() ? "none" : refusal_, refusal_.empty() ? Tone::normal : Tone::warning});
   rows.push_back({"last event", last_event_.empty() ? "none" : last_event_, Tone::normal});
   rows.push_back({"last reply", shown(last_reply_, kReplyShown_s), Tone::normal});
   const std::string error = shown(last_error_, kErrorShown_s);

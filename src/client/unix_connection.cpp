@@ -33,8 +33,7 @@ UnixConnection::Opened UnixConnection::connect(const std::string& path) {
   sockaddr_un address{};
   address.sun_family = AF_UNIX;
   if (path.empty() || path.size() >= sizeof address.sun_path) {
-    return {std::nullopt, "cannot connect to the daemon's socket '" + path +
-                              "': a socket path must have 1 to " +
+    return {std::nullopt, "cannot connect to the daemon's socket '" + path + "': a socket path must have 1 to " +
                               std::to_string(sizeof address.sun_path - 1) + " bytes"};
   }
   std::memcpy(address.sun_path, path.c_str(), path.size() + 1);
@@ -46,8 +45,8 @@ UnixConnection::Opened UnixConnection::connect(const std::string& path) {
   if (::connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0) {
     const int error_number = errno;
     ::close(fd);
-    return {std::nullopt, "cannot connect to the daemon's socket " + path + ": " + reason(error_number) +
-                              " " + hint(error_number)};
+    return {std::nullopt,
+            "cannot connect to the daemon's socket " + path + ": " + reason(error_number) + " " + hint(error_number)};
   }
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
   return {UnixConnection(fd), ""};

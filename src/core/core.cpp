@@ -34,8 +34,7 @@ bool finite(const Contact& c) {
 double max_joint_difference(const OpposedJoints& a, const OpposedJoints& b) {
   double d = 0.0;
   for (int i = 0; i < kFingers; ++i) {
-    d = std::max({d, std::abs(a[i].proximal_rad - b[i].proximal_rad),
-                  std::abs(a[i].distal_rad - b[i].distal_rad)});
+    d = std::max({d, std::abs(a[i].proximal_rad - b[i].proximal_rad), std::abs(a[i].distal_rad - b[i].distal_rad)});
   }
   return d;
 }
@@ -82,9 +81,9 @@ ContactFrame contact_frame(const OpposedPoses& pose, const std::array<PadPoint, 
 }  // namespace
 
 struct Core::Measurement {
-  OpposedPoses pose{};  ///< the fingertips at the measured joints (NaN when they are not finite)
-  bool fresh = false;  ///< readings recent and finite
-  bool both = false;   ///< fresh and both pads in contact
+  OpposedPoses pose{};                         ///< the fingertips at the measured joints (NaN when they are not finite)
+  bool fresh = false;                          ///< readings recent and finite
+  bool both = false;                           ///< fresh and both pads in contact
   std::array<double, kFingers> pad_force_n{};  ///< 0 for a pad without contact
   std::array<PadPoint, kFingers> pad{};
   std::array<VirtualLink, kFingers> link{};
@@ -131,9 +130,8 @@ Core::Measurement Core::measure(const Inputs& in) const {
   Measurement m;
   m.pose = forward_poses(config_.hand, in.joints);
   const double max_age = config_.params.max_input_age_s;
-  m.fresh = finite(in.joints) && finite(in.contacts[0]) && finite(in.contacts[1]) &&
-            in.joints_age_s >= 0.0 && in.joints_age_s <= max_age && in.tactile_age_s >= 0.0 &&
-            in.tactile_age_s <= max_age;
+  m.fresh = finite(in.joints) && finite(in.contacts[0]) && finite(in.contacts[1]) && in.joints_age_s >= 0.0 &&
+            in.joints_age_s <= max_age && in.tactile_age_s >= 0.0 && in.tactile_age_s <= max_age;
   if (!m.fresh) return m;
   for (int i = 0; i < kFingers; ++i) {
     const Contact& c = in.contacts[i];
@@ -172,8 +170,7 @@ Outputs Core::step(const Inputs& in) {
     out.grasp_force_n = m.force_n;
     out.contact_distance_mm = m.distance_mm;
     out.force_signal = m.force_n > config_.params.desired_force_n;
-    out.current_friction =
-        check_friction(m.contact.point, m.contact.normal, config_.params.friction_coefficient);
+    out.current_friction = check_friction(m.contact.point, m.contact.normal, config_.params.friction_coefficient);
   }
   if (grasp_established_ && m.fresh) {
     const std::array<Vec2, kFingers> pads{m.pad[0].position_mm, m.pad[1].position_mm};
@@ -231,11 +228,10 @@ bool Core::resume_grasp(const Inputs& in, const OpposedJoints& held_targets) {
 }
 
 bool Core::handle_command(const Inputs& in, Outputs& out) {
-  const bool holding = state_ == State::grasp || state_ == State::turn_cw ||
-                       state_ == State::turn_ccw || state_ == State::move;
+  const bool holding =
+      state_ == State::grasp || state_ == State::turn_cw || state_ == State::turn_ccw || state_ == State::move;
   switch (in.command) {
-    case Command::none:
-      return false;
+    case Command::none: return false;
     case Command::open:
       if (state_ == State::open) {
         out.refusal = Refusal::already_opening;
@@ -250,7 +246,7 @@ bool Core::handle_command(const Inputs& in, Outputs& out) {
         enter(State::close, in);
         return true;
       }
-      out.refusal = state_ == State::close ? Refusal::already_closing
+      out.refusal = state_ == State::close   ? Refusal::already_closing
                     : state_ == State::grasp ? Refusal::already_grasped
                                              : Refusal::busy;
       return false;
@@ -362,10 +358,9 @@ void Core::run_close(const Inputs& in, const Measurement& m, Outputs& out) {
 
 void Core::run_open(const Inputs& in, Outputs& out) {
   const ManipulationParams& p = config_.params;
-  const bool at_open_pose =
-      finite(in.joints) && in.joints_age_s <= p.max_input_age_s &&
-      max_joint_difference(in.joints[0], p.open_pose) <= p.pose_tolerance_rad &&
-      max_joint_difference(in.joints[1], p.open_pose) <= p.pose_tolerance_rad;
+  const bool at_open_pose = finite(in.joints) && in.joints_age_s <= p.max_input_age_s &&
+                            max_joint_difference(in.joints[0], p.open_pose) <= p.pose_tolerance_rad &&
+                            max_joint_difference(in.joints[1], p.open_pose) <= p.pose_tolerance_rad;
   if (at_open_pose) {
     out.event = Event::opened;
     enter(State::init, in);
@@ -419,8 +414,7 @@ bool Core::regulate_force(const Inputs& in, const Measurement& m, Outputs& out, 
   const double squeeze = std::clamp(squeeze_mm_ - change, 0.0, p.max_squeeze_mm);
   if (squeeze == squeeze_mm_) return false;
   const ContactFrame commanded = contact_frame(target_poses_, m.pad);
-  const auto points = next_contact_points(commanded.point[0], commanded.point[1],
-                                          m.distance_mm - squeeze, 0.0);
+  const auto points = next_contact_points(commanded.point[0], commanded.point[1], m.distance_mm - squeeze, 0.0);
   OpposedJoints next{};
   for (int i = 0; i < kFingers; ++i) {
     const IkSolution ik = inverse_contact(config_.hand, i, points[i], m.link[i]);
@@ -558,8 +552,8 @@ bool Core::settled(const Inputs& in) {
 
 bool Core::move_ended(const Inputs& in) {
   const ManipulationParams& p = config_.params;
-  if (in.targets_pending || !std::isfinite(in.move_ends_in_s) || !finite(in.joints) ||
-      in.joints_age_s < 0.0 || in.joints_age_s > p.max_input_age_s) {
+  if (in.targets_pending || !std::isfinite(in.move_ends_in_s) || !finite(in.joints) || in.joints_age_s < 0.0 ||
+      in.joints_age_s > p.max_input_age_s) {
     return false;
   }
   // Only readings taken after the hand's move ended count: one taken before may show fingers that
@@ -583,7 +577,8 @@ bool Core::move_ended(const Inputs& in) {
   // many presses turned the object otherwise than estimated. So two frames must agree.
   const auto contacts_near = [&] {
     for (int i = 0; i < kFingers; ++i) {
-      if (!in.contacts[i].present || std::abs(in.contacts[i].along_mm - still_along_mm_[i]) > kStillContactMm) return false;
+      if (!in.contacts[i].present || std::abs(in.contacts[i].along_mm - still_along_mm_[i]) > kStillContactMm)
+        return false;
     }
     return true;
   };

@@ -21,8 +21,7 @@ FrictionCheck check_friction(const std::array<Vec2, 2>& contact, const std::arra
   const Vec2 segment = contact[1] - contact[0];
   check.normal_angle_rad[0] = angle_between(normal[0], segment);
   check.normal_angle_rad[1] = angle_between(normal[1], -segment);
-  check.holds = segment.squaredNorm() > 0.0 &&
-                check.normal_angle_rad[0] < check.cone_half_angle_rad &&
+  check.holds = segment.squaredNorm() > 0.0 && check.normal_angle_rad[0] < check.cone_half_angle_rad &&
                 check.normal_angle_rad[1] < check.cone_half_angle_rad;
   return check;
 }
@@ -30,10 +29,9 @@ FrictionCheck check_friction(const std::array<Vec2, 2>& contact, const std::arra
 double flat_contact_omega(const VirtualLink& link, double distal_joint_to_other_contact_mm,
                           double contact_distance_mm) {
   const double r = link.length_mm;
-  const double cos_at_contact =
-      (-distal_joint_to_other_contact_mm * distal_joint_to_other_contact_mm + r * r +
-       contact_distance_mm * contact_distance_mm) /
-      (2.0 * r * contact_distance_mm);
+  const double cos_at_contact = (-distal_joint_to_other_contact_mm * distal_joint_to_other_contact_mm + r * r +
+                                 contact_distance_mm * contact_distance_mm) /
+                                (2.0 * r * contact_distance_mm);
   return std::acos(std::clamp(cos_at_contact, -1.0, 1.0)) - std::numbers::pi / 2 + link.angle_rad;
 }
 

@@ -11,9 +11,7 @@ Vec2 finger_to_world_point(const HandGeometry& hand, int finger, const Vec2& p) 
   return finger == 0 ? p : Vec2(hand.base_distance_mm - p.x(), p.y());
 }
 
-Vec2 finger_to_world_direction(int finger, const Vec2& d) {
-  return finger == 0 ? d : Vec2(-d.x(), d.y());
-}
+Vec2 finger_to_world_direction(int finger, const Vec2& d) { return finger == 0 ? d : Vec2(-d.x(), d.y()); }
 
 Vec2 world_to_finger_point(const HandGeometry& hand, int finger, const Vec2& p) {
   // The mirror is its own inverse.
@@ -41,8 +39,7 @@ Vec2 tip_direction_to_world(const FingerPose& pose, const Vec2& tip_direction) {
   return tip_direction.x() * pose.tip_x_axis + tip_direction.y() * pose.tip_y_axis;
 }
 
-Vec2 forward_contact(const HandGeometry& hand, int finger, const FingerJoints& q,
-                     const VirtualLink& link) {
+Vec2 forward_contact(const HandGeometry& hand, int finger, const FingerJoints& q, const VirtualLink& link) {
   const Vec2 tip_point = link.length_mm * Vec2(std::sin(link.angle_rad), std::cos(link.angle_rad));
   return tip_point_to_world(forward_pose(hand, finger, q), tip_point);
 }
@@ -52,8 +49,7 @@ bool within_joint_limits(const HandGeometry& hand, const FingerJoints& q) {
   return inside(q.proximal_rad) && inside(q.distal_rad);
 }
 
-IkSolution inverse_contact(const HandGeometry& hand, int finger, const Vec2& target_mm,
-                           const VirtualLink& link) {
+IkSolution inverse_contact(const HandGeometry& hand, int finger, const Vec2& target_mm, const VirtualLink& link) {
   const Vec2 target = world_to_finger_point(hand, finger, target_mm);
   const double l1 = hand.proximal_link_mm;
   const double r = link.length_mm;

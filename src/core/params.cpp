@@ -11,8 +11,8 @@ bool pose_within_limits(const HandGeometry& hand, const FingerJoints& q) {
   return std::isfinite(q.proximal_rad) && std::isfinite(q.distal_rad) && within_joint_limits(hand, q);
 }
 bool layout_ok(const PadLayout& l) {
-  return l.rows > 0 && l.cols > 0 && l.rows * l.cols <= kMaxPadTexels && positive(l.pitch_mm) &&
-         l.narrow_rows >= 0 && l.narrow_rows <= l.rows && l.narrow_cols > 0 && l.narrow_cols <= l.cols;
+  return l.rows > 0 && l.cols > 0 && l.rows * l.cols <= kMaxPadTexels && positive(l.pitch_mm) && l.narrow_rows >= 0 &&
+         l.narrow_rows <= l.rows && l.narrow_cols > 0 && l.narrow_cols <= l.cols;
 }
 }  // namespace
 
@@ -36,7 +36,8 @@ const char* first_config_error(const CoreConfig& config) {
   if (!layout_ok(h.proximal_pad)) return "hand.proximal_pad layout is inconsistent";
 
   if (!positive(t.pressure_n_per_mm2_per_count)) return "tactile.pressure_n_per_mm2_per_count must be > 0";
-  if (t.contact_threshold >= t.saturation_value) return "tactile.contact_threshold must be below tactile.saturation_value";
+  if (t.contact_threshold >= t.saturation_value)
+    return "tactile.contact_threshold must be below tactile.saturation_value";
   if (t.saturation_value > kMaxTexelValue) return "tactile.saturation_value must be at most 4095";
   if (!(t.min_contact_force_n >= 0.0)) return "tactile.min_contact_force_n must be >= 0";
 
@@ -79,7 +80,8 @@ const char* first_config_error(const CoreConfig& config) {
     return "params.slip_force_drop_fraction must be in (0, 1)";
   if (!positive(p.slip.rolling_mm)) return "params.slip_rolling_mm must be > 0";
   if (!(p.slip.smoothing > 0.0 && p.slip.smoothing <= 1.0)) return "params.slip_smoothing must be in (0, 1]";
-  if (p.slip.reference_frames < 1 || p.slip.reference_frames > 30) return "params.slip_reference_frames must be in [1, 30]";
+  if (p.slip.reference_frames < 1 || p.slip.reference_frames > 30)
+    return "params.slip_reference_frames must be in [1, 30]";
   if (!positive(p.slip.rest_joint_rad)) return "params.slip_rest_joint_deg must be > 0";
   if (!(p.slip_quiet_s >= 0.0 && std::isfinite(p.slip_quiet_s))) return "params.slip_quiet_s must be >= 0";
   if (!(p.grip_step_n >= 0.0 && std::isfinite(p.grip_step_n))) return "params.grip_step_n must be >= 0";

@@ -81,9 +81,12 @@ SlipReport SlipDetector::compare() const {
     const double common = std::abs(r.along_mm[0] + r.along_mm[1]);
     const double differential = std::abs(r.along_mm[0] - r.along_mm[1]);
     const bool along = std::max(std::abs(r.along_mm[0]), std::abs(r.along_mm[1])) >= 0.5 * r.distance_mm;
-    if (along && common >= 2.0 * differential) r.kind = SlipKind::slide;
-    else if (along && differential >= 2.0 * common) r.kind = SlipKind::tip;
-    else r.kind = SlipKind::creep;
+    if (along && common >= 2.0 * differential)
+      r.kind = SlipKind::slide;
+    else if (along && differential >= 2.0 * common)
+      r.kind = SlipKind::tip;
+    else
+      r.kind = SlipKind::creep;
     return r;
   }
   if (r.force_drop_n > params_.force_drop_fraction * reference_.force_n) r.kind = SlipKind::force_drop;

@@ -16,8 +16,7 @@ double segment_angle(const Vec2& p1, const Vec2& p2) {
   return std::atan2(d.y(), d.x());
 }
 
-std::array<Vec2, 2> next_contact_points(const Vec2& p1, const Vec2& p2, double next_distance_mm,
-                                        double turn_rad) {
+std::array<Vec2, 2> next_contact_points(const Vec2& p1, const Vec2& p2, double next_distance_mm, double turn_rad) {
   const Vec2 center = 0.5 * (p1 + p2);
   const double angle = segment_angle(p1, p2) + turn_rad;
   const Vec2 half = 0.5 * next_distance_mm * Vec2(std::cos(angle), std::sin(angle));

@@ -19,10 +19,9 @@ std::string controller_details(const link::CanLinkInfo& info) {
 
 /// A mismatch (or a bitrate that cannot be known), worded for the setting that decides it.
 BitrateVerdict mismatch(const LinkConfig& link, const std::string& problem) {
-  const std::string fix = "the hand runs at " + std::to_string(link.bitrate) +
-                          " bit/s (links.joints.bitrate): set the interface with `" +
-                          set_bitrate_command(link.interface, link.bitrate) +
-                          "` or the sdh-teleop .network file for systemd-networkd";
+  const std::string fix =
+      "the hand runs at " + std::to_string(link.bitrate) + " bit/s (links.joints.bitrate): set the interface with `" +
+      set_bitrate_command(link.interface, link.bitrate) + "` or the sdh-teleop .network file for systemd-networkd";
   if (link.bitrate_check == BitrateCheck::warn) {
     return {Action::warn, problem + "; " + fix + " (links.joints.bitrate_check = \"warn\": starting anyway)"};
   }
@@ -41,7 +40,8 @@ std::string set_bitrate_command(const std::string& interface, std::uint32_t bitr
 BitrateVerdict judge_bitrate(const link::CanLinkInfo& info, const LinkConfig& link) {
   const std::string& name = link.interface;
   if (info.is_virtual()) return {Action::accept, name + ": virtual CAN (" + info.kind + "), no bitrate to check"};
-  if (link.bitrate_check == BitrateCheck::off) return {Action::accept, name + ": bitrate not checked (bitrate_check = \"off\")"};
+  if (link.bitrate_check == BitrateCheck::off)
+    return {Action::accept, name + ": bitrate not checked (bitrate_check = \"off\")"};
   if (info.kind != "can") {
     const std::string kind = info.kind.empty() ? "of no kind" : "of kind \"" + info.kind + "\"";
     return mismatch(link, name + " is a link " + kind + ", not a CAN controller whose bitrate can be read");
@@ -52,9 +52,10 @@ BitrateVerdict judge_bitrate(const link::CanLinkInfo& info, const LinkConfig& li
   }
   const std::string running = name + ": CAN at " + std::to_string(*info.bitrate) + " bit/s" + controller_details(info);
   if (info.state == link::CanControllerState::bus_off) {
-    return {Action::warn, running + ": the controller is off the bus; it restarts " +
-                              (info.restart_ms.value_or(0) > 0 ? "by itself"
-                                                               : "only with `sudo ip link set " + name + " type can restart`")};
+    return {Action::warn,
+            running + ": the controller is off the bus; it restarts " +
+                (info.restart_ms.value_or(0) > 0 ? "by itself"
+                                                 : "only with `sudo ip link set " + name + " type can restart`")};
   }
   if (info.restart_ms.value_or(0) == 0) {
     return {Action::warn, running + ": after a bus-off the controller stays off until restarted by hand (`" +

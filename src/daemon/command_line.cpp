@@ -9,8 +9,15 @@ namespace sdh::daemon {
 namespace {
 
 constexpr std::array<std::pair<std::string_view, Verb>, 10> kVerbs{{
-    {"close", Verb::close}, {"open", Verb::open}, {"cw", Verb::cw}, {"ccw", Verb::ccw}, {"stop", Verb::stop},
-    {"status", Verb::status}, {"watch", Verb::watch}, {"clear", Verb::clear}, {"help", Verb::help},
+    {"close", Verb::close},
+    {"open", Verb::open},
+    {"cw", Verb::cw},
+    {"ccw", Verb::ccw},
+    {"stop", Verb::stop},
+    {"status", Verb::status},
+    {"watch", Verb::watch},
+    {"clear", Verb::clear},
+    {"help", Verb::help},
     {"dump", Verb::dump},
 }};
 

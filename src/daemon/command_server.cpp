@@ -49,12 +49,12 @@ std::string seconds(double s) {
 struct CommandServer::Client {
   int fd = -1;
   std::uint64_t number = 0;
-  std::string peer;                         ///< its credentials described, or why there are none
+  std::string peer;  ///< its credentials described, or why there are none
   std::optional<PeerCredentials> credentials;
   bool may_control = true;
   bool control_slot = false;  ///< taken beyond max_clients: stop, open, status and help only
   LineAssembler lines;
-  std::string in;             ///< bytes read and not yet served, in[in_pos…)
+  std::string in;  ///< bytes read and not yet served, in[in_pos…)
   std::size_t in_pos = 0;
   /// A line served but not taken: the queue to the control thread had no room for it.
   std::optional<std::string> held;
@@ -65,13 +65,13 @@ struct CommandServer::Client {
     std::string text;
   };
   std::deque<Slot> slots;
-  std::string out;      ///< bytes to send; out[sent…) not yet sent
+  std::string out;  ///< bytes to send; out[sent…) not yet sent
   std::size_t sent = 0;
   bool watching = false;
   bool input_closed = false;  ///< the client sent everything it will send
   bool reading = true;        ///< EPOLLIN is asked for
   bool closed = false;
-  double active_s = 0.0;      ///< a line read from it, or bytes taken by it
+  double active_s = 0.0;  ///< a line read from it, or bytes taken by it
 
   std::size_t unsent() const { return out.size() - sent; }
   bool has_input() const { return held || in_pos < in.size(); }
@@ -89,8 +89,10 @@ CommandServer::CommandServer(int listen_fd, ControlQueues& queues, ServerSetting
   epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, listen_fd_, &event);
   // As the configuration bounds them (socket.max_requests_in_flight, socket.stop_open_reserve):
   // never more in flight than the reply queue holds, and room for a turn beside the reserve.
-  settings_.max_requests_in_flight = std::clamp<std::size_t>(settings_.max_requests_in_flight, 2, ReplyQueue::capacity());
-  settings_.stop_open_reserve = std::clamp<std::size_t>(settings_.stop_open_reserve, 1, settings_.max_requests_in_flight - 1);
+  settings_.max_requests_in_flight =
+      std::clamp<std::size_t>(settings_.max_requests_in_flight, 2, ReplyQueue::capacity());
+  settings_.stop_open_reserve =
+      std::clamp<std::size_t>(settings_.stop_open_reserve, 1, settings_.max_requests_in_flight - 1);
   accept_tokens_ = std::max(1.0, settings_.max_accepts_per_s);
   accept_refilled_s_ = now();
 }
@@ -131,7 +133,8 @@ void CommandServer::poll(int timeout_ms) {
     const auto it = clients_.find(number);
     if (it == clients_.end() || it->second->closed) continue;
     if (events[i].events & EPOLLIN) read_client(*it->second);
-    if (!it->second->closed && (events[i].events & (EPOLLHUP | EPOLLERR))) drop(*it->second, "disconnected", DropCause::left);
+    if (!it->second->closed && (events[i].events & (EPOLLHUP | EPOLLERR)))
+      drop(*it->second, "disconnected", DropCause::left);
   }
   refill_accepts();
   if (!listening_ && accept_tokens_ >= 1.0) accept_clients();
@@ -485,9 +488,10 @@ void CommandServer::log_client(const Client& client, LogEvent event, const std::
   if (w.lines >= settings_.log_lines_per_window) {
     ++w.suppressed;
     ++counters_.log_lines_suppressed;
-    const std::string who = client.credentials ? "uid " + std::to_string(client.credentials->uid) +
-                                                     (client.credentials->user.empty() ? "" : " (" + client.credentials->user + ")")
-                                               : "unknown peers";
+    const std::string who = client.credentials
+                                ? "uid " + std::to_string(client.credentials->uid) +
+                                      (client.credentials->user.empty() ? "" : " (" + client.credentials->user + ")")
+                                : "unknown peers";
     if (w.suppressed_by_peer.size() < kSummaryPeers || w.suppressed_by_peer.count(who)) ++w.suppressed_by_peer[who];
     return;
   }

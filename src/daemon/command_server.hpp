@@ -153,7 +153,7 @@ class CommandServer {
   bool control_running_ = false;
 
   std::unordered_map<std::uint64_t, std::unique_ptr<Client>> clients_;  ///< by client number
-  std::unordered_map<std::uint64_t, std::uint64_t> request_client_;      ///< request id → client number
+  std::unordered_map<std::uint64_t, std::uint64_t> request_client_;     ///< request id → client number
   std::uint64_t next_client_ = 1;
   std::uint64_t next_request_ = 1;
 

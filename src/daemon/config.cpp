@@ -22,8 +22,8 @@
 #include <functional>
 #include <map>
 #include <set>
-#include <vector>
 #include <sstream>
+#include <vector>
 
 namespace sdh::daemon {
 
@@ -82,8 +82,9 @@ class Section {
     const std::optional<std::int64_t> v = node->is_integer() ? node->value<std::int64_t>() : std::nullopt;
     if (!v) return fail(node, key, "must be an integer");
     if (*v < lo || *v > hi) {
-      return fail(node, key, "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + " (got " +
-                                 std::to_string(*v) + ")");
+      return fail(
+          node, key,
+          "must be from " + std::to_string(lo) + " to " + std::to_string(hi) + " (got " + std::to_string(*v) + ")");
     }
     out = static_cast<Int>(*v);
   }
@@ -178,7 +179,9 @@ class Section {
     if (node) problems_.places[qualified(key)] = place(node->source());
     return node;
   }
-  std::string qualified(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
+  std::string qualified(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
   std::string place(const toml::source_region& where) const {
     std::ostringstream s;
     s << source_;
@@ -227,8 +230,8 @@ void read_bitrate(Section& s, LinkConfig& link) {
   if (std::find(allowed.begin(), allowed.end(), link.bitrate) == allowed.end()) {
     std::string names;
     for (const std::uint32_t b : allowed) names += (names.empty() ? "" : ", ") + std::to_string(b);
-    s.fail_here("bitrate", "must be one the SDH2 can be set to: " + names + " (got " + std::to_string(link.bitrate) +
-                               ")");
+    s.fail_here("bitrate",
+                "must be one the SDH2 can be set to: " + names + " (got " + std::to_string(link.bitrate) + ")");
   }
   s.choice("bitrate_check", link.bitrate_check,
            {{"refuse", BitrateCheck::refuse}, {"warn", BitrateCheck::warn}, {"off", BitrateCheck::off}});
@@ -259,11 +262,13 @@ void read_link(Section s, LinkConfig& link, LinkRole role) {
   if (link.transport == Transport::serial && link.device.empty()) {
     if (role == LinkRole::tactile) {
       // Serial is the tactile link's default, so a file that names no link lands here too.
-      s.fail_here("device", "must be given with transport = \"serial\" (the tactile link's default): the port, "
-                            "e.g. /dev/serial/by-id/...; or set transport = \"can\" or \"tcp\"");
+      s.fail_here("device",
+                  "must be given with transport = \"serial\" (the tactile link's default): the port, "
+                  "e.g. /dev/serial/by-id/...; or set transport = \"can\" or \"tcp\"");
     } else {
-      s.fail_here("device", "must be given with transport = \"serial\": the SDH2's RS-232 port, e.g. "
-                            "/dev/serial/by-id/...");
+      s.fail_here("device",
+                  "must be given with transport = \"serial\": the SDH2's RS-232 port, e.g. "
+                  "/dev/serial/by-id/...");
     }
   }
 }
@@ -277,7 +282,8 @@ void read_params(Section s, CoreConfig& core) {
   s.number("max_force_n", p.force_band.max_n, within(0.3, 15), "from 0.3 to 15");
   s.number("distance_step_mm", p.force_band.step_mm, above(0, 5), "in (0, 5]");
   s.number("release_step_mm", p.force_band.release_step_mm, above(0, 5), "in (0, 5]");
-  s.scaled("turn_step_deg", p.turn_step_rad, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 5; }, "in (0, 5]");
+  s.scaled(
+      "turn_step_deg", p.turn_step_rad, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 5; }, "in (0, 5]");
   // μ above 1 would let turns run up to 45° off the contact normal and beyond, which no pad on
   // wood, cardboard or plastic holds; below 0.05 nothing could turn.
   s.number("friction_coefficient", p.friction_coefficient, within(0.05, 1), "from 0.05 to 1");
@@ -292,9 +298,11 @@ void read_params(Section s, CoreConfig& core) {
   s.number("max_input_age_s", p.max_input_age_s, within(0.05, 5), "from 0.05 to 5");
   s.pose("open_pose_deg", p.open_pose, 90.0);
   s.pose("closed_pose_deg", p.closed_pose, 90.0);
-  s.scaled("close_speed_deg_s", p.close_speed_rad_s, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 100; },
-           "in (0, 100]");
-  s.number("close_lead_mm", p.close_lead_mm, [](double v) { return v > 0 && v <= 10; }, "in (0, 10]");
+  s.scaled(
+      "close_speed_deg_s", p.close_speed_rad_s, deg_to_rad(1.0), [](double v) { return v > 0 && v <= 100; },
+      "in (0, 100]");
+  s.number(
+      "close_lead_mm", p.close_lead_mm, [](double v) { return v > 0 && v <= 10; }, "in (0, 10]");
   s.number("close_timeout_s", p.close_timeout_s, above(0, 60), "in (0, 60]");
   s.scaled("pose_tolerance_deg", p.pose_tolerance_rad, deg_to_rad(1.0), positive, "> 0");
   s.scaled("settle_tolerance_deg", p.settle_tolerance_rad, deg_to_rad(1.0), positive, "> 0");
@@ -304,8 +312,8 @@ void read_params(Section s, CoreConfig& core) {
   s.number("pad_tip_margin_mm", p.pad_tip_margin_mm, non_negative, ">= 0");
   s.number("pad_joint_margin_mm", p.pad_joint_margin_mm, non_negative, ">= 0");
   s.number("slip_creep_mm", p.slip.creep_mm, positive, "> 0");
-  s.number("slip_force_drop_fraction", p.slip.force_drop_fraction, [](double v) { return v > 0 && v < 1; },
-           "in (0, 1)");
+  s.number(
+      "slip_force_drop_fraction", p.slip.force_drop_fraction, [](double v) { return v > 0 && v < 1; }, "in (0, 1)");
   s.number("slip_rolling_mm", p.slip.rolling_mm, positive, "> 0");
   s.number("slip_quiet_s", p.slip_quiet_s, within(0, 10), "from 0 to 10");
   s.number("grip_step_n", p.grip_step_n, within(0, 5), "from 0 to 5");
@@ -327,8 +335,9 @@ constexpr double kMaxPadScale = 4.0;
 void read_tactile(Section s, TactileCalibration& t, std::array<double, kFingers>& pad_scale,
                   std::uint16_t& controller_threshold) {
   s.number("pressure_n_per_mm2_per_count", t.pressure_n_per_mm2_per_count, positive, "> 0");
-  s.numbers("pad_scale", pad_scale, [](double v) { return v >= kMinPadScale && v <= kMaxPadScale; },
-            "from 0.25 to 4", "[finger_0, finger_2], two numbers");
+  s.numbers(
+      "pad_scale", pad_scale, [](double v) { return v >= kMinPadScale && v <= kMaxPadScale; }, "from 0.25 to 4",
+      "[finger_0, finger_2], two numbers");
   s.integer("contact_threshold", t.contact_threshold, 0, 4095);
   s.integer("saturation_value", t.saturation_value, 1, 4095);
   s.number("min_contact_force_n", t.min_contact_force_n, non_negative, ">= 0");
@@ -376,8 +385,8 @@ void check_links_apart(Section& tactile_section, const LinkConfig& joints, const
       for (const std::uint32_t id : a) {
         if (std::find(b.begin(), b.end(), id) != b.end()) {
           std::ostringstream m;
-          m << "uses CAN ID 0x" << std::hex << std::uppercase << id << " on " << tactile.interface
-            << " as the joint link does: each link needs its own two IDs";
+          m << "uses CAN ID 0x" << std::hex << std::uppercase << id << " on "
+            << tactile.interface << " as the joint link does: each link needs its own two IDs";
           return tactile_section.fail_here(id == b[0] ? "host_to_hand_id" : "hand_to_host_id", m.str());
         }
       }
@@ -391,8 +400,8 @@ void check_links_apart(Section& tactile_section, const LinkConfig& joints, const
       return;
     case Transport::serial:
       if (!joints.device.empty() && joints.device == tactile.device) {
-        tactile_section.fail_here("device", "is the joint link's too (" + joints.device +
-                                                "): each controller has its own serial port");
+        tactile_section.fail_here(
+            "device", "is the joint link's too (" + joints.device + "): each controller has its own serial port");
       }
       return;
   }
@@ -423,12 +432,14 @@ void read_socket_reserves(Section& s, DaemonConfig& c) {
   // At least one control slot, or stop cannot get through with every ordinary slot taken.
   s.integer("control_slots", c.socket_control_slots, 1, 64);
   // A control slot is the next operator's last resort: held idle for long it locks them out.
-  s.number("control_idle_timeout_s", c.socket_control_idle_timeout_s, [](double v) { return v >= 1 && v <= 600; },
-           "from 1 to 600");
+  s.number(
+      "control_idle_timeout_s", c.socket_control_idle_timeout_s, [](double v) { return v >= 1 && v <= 600; },
+      "from 1 to 600");
   s.integer("max_pending_replies", c.socket_max_pending_replies, 1, 1000);
   // The reply queue to the socket thread holds 64: more in flight could make the control thread
   // drop a reply, and leave its client waiting for ever.
-  s.integer("max_requests_in_flight", c.socket_max_requests_in_flight, 2, static_cast<std::int64_t>(ReplyQueue::capacity()));
+  s.integer("max_requests_in_flight", c.socket_max_requests_in_flight, 2,
+            static_cast<std::int64_t>(ReplyQueue::capacity()));
   s.integer("stop_open_reserve", c.socket_stop_open_reserve, 1, static_cast<std::int64_t>(ReplyQueue::capacity()) - 1);
   if (!s.refused("stop_open_reserve") && !s.refused("max_requests_in_flight") &&
       c.socket_stop_open_reserve >= c.socket_max_requests_in_flight) {
@@ -445,7 +456,8 @@ constexpr double kMaxConnectionLinesPerSecond = 100.0;
 /// How many per-connection journal lines the socket logs one by one, and in what window.
 void read_socket_journal(Section& s, DaemonConfig& c) {
   s.integer("log_lines_per_window", c.socket_log_lines_per_window, 1, 10000);
-  s.number("log_window_s", c.socket_log_window_s, [](double v) { return v >= 1 && v <= 3600; }, "from 1 to 3600");
+  s.number(
+      "log_window_s", c.socket_log_window_s, [](double v) { return v >= 1 && v <= 3600; }, "from 1 to 3600");
   if (!s.refused("log_lines_per_window") && !s.refused("log_window_s") &&
       c.socket_log_lines_per_window > kMaxConnectionLinesPerSecond * c.socket_log_window_s) {
     s.fail_here("log_lines_per_window",
@@ -476,7 +488,6 @@ void check_faults(Section& s, const DaemonConfig& c) {
 
 }  // namespace
 
-
 ConfigResult parse_config(std::string_view text, const std::string& source_name) {
   toml::table root;
   try {
@@ -503,13 +514,15 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
   }
   {
     Section loop = top.section("loop");
-    loop.number("rate_hz", c.loop_rate_hz, [](double v) { return v >= 10 && v <= 1000; }, "from 10 to 1000");
+    loop.number(
+        "rate_hz", c.loop_rate_hz, [](double v) { return v >= 10 && v <= 1000; }, "from 10 to 1000");
     loop.refuse_unknown();
   }
   {
     Section realtime = top.section("realtime");
     realtime.choice("mode", c.realtime.mode,
-                    {{"enforce", rt::RealtimeMode::enforce}, {"warn", rt::RealtimeMode::warn},
+                    {{"enforce", rt::RealtimeMode::enforce},
+                     {"warn", rt::RealtimeMode::warn},
                      {"ignore", rt::RealtimeMode::ignore}});
     realtime.integer("priority", c.realtime.priority, 1, 99);
     realtime.integer("cpu", c.realtime.cpu, -1, 1023);
@@ -543,10 +556,11 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
     socket.text("group", c.socket_group, true);
     socket.integer("max_queued_steps", c.max_queued_steps, 1, 1000);
     socket.integer("max_clients", c.socket_max_clients, 1, 1024);
-    socket.number("idle_timeout_s", c.socket_idle_timeout_s, [](double v) { return v >= 5 && v <= 3600; },
-                  "from 5 to 3600");
-    socket.number("max_accepts_per_s", c.socket_max_accepts_per_s, [](double v) { return v >= 1 && v <= 1000; },
-                  "from 1 to 1000");
+    socket.number(
+        "idle_timeout_s", c.socket_idle_timeout_s, [](double v) { return v >= 5 && v <= 3600; }, "from 5 to 3600");
+    socket.number(
+        "max_accepts_per_s", c.socket_max_accepts_per_s, [](double v) { return v >= 1 && v <= 1000; },
+        "from 1 to 1000");
     read_socket_reserves(socket, c);
     read_socket_journal(socket, c);
     c.socket_control_group = c.socket_group;
@@ -563,7 +577,8 @@ ConfigResult parse_config(std::string_view text, const std::string& source_name)
     Section recorder = top.section("recorder");
     // At least a second, to hold a turn step and what led to it; at most a minute, some 3.5 MB at
     // 100 Hz (35 MB at 1000 Hz), allocated and locked at start.
-    recorder.number("seconds", c.recorder_seconds, [](double v) { return v >= 1 && v <= 60; }, "from 1 to 60");
+    recorder.number(
+        "seconds", c.recorder_seconds, [](double v) { return v >= 1 && v <= 60; }, "from 1 to 60");
     recorder.text("directory", c.recorder_directory);
     recorder.integer("max_files", c.recorder_max_files, 1, 1000);
     if (!recorder.refused("directory") && c.recorder_directory.front() != '/') {
@@ -590,8 +605,8 @@ ConfigResult load_config(const std::string& path) {
   }
   // A directory opens and reads as empty, which would be every default: refused by name.
   if (!S_ISREG(st.st_mode)) {
-    return failed({path + ": is " + (S_ISDIR(st.st_mode) ? "a directory" : "not a regular file") +
-                   ", not a configuration file"});
+    return failed(
+        {path + ": is " + (S_ISDIR(st.st_mode) ? "a directory" : "not a regular file") + ", not a configuration file"});
   }
   std::ifstream in(path);
   if (!in) return failed({path + ": cannot read the configuration file"});

@@ -44,11 +44,16 @@ struct LinkConfig {
 };
 
 struct DaemonConfig {
-  LinkConfig joints{Transport::can, "can0", link::kSdh2CanIds, "192.168.1.42", 23, "",
-                    link::SerialByteChannel::kDefaultBaud};
+  LinkConfig joints{
+      Transport::can, "can0", link::kSdh2CanIds, "192.168.1.42", 23, "", link::SerialByteChannel::kDefaultBaud};
   /// A real CAN-attached hand's DSACON32m is on RS-232, so that is the default; its port has
   /// none and must be given. The tactile IDs on CAN are this project's own extension.
-  LinkConfig tactile{Transport::serial, "can0", link::kTactileCanIds, "192.168.1.42", 13000, "",
+  LinkConfig tactile{Transport::serial,
+                     "can0",
+                     link::kTactileCanIds,
+                     "192.168.1.42",
+                     13000,
+                     "",
                      link::SerialByteChannel::kDefaultBaud};
   /// 100 Hz: the SDH2's ~160 command/reply cycles per second over CAN carry one joint read and,
   /// when a move starts, one target write per tick with room for retries; tactile frames come
@@ -72,10 +77,10 @@ struct DaemonConfig {
   /// single lost frame is ridden through, on CAN and TCP up to six in a row; the core acts on no
   /// reading older than max_input_age_s meanwhile.
   double joint_link_timeout_s = 1.0;
-  double tactile_stale_s = 0.25;      ///< no tactile frame for this long: fault
+  double tactile_stale_s = 0.25;  ///< no tactile frame for this long: fault
   std::string socket_path = "/run/sdh-teleop/command.sock";
   std::string socket_group = "sdh-teleop";
-  int max_queued_steps = 50;          ///< turn steps waiting for the core; more are refused
+  int max_queued_steps = 50;  ///< turn steps waiting for the core; more are refused
   /// The command socket's limits (README "The command socket"): ordinary client slots, the idle
   /// timeout, connections accepted a second, and the group whose members may send motion
   /// commands ("" every peer; when not given, socket_group).

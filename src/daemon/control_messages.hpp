@@ -22,7 +22,7 @@ namespace sdh::daemon {
 struct OperatorRequest {
   std::uint64_t id = 0;  ///< the socket thread's, handed back with the reply
   Verb verb = Verb::stop;
-  int steps = 1;         ///< cw and ccw
+  int steps = 1;  ///< cw and ccw
 };
 
 struct OperatorReply {
@@ -30,15 +30,15 @@ struct OperatorReply {
   Verb verb = Verb::stop;
   bool ok = true;
   CommandError error = CommandError::refused;  ///< when not ok
-  Refusal refusal = Refusal::none;  ///< refused: the core's reason
-  FaultSet faults{};                ///< faulted: those latched; fault_persists: those still present
-  int steps = 0;                    ///< cw/ccw: steps queued by this command
-  int queued = 0;                   ///< cw/ccw: steps waiting now; queue_full: waiting before
-  int max_queued = 0;               ///< queue_full: the bound
-  int cancelled = 0;                ///< stop: steps dropped
+  Refusal refusal = Refusal::none;             ///< refused: the core's reason
+  FaultSet faults{};                           ///< faulted: those latched; fault_persists: those still present
+  int steps = 0;                               ///< cw/ccw: steps queued by this command
+  int queued = 0;                              ///< cw/ccw: steps waiting now; queue_full: waiting before
+  int max_queued = 0;                          ///< queue_full: the bound
+  int cancelled = 0;                           ///< stop: steps dropped
   /// close/open taken with the axes off: it runs once they are powered and the base turned.
   bool axes_first = false;
-  HandError hand_error{};           ///< the last refusal of the firmware (named with hand_error)
+  HandError hand_error{};  ///< the last refusal of the firmware (named with hand_error)
 };
 
 /// Summary of the loop and the links, made by the control thread a few times a second.

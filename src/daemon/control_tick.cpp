@@ -458,8 +458,7 @@ void ControlTick::report(double now_s) {
   r.telemetry_dropped = counters_.telemetry_dropped;
   r.joint_link = joint_link_.counters();
   if (now_s > last_report_s_) {
-    exchanges_per_s_ =
-        static_cast<double>(r.joint_link.exchanges - last_report_exchanges_) / (now_s - last_report_s_);
+    exchanges_per_s_ = static_cast<double>(r.joint_link.exchanges - last_report_exchanges_) / (now_s - last_report_s_);
   }
   last_report_s_ = now_s;
   last_report_exchanges_ = r.joint_link.exchanges;
@@ -480,7 +479,8 @@ void ControlTick::report(double now_s) {
   r.tactile_threshold_refusals = tactile_link_.client().counters().threshold_refusals;
   r.tactile_frames_repeated = tactile_link_.frame_gate().repeated();
   r.tactile_frames_rejected = tactile_link_.frame_gate().rejected();
-  if (tactile_link_.frame_gate().last_rejection()) r.tactile_last_rejected = *tactile_link_.frame_gate().last_rejection();
+  if (tactile_link_.frame_gate().last_rejection())
+    r.tactile_last_rejected = *tactile_link_.frame_gate().last_rejection();
   r.last_hand_error = last_hand_error_;
   r.resumed_grasp = resumed_grasp_;
   queues_.reports.try_push(r);  // a full queue means the socket thread has not caught up: skip

@@ -21,11 +21,11 @@ struct DumpResult {
   bool ok = false;
   DumpCause cause = DumpCause::request;
   std::optional<std::uint64_t> request_id;  ///< the `dump` request to answer, if one asked
-  std::string path;   ///< ok: the file written
+  std::string path;                         ///< ok: the file written
   std::size_t records = 0;
-  double seconds = 0.0;  ///< the time the records span
+  double seconds = 0.0;     ///< the time the records span
   std::size_t removed = 0;  ///< older dumps removed to keep max_files
-  std::string error;  ///< not ok: why no file was written
+  std::string error;        ///< not ok: why no file was written
 };
 
 class DumpWriter {

@@ -69,8 +69,12 @@ constexpr bool may_move(const FaultSet& latched, bool releasing, bool link_carri
 }
 
 /// Every fault in code order, for iterating.
-constexpr Fault kAllFaults[kFaultCount] = {Fault::hand_link_timeout, Fault::tactile_stale, Fault::bus_off,
-                                           Fault::hand_error, Fault::joint_limit,
-                                           Fault::joint_readings_implausible, Fault::tactile_frames_implausible};
+constexpr Fault kAllFaults[kFaultCount] = {Fault::hand_link_timeout,
+                                           Fault::tactile_stale,
+                                           Fault::bus_off,
+                                           Fault::hand_error,
+                                           Fault::joint_limit,
+                                           Fault::joint_readings_implausible,
+                                           Fault::tactile_frames_implausible};
 
 }  // namespace sdh::daemon

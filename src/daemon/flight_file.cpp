@@ -221,7 +221,8 @@ const char* first_difference(const Outputs& a, const Outputs& b, std::string& a_
   c.same("force_signal", a.force_signal, b.force_signal);
   c.friction("current_friction", a.current_friction, b.current_friction);
   c.same("planned_friction", a.planned_friction.has_value(), b.planned_friction.has_value());
-  if (a.planned_friction && b.planned_friction) c.friction("planned_friction", *a.planned_friction, *b.planned_friction);
+  if (a.planned_friction && b.planned_friction)
+    c.friction("planned_friction", *a.planned_friction, *b.planned_friction);
   c.same("grasp_established", a.grasp_established, b.grasp_established);
   c.same("orientation_rad", a.orientation_rad, b.orientation_rad);
   c.same("contact_segment_rad", a.contact_segment_rad, b.contact_segment_rad);

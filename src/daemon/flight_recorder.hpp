@@ -118,7 +118,7 @@ class FlightRecorder {
   std::size_t capacity_;
   std::size_t interval_;
   std::unique_ptr<TickRecord[]> records_;
-  std::size_t head_ = 0;   ///< where the next record goes
+  std::size_t head_ = 0;  ///< where the next record goes
   std::size_t count_ = 0;
   std::array<Checkpoint, kCheckpoints> checkpoints_{};
   std::size_t next_checkpoint_ = 0;   ///< the slot the next copy goes to

@@ -131,9 +131,7 @@ void JointLink::begin_bringup() {
   submit_step();
 }
 
-void JointLink::bringup_failed(double now_s) {
-  retry_at_s_ = now_s + kBringupRetry_s;
-}
+void JointLink::bringup_failed(double now_s) { retry_at_s_ = now_s + kBringupRetry_s; }
 
 void JointLink::submit_step() {
   const std::uint32_t tag = kTagBringup + static_cast<std::uint32_t>(step_);

@@ -38,7 +38,6 @@
 
 namespace sdh::daemon {
 
-
 struct JointLinkConfig {
   sdh2::ExchangeConfig exchange{};
   /// Velocity and acceleration of every coordinated move (`v`, `a`), clamped to the hand's own
@@ -59,11 +58,11 @@ struct HandError {
 };
 
 struct JointLinkCounters {
-  std::uint64_t bringups = 0;       ///< bring-ups started (the first and every reconnect)
-  std::uint64_t exchanges = 0;      ///< requests answered by the hand (refusals included)
-  std::uint64_t readings = 0;       ///< `pos` replies believed (JointReadingGate)
-  std::uint64_t target_writes = 0;  ///< `p` + `m` cycles completed
-  std::uint64_t hand_errors = 0;    ///< requests the firmware refused
+  std::uint64_t bringups = 0;         ///< bring-ups started (the first and every reconnect)
+  std::uint64_t exchanges = 0;        ///< requests answered by the hand (refusals included)
+  std::uint64_t readings = 0;         ///< `pos` replies believed (JointReadingGate)
+  std::uint64_t target_writes = 0;    ///< `p` + `m` cycles completed
+  std::uint64_t hand_errors = 0;      ///< requests the firmware refused
   std::uint64_t failed_requests = 0;  ///< requests that got no reply after every attempt
   /// `m` replies whose duration was no time at all (negative, not finite) or longer than any
   /// move the daemon commands: the next targets did not wait for them.
@@ -129,8 +128,19 @@ class JointLink {
 
  private:
   enum class Step : std::uint8_t {
-    ver, p_min, p_max, vlim, alim, held_targets, position, power_state, controller, profile, velocities,
-    accelerations, done,
+    ver,
+    p_min,
+    p_max,
+    vlim,
+    alim,
+    held_targets,
+    position,
+    power_state,
+    controller,
+    profile,
+    velocities,
+    accelerations,
+    done,
   };
 
   void begin_bringup();
@@ -157,8 +167,8 @@ class JointLink {
   sdh2::Exchange exchange_;
   LinkPhase phase_ = LinkPhase::down;
   bool was_connected_ = false;
-  Step step_{};              ///< the bring-up step outstanding
-  double retry_at_s_ = -1.0; ///< a failed bring-up starts again then; negative: none waiting
+  Step step_{};               ///< the bring-up step outstanding
+  double retry_at_s_ = -1.0;  ///< a failed bring-up starts again then; negative: none waiting
 
   std::array<char, 32> version_{};
   std::size_t version_length_ = 0;
@@ -172,15 +182,15 @@ class JointLink {
   /// All seven axes as the last `m` the firmware took (or the bring-up found) moved them to.
   SdhAxesDeg moved_command_deg_{};
   OpposedJoints held_targets_{};
-  bool all_powered_ = false;   ///< every axis powered, by the bring-up's `power` read
+  bool all_powered_ = false;  ///< every axis powered, by the bring-up's `power` read
   AxesState axes_ = AxesState::off;
-  bool power_sent_ = false;    ///< prepare(): the `power` write is on the line or answered
+  bool power_sent_ = false;  ///< prepare(): the `power` write is on the line or answered
 
   OpposedJoints wanted_{};
   bool have_wanted_ = false;
-  OpposedJoints sending_{};  ///< the targets of the `p` + `m` on the line
+  OpposedJoints sending_{};               ///< the targets of the `p` + `m` on the line
   std::uint64_t sending_generation_ = 0;  ///< their generation (TargetsProgress)
-  OpposedJoints sent_{};     ///< the targets of the last `m` the firmware took
+  OpposedJoints sent_{};                  ///< the targets of the last `m` the firmware took
   bool have_sent_ = false;
   double move_end_s_ = 0.0;  ///< when the move the last `m` started ends
   int silent_requests_ = 0;  ///< requests in a row that got no reply

@@ -33,7 +33,7 @@ std::optional<RejectedReading> JointReadingGate::disagreement(const SdhAxesDeg& 
       const double high = std::max({earlier[axis], from, to});
       if (!(value >= low - kMoveEnvelopeTolerance_deg && value <= high + kMoveEnvelopeTolerance_deg)) {
         return RejectedReading{RejectedReading::Kind::off_course, axis, value, value < low ? low : high,
-                               kMoveEnvelopeTolerance_deg, now_s};
+                               kMoveEnvelopeTolerance_deg,        now_s};
       }
     }
   }
@@ -47,7 +47,8 @@ bool JointReadingGate::take(const SdhAxesDeg& reading, double now_s, const Motio
     if (have_believed_) why = disagreement(reading, now_s, believed_, believed_s_, motion, true);
     // A second opinion only when the reading before was not believed itself: two in a row.
     if (why && !previous_believed_) {
-      const std::optional<RejectedReading> with_previous = disagreement(reading, now_s, previous_, previous_s_, motion, false);
+      const std::optional<RejectedReading> with_previous =
+          disagreement(reading, now_s, previous_, previous_s_, motion, false);
       if (!with_previous && within_reach(reading, now_s, motion)) why.reset();
     }
     if (why) {

@@ -44,7 +44,7 @@ struct RejectedReading {
     off_course,  ///< outside the way of the move under way
   };
   Kind kind = Kind::too_fast;
-  int axis = 0;                ///< the first axis (0–6) that disagreed
+  int axis = 0;  ///< the first axis (0–6) that disagreed
   double value_deg = 0.0;
   double reference_deg = 0.0;  ///< too_fast: the reading before; off_course: the way's nearer end
   double bound_deg = 0.0;      ///< how far from the reference the axis could be

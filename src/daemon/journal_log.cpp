@@ -112,8 +112,7 @@ bool is_journal_field_name(std::string_view key) {
 namespace {
 
 /// One entry, its fields checked first; `id` its MESSAGE_ID, or empty for none.
-void log_entry(LogPriority priority, std::string_view id, std::string_view message,
-               std::span<const LogField> fields) {
+void log_entry(LogPriority priority, std::string_view id, std::string_view message, std::span<const LogField> fields) {
   std::vector<LogField> kept;
   std::vector<std::string> rejections;
   kept.reserve(fields.size());
@@ -128,8 +127,7 @@ void log_entry(LogPriority priority, std::string_view id, std::string_view messa
   emit(priority, id, message, kept);
   for (const std::string& rejection : rejections) {
     rejected_fields.fetch_add(1, std::memory_order_relaxed);
-    emit(sdh::daemon::priority(LogEvent::log_field_rejected), message_id(LogEvent::log_field_rejected), rejection,
-         {});
+    emit(sdh::daemon::priority(LogEvent::log_field_rejected), message_id(LogEvent::log_field_rejected), rejection, {});
   }
 }
 
@@ -149,8 +147,7 @@ bool journal_log_is_structured() { return stderr_is_journal(); }
 
 std::uint64_t rejected_log_fields() { return rejected_fields.load(std::memory_order_relaxed); }
 
-std::string format_log_line(LogPriority priority, std::string_view message,
-                            std::span<const LogField> fields) {
+std::string format_log_line(LogPriority priority, std::string_view message, std::span<const LogField> fields) {
   std::string line(kLogIdentifier);
   line += ": ";
   line += to_string(priority);
@@ -177,8 +174,7 @@ bool fd_is_journal_stream(const char* journal_stream, int fd) {
   if (colon == std::string_view::npos) return false;
   std::uint64_t device = 0, inode = 0;
   const auto [device_end, device_error] = std::from_chars(text.data(), text.data() + colon, device);
-  const auto [inode_end, inode_error] =
-      std::from_chars(text.data() + colon + 1, text.data() + text.size(), inode);
+  const auto [inode_end, inode_error] = std::from_chars(text.data() + colon + 1, text.data() + text.size(), inode);
   if (device_error != std::errc() || device_end != text.data() + colon || inode_error != std::errc() ||
       inode_end != text.data() + text.size()) {
     return false;

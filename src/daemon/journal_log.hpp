@@ -60,8 +60,7 @@ inline constexpr std::string_view kLogIdentifier = "sdh-teleopd";
 /// Logs one entry. A field whose key is not a valid journal field name is left out of it, and
 /// an error entry names the key and the message it belonged to (counted by rejected_log_fields).
 void journal_log(LogPriority priority, std::string_view message, std::span<const LogField> fields);
-inline void journal_log(LogPriority priority, std::string_view message,
-                        std::initializer_list<LogField> fields = {}) {
+inline void journal_log(LogPriority priority, std::string_view message, std::initializer_list<LogField> fields = {}) {
   journal_log(priority, message, std::span<const LogField>(fields.begin(), fields.size()));
 }
 

@@ -85,8 +85,7 @@ GroupLookup look_up_group(const std::string& name, const std::string& key) {
     if (r != 0) return {std::nullopt, system_error("group '" + name + "' (" + key + "): cannot look it up", r)};
     if (!found) {
       return {std::nullopt, std::string(key == "socket.group" ? "socket group '" : "group '") + name +
-                                "' does not exist (" + key +
-                                " in the configuration; \"\" " +
+                                "' does not exist (" + key + " in the configuration; \"\" " +
                                 (key == "socket.group" ? "keeps the daemon's own group)" : "lets every peer control)")};
     }
     return {entry.gr_gid, {}};
@@ -103,8 +102,7 @@ ListenSocket::Opened ListenSocket::open(const std::string& path, const std::stri
   }
   std::free(names);
   if (passed < 0) {
-    return {std::nullopt,
-            system_error("the sockets systemd passed (LISTEN_FDS, LISTEN_PID) cannot be taken", -passed)};
+    return {std::nullopt, system_error("the sockets systemd passed (LISTEN_FDS, LISTEN_PID) cannot be taken", -passed)};
   }
   return passed == 0 ? create_at(path, group) : take_passed(passed, fd_names);
 }
@@ -125,8 +123,7 @@ ListenSocket::Opened ListenSocket::take_passed(int passed, const std::vector<std
   const int fd = SD_LISTEN_FDS_START;
   if (sd_is_socket_unix(fd, SOCK_STREAM, 1, nullptr, 0) <= 0) {
     return {std::nullopt, "the socket systemd passed (fd " + std::to_string(fd) +
-                              ") must be a listening AF_UNIX SOCK_STREAM socket, but it is " +
-                              describe_fd(fd)};
+                              ") must be a listening AF_UNIX SOCK_STREAM socket, but it is " + describe_fd(fd)};
   }
   // sd_listen_fds has made it close-on-exec; the socket unit may have left it blocking.
   const int flags = ::fcntl(fd, F_GETFL);
@@ -211,8 +208,7 @@ std::string ListenSocket::describe() const {
   if (origin_ == ListenSocketOrigin::socket_activation) {
     return "command socket " + path_ + ", passed by systemd (socket activation)";
   }
-  return "command socket " + path_ + ", created (mode 0660, group " +
-         (group_.empty() ? "of the daemon" : group_) + ")";
+  return "command socket " + path_ + ", created (mode 0660, group " + (group_.empty() ? "of the daemon" : group_) + ")";
 }
 
 }  // namespace sdh::daemon

@@ -87,7 +87,8 @@ inline constexpr std::array<LogEventInfo, kLogEventCount> kLogEvents{{
     // a hand link could not be opened; tried again every 2 s
     {LogEvent::link_open_failed, "link_open_failed", "d87008f464cb4151b05d581ab771d648", LogPriority::err},
     // the CAN interface's bitrate is not the hand's (links.joints.bitrate_check = "warn")
-    {LogEvent::joint_bitrate_warning, "joint_bitrate_warning", "dca74464a2994446b428402355cc273d", LogPriority::warning},
+    {LogEvent::joint_bitrate_warning, "joint_bitrate_warning", "dca74464a2994446b428402355cc273d",
+     LogPriority::warning},
     // what the bitrate check found, when there was nothing to refuse
     {LogEvent::joint_bitrate_note, "joint_bitrate_note", "c8385c0a44ad4503969ab9190fc5cc7b", LogPriority::info},
     // both hand links opened
@@ -141,9 +142,11 @@ inline constexpr std::array<LogEventInfo, kLogEventCount> kLogEvents{{
     // RS-232 replies or requests with a bad CRC16
     {LogEvent::joint_crc_errors, "joint_crc_errors", "bdfb5a28e5384ccea66aa4e83950a7d3", LogPriority::warning},
     // joint readings the reading gate did not believe
-    {LogEvent::joint_readings_rejected, "joint_readings_rejected", "f75cc05fad734336bcdb5f225a8f0ce5", LogPriority::warning},
+    {LogEvent::joint_readings_rejected, "joint_readings_rejected", "f75cc05fad734336bcdb5f225a8f0ce5",
+     LogPriority::warning},
     // tactile frames the frame gate did not believe
-    {LogEvent::tactile_frames_rejected, "tactile_frames_rejected", "3b5b055454b04fb1ae4a60c36c074fb5", LogPriority::warning},
+    {LogEvent::tactile_frames_rejected, "tactile_frames_rejected", "3b5b055454b04fb1ae4a60c36c074fb5",
+     LogPriority::warning},
     // a flight recorder dump was written
     {LogEvent::dump_written, "dump_written", "5b1bc73251954d309247c4713bda10e7", LogPriority::notice},
     // a flight recorder dump could not be written
@@ -155,7 +158,8 @@ inline constexpr std::array<LogEventInfo, kLogEventCount> kLogEvents{{
     // the daemon disconnected a client (idle, slow, or a socket error)
     {LogEvent::client_dropped, "client_dropped", "fc8c78ae1ab6437fb503b4d34128c14f", LogPriority::info},
     // per-connection lines beyond the window's bound, summed up
-    {LogEvent::client_lines_summarised, "client_lines_summarised", "89f4e4f3281042499e606ef748d34474", LogPriority::info},
+    {LogEvent::client_lines_summarised, "client_lines_summarised", "89f4e4f3281042499e606ef748d34474",
+     LogPriority::info},
     // stopping on SIGTERM or SIGINT
     {LogEvent::daemon_stopping, "daemon_stopping", "1b09daad717d40dfb1a8cdf31810fc14", LogPriority::info},
     // a log entry's field had an invalid name and was left out

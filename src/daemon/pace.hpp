@@ -19,15 +19,15 @@ namespace sdh::daemon {
 /// null. A refused step is planned and ready at once, with nothing sent.
 struct StepPace {
   static constexpr double kNotYet = std::numeric_limits<double>::quiet_NaN();
-  std::uint64_t step = 0;        ///< turn steps the core has taken since start; 0: none yet
+  std::uint64_t step = 0;  ///< turn steps the core has taken since start; 0: none yet
   bool refused = false;
-  double taken_s = kNotYet;      ///< the core took the step's command (its press, or the turn queue)
-  double planned_s = kNotYet;    ///< the core planned it (turn_started) or refused it
-  double sent_s = kNotYet;       ///< its targets' `p` handed to the joint link's channel
-  double answered_s = kNotYet;   ///< `m` answered: the hand has the targets and moves
-  double move_end_s = kNotYet;   ///< answered_s plus the duration `m` answered
-  double frame_s = kNotYet;      ///< the first tactile frame that arrived after the move's end
-  double ready_s = kNotYet;      ///< the core back in S_grasp, ready for the next step
+  double taken_s = kNotYet;     ///< the core took the step's command (its press, or the turn queue)
+  double planned_s = kNotYet;   ///< the core planned it (turn_started) or refused it
+  double sent_s = kNotYet;      ///< its targets' `p` handed to the joint link's channel
+  double answered_s = kNotYet;  ///< `m` answered: the hand has the targets and moves
+  double move_end_s = kNotYet;  ///< answered_s plus the duration `m` answered
+  double frame_s = kNotYet;     ///< the first tactile frame that arrived after the move's end
+  double ready_s = kNotYet;     ///< the core back in S_grasp, ready for the next step
 };
 
 /// How far the core's targets have come on their way to the hand, on the caller's clock: each
@@ -35,12 +35,12 @@ struct StepPace {
 /// went on the line, and the newest whose `m` was answered, with when the move it started ends.
 /// A generation replaced in the mailbox before it went out is never sent: a later one is.
 struct TargetsProgress {
-  std::uint64_t set = 0;        ///< generations handed to JointLink::set_targets()
-  std::uint64_t sent = 0;       ///< the generation of the last `p` of targets put on the line
-  double sent_s = 0.0;          ///< when that `p` was handed to the channel
-  std::uint64_t moved = 0;      ///< the generation of the last `m` the hand answered
-  double moved_s = 0.0;         ///< when that reply arrived: the hand has the targets and moves
-  double move_end_s = 0.0;      ///< when that move ends, by the duration `m` answered
+  std::uint64_t set = 0;    ///< generations handed to JointLink::set_targets()
+  std::uint64_t sent = 0;   ///< the generation of the last `p` of targets put on the line
+  double sent_s = 0.0;      ///< when that `p` was handed to the channel
+  std::uint64_t moved = 0;  ///< the generation of the last `m` the hand answered
+  double moved_s = 0.0;     ///< when that reply arrived: the hand has the targets and moves
+  double move_end_s = 0.0;  ///< when that move ends, by the duration `m` answered
 };
 
 /// What the tracker looks at each tick, gathered by the control tick.

@@ -64,7 +64,8 @@ std::string operator_reply(const OperatorReply& r) {
   if (r.ok) {
     switch (r.verb) {
       case Verb::cw:
-      case Verb::ccw: return "ok " + verb + " " + std::to_string(r.steps) + " queued=" + std::to_string(r.queued) + "\n";
+      case Verb::ccw:
+        return "ok " + verb + " " + std::to_string(r.steps) + " queued=" + std::to_string(r.queued) + "\n";
       case Verb::stop: return "ok stop cancelled=" + std::to_string(r.cancelled) + "\n";
       // Answered at once, before the base's turn of up to 4.5 s: what happens first is said.
       default: return "ok " + verb + (r.axes_first ? " axes=powering" : "") + "\n";
@@ -96,7 +97,8 @@ std::string operator_reply(const OperatorReply& r) {
 }
 
 std::string busy_reply(Verb verb) {
-  return err(CommandError::busy, std::string(to_string(verb)) + " not taken: the control thread's queue is full; try again");
+  return err(CommandError::busy,
+             std::string(to_string(verb)) + " not taken: the control thread's queue is full; try again");
 }
 
 std::string not_allowed_reply(Verb verb, const std::string& why) {
@@ -142,7 +144,9 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
   const auto field = [](const char* name, std::uint64_t value) {
     return std::string("\"") + name + "\":" + std::to_string(value);
   };
-  const auto number = [](const char* name, double value) { return std::string("\"") + name + "\":" + format("%.1f", value); };
+  const auto number = [](const char* name, double value) {
+    return std::string("\"") + name + "\":" + format("%.1f", value);
+  };
   std::string s = "ok " + record;
   s += ",\"loop\":{" + number("rate_hz", loop.rate_hz) + "," + field("cycles", loop.cycles) + "," +
        field("overruns", loop.overruns) + "," + field("skipped_periods", loop.skipped_periods) + ",\"wakeup_us\":{" +
@@ -152,16 +156,18 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
   s += ",\"counters\":{" + field("joint_exchanges", loop.joint_link.exchanges) + "," +
        field("joint_readings", loop.joint_link.readings) + "," +
        field("joint_target_writes", loop.joint_link.target_writes) + "," +
-       field("joint_bringups", loop.joint_link.bringups) + "," + field("joint_hand_errors", loop.joint_link.hand_errors) +
-       "," + field("joint_failed_requests", loop.joint_link.failed_requests) + "," +
+       field("joint_bringups", loop.joint_link.bringups) + "," +
+       field("joint_hand_errors", loop.joint_link.hand_errors) + "," +
+       field("joint_failed_requests", loop.joint_link.failed_requests) + "," +
        field("joint_implausible_durations", loop.joint_link.implausible_durations) + "," +
        field("joint_retries", loop.joint_retries) + "," + field("joint_timeouts", loop.joint_timeouts) + "," +
        field("joint_crc_errors", loop.joint_crc_errors) + "," + field("joint_crc_refusals", loop.joint_crc_refusals) +
        "," + field("joint_refusals_asked_again", loop.joint_refusals_asked_again) + "," +
        field("joint_refusals_not_repeated", loop.joint_refusals_not_repeated) + "," +
        field("joint_readings_rejected", loop.joint_readings_rejected) + "," +
-       field("tactile_frames", loop.tactile_frames) + "," + field("tactile_invalid_frames", loop.tactile_invalid_frames) +
-       "," + field("tactile_restarts", loop.tactile_restarts) + "," +
+       field("tactile_frames", loop.tactile_frames) + "," +
+       field("tactile_invalid_frames", loop.tactile_invalid_frames) + "," +
+       field("tactile_restarts", loop.tactile_restarts) + "," +
        field("tactile_threshold_refusals", loop.tactile_threshold_refusals) + "," +
        field("tactile_frames_repeated", loop.tactile_frames_repeated) + "," +
        field("tactile_frames_rejected", loop.tactile_frames_rejected) + "," +
@@ -173,12 +179,13 @@ std::string status_json_reply(const Telemetry& t, const LoopReport& loop, const 
        field("refused_connections", server.refused_connections) + "," +
        field("idle_clients_dropped", server.idle_clients_dropped) + "," +
        field("control_slot_connections", server.control_slot_connections) + "," +
-       field("control_slot_evictions", server.control_slot_evictions) + "," +
-       field("not_allowed", server.not_allowed) + "," + field("accepts_delayed", server.accepts_delayed) + "," +
-       field("log_lines_suppressed", server.log_lines_suppressed) + "," + field("socket_wakeups", server.wakeups) +
-       "}";
+       field("control_slot_evictions", server.control_slot_evictions) + "," + field("not_allowed", server.not_allowed) +
+       "," + field("accepts_delayed", server.accepts_delayed) + "," +
+       field("log_lines_suppressed", server.log_lines_suppressed) + "," + field("socket_wakeups", server.wakeups) + "}";
   const ManipulationParams& p = limits.params;
-  const auto limit = [](const char* name, double value) { return std::string("\"") + name + "\":" + format("%g", value); };
+  const auto limit = [](const char* name, double value) {
+    return std::string("\"") + name + "\":" + format("%g", value);
+  };
   s += ",\"limits\":{" + limit("turn_step_deg", rad_to_deg(p.turn_step_rad)) + "," +
        limit("friction_coefficient", p.friction_coefficient) + "," + limit("max_squeeze_mm", p.max_squeeze_mm) + "," +
        limit("max_grip_force_n", p.max_grip_force_n) + "," + limit("max_input_age_s", p.max_input_age_s) + "," +

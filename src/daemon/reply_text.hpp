@@ -17,21 +17,21 @@ namespace sdh::daemon {
 
 /// What the socket thread itself counts, for `status --json`.
 struct ServerCounters {
-  std::uint64_t connections = 0;   ///< accepted, ever
-  std::uint64_t clients = 0;       ///< connected now
-  std::uint64_t lines = 0;         ///< command lines read
-  std::uint64_t bad_lines = 0;     ///< answered with err 1, 2 or 3
-  std::uint64_t busy = 0;          ///< answered with err 9
-  std::uint64_t watch_lines_dropped = 0;  ///< not sent to slow watchers
-  std::uint64_t slow_clients_dropped = 0; ///< idle with replies or watch lines not taken
-  std::uint64_t refused_connections = 0;  ///< no slot: ordinary and control slots taken, each with a reply due
-  std::uint64_t idle_clients_dropped = 0; ///< disconnected at the idle timeout
+  std::uint64_t connections = 0;               ///< accepted, ever
+  std::uint64_t clients = 0;                   ///< connected now
+  std::uint64_t lines = 0;                     ///< command lines read
+  std::uint64_t bad_lines = 0;                 ///< answered with err 1, 2 or 3
+  std::uint64_t busy = 0;                      ///< answered with err 9
+  std::uint64_t watch_lines_dropped = 0;       ///< not sent to slow watchers
+  std::uint64_t slow_clients_dropped = 0;      ///< idle with replies or watch lines not taken
+  std::uint64_t refused_connections = 0;       ///< no slot: ordinary and control slots taken, each with a reply due
+  std::uint64_t idle_clients_dropped = 0;      ///< disconnected at the idle timeout
   std::uint64_t control_slot_connections = 0;  ///< taken into a control slot, every client slot taken
   std::uint64_t control_slot_evictions = 0;    ///< control-slot connections dropped for a newer one
-  std::uint64_t not_allowed = 0;          ///< answered with err 10
-  std::uint64_t accepts_delayed = 0;      ///< times connections were left waiting by the accept rate
-  std::uint64_t log_lines_suppressed = 0; ///< per-connection journal lines summed up instead
-  std::uint64_t wakeups = 0;              ///< the socket thread's polls: fewer with no client
+  std::uint64_t not_allowed = 0;               ///< answered with err 10
+  std::uint64_t accepts_delayed = 0;           ///< times connections were left waiting by the accept rate
+  std::uint64_t log_lines_suppressed = 0;      ///< per-connection journal lines summed up instead
+  std::uint64_t wakeups = 0;                   ///< the socket thread's polls: fewer with no client
 };
 
 /// The configured limits an operator works within, for `status --json`'s "limits": the view shows

@@ -59,9 +59,10 @@ int replay_file(const std::string& path, bool verbose) {
 int main(int argc, char** argv) {
   std::vector<std::string> files;
   bool verbose = false;
-  CLI::App app{"Runs flight recorder dumps of sdh-teleopd back through the manipulation core and compares every "
-               "output with the recorded one, bit for bit.",
-               "sdh-replay"};
+  CLI::App app{
+      "Runs flight recorder dumps of sdh-teleopd back through the manipulation core and compares every "
+      "output with the recorded one, bit for bit.",
+      "sdh-replay"};
   // Checked after parsing rather than by CLI11, which would name a missing FILE before an unknown option.
   app.add_option("FILE", files, "dumps written by sdh-teleopd (recorder.directory)")->type_name("FILE");
   app.add_flag("--verbose", verbose, "say what each dump holds before replaying it");

@@ -65,9 +65,10 @@ struct Arguments {
 /// a usage error (printed to stderr with what was wrong, status 2).
 std::optional<Arguments> parse_arguments(int argc, char** argv, int& status) {
   Arguments a;
-  CLI::App app{"The SDH2 teleoperation daemon: the hand's links, the manipulation core at a fixed rate, and the "
-               "command socket for sdh-teleop.",
-               "sdh-teleopd"};
+  CLI::App app{
+      "The SDH2 teleoperation daemon: the hand's links, the manipulation core at a fixed rate, and the "
+      "command socket for sdh-teleop.",
+      "sdh-teleopd"};
   app.add_option("--config", a.config_path, std::string("the configuration (default ") + kDefaultConfig + ")")
       ->type_name("FILE");
   app.add_flag("--check-config", a.check_only, "check the configuration, print what is wrong, and exit");
@@ -85,9 +86,7 @@ std::optional<Arguments> parse_arguments(int argc, char** argv, int& status) {
 double now_s() { return static_cast<double>(rt::monotonic_ns()) * 1e-9; }
 
 /// The wall clock, for the flight recorder's file names.
-double unix_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
+double unix_s() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 
 /// SIGTERM and SIGINT arrive on a descriptor the main loop reads, never in a handler.
 int signal_descriptor() {
@@ -151,13 +150,14 @@ std::string crc_line(const LoopReport& report, std::uint64_t errors_before, std:
 std::string rejected_readings_line(const LoopReport& report, std::uint64_t rejected_before) {
   const RejectedReading& last = report.joint_last_rejected;
   char text[320];
-  std::snprintf(text, sizeof text,
-                "joint link: %llu readings not believed (%llu in all); the last had axis %d at %.4g deg, %s %.4g deg "
-                "by more than %.3g deg: damaged replies, check the link",
-                static_cast<unsigned long long>(report.joint_readings_rejected - rejected_before),
-                static_cast<unsigned long long>(report.joint_readings_rejected), last.axis, last.value_deg,
-                last.kind == RejectedReading::Kind::too_fast ? "off the reading before it," : "off the way of its move,",
-                last.reference_deg, last.bound_deg);
+  std::snprintf(
+      text, sizeof text,
+      "joint link: %llu readings not believed (%llu in all); the last had axis %d at %.4g deg, %s %.4g deg "
+      "by more than %.3g deg: damaged replies, check the link",
+      static_cast<unsigned long long>(report.joint_readings_rejected - rejected_before),
+      static_cast<unsigned long long>(report.joint_readings_rejected), last.axis, last.value_deg,
+      last.kind == RejectedReading::Kind::too_fast ? "off the reading before it," : "off the way of its move,",
+      last.reference_deg, last.bound_deg);
   return text;
 }
 
@@ -199,7 +199,8 @@ bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifi
           } else {
             if (!bitrate.message.empty()) {
               const bool warn = bitrate.action == BitrateVerdict::Action::warn;
-              journal_log(warn ? LogEvent::joint_bitrate_warning : LogEvent::joint_bitrate_note, "joint link: " + bitrate.message);
+              journal_log(warn ? LogEvent::joint_bitrate_warning : LogEvent::joint_bitrate_note,
+                          "joint link: " + bitrate.message);
             }
             joints.emplace(std::move(*opened.transport));
           }
@@ -209,7 +210,10 @@ bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifi
       }
       if (!tactile) {
         auto opened = HandTransport::open(config.tactile, "tactile link");
-        if (opened.transport) tactile.emplace(std::move(*opened.transport)); else error += (error.empty() ? "" : "; ") + opened.error;
+        if (opened.transport)
+          tactile.emplace(std::move(*opened.transport));
+        else
+          error += (error.empty() ? "" : "; ") + opened.error;
       }
       if (!error.empty() && error != last_error) {
         journal_log(LogEvent::link_open_failed, error + " (trying again every 2 s)");
@@ -221,7 +225,8 @@ bool open_links(const DaemonConfig& config, CommandServer& server, ServiceNotifi
     server.poll(kPollMs);
     if (stop_requested(signal_fd)) return false;
   }
-  journal_log(LogEvent::links_opened, "joint link " + joints->description() + ", tactile link " + tactile->description());
+  journal_log(LogEvent::links_opened,
+              "joint link " + joints->description() + ", tactile link " + tactile->description());
   return true;
 }
 
@@ -267,7 +272,9 @@ int run(const Arguments& args) {
       return 2;
     }
     // Root may always; anyone else by the groups it had when it connected.
-    limits.may_control = [gid = *control.gid](const PeerCredentials& peer) { return peer.uid == 0 || in_group(peer, gid); };
+    limits.may_control = [gid = *control.gid](const PeerCredentials& peer) {
+      return peer.uid == 0 || in_group(peer, gid);
+    };
     limits.control_group = config.socket_control_group;
   }
 
@@ -286,7 +293,8 @@ int run(const Arguments& args) {
   ControlThread control(config, *tick, *joints, *tactile);
   const rt::RealtimeReport realtime = control.start();
   if (!realtime.problems.empty()) {
-    journal_log(realtime.ok ? LogEvent::realtime_degraded : LogEvent::startup_failed, "real-time set-up: " + realtime.problems);
+    journal_log(realtime.ok ? LogEvent::realtime_degraded : LogEvent::startup_failed,
+                "real-time set-up: " + realtime.problems);
   }
   if (!realtime.ok) return 1;
   server.set_control_running(true);

@@ -37,8 +37,8 @@ WatchdogRequest read_watchdog_request(bool under_systemd) {
   } else if (r == 0 && std::getenv("WATCHDOG_USEC") == nullptr) {
     request.reason = "the unit sets no WatchdogSec=";
   } else if (r == 0) {
-    request.reason = std::string("WATCHDOG_PID=") + env_or_empty("WATCHDOG_PID") +
-                     " is another process (this is " + std::to_string(::getpid()) + ")";
+    request.reason = std::string("WATCHDOG_PID=") + env_or_empty("WATCHDOG_PID") + " is another process (this is " +
+                     std::to_string(::getpid()) + ")";
   } else {
     request.enabled = true;
     request.timeout_s = static_cast<double>(timeout_us) * 1e-6;
@@ -69,9 +69,7 @@ NotifyResult ServiceNotifier::ready(std::string_view status) { return send_with_
 
 NotifyResult ServiceNotifier::status(std::string_view status) { return send_with_status({}, status); }
 
-NotifyResult ServiceNotifier::stopping(std::string_view status) {
-  return send_with_status("STOPPING=1", status);
-}
+NotifyResult ServiceNotifier::stopping(std::string_view status) { return send_with_status("STOPPING=1", status); }
 
 NotifyResult ServiceNotifier::watchdog_ping() { return send("WATCHDOG=1"); }
 

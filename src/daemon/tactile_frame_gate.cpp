@@ -18,8 +18,8 @@ TactileFrameGate::Verdict TactileFrameGate::take(const dsacon::TactileFrame& fra
       return Verdict::repeated;
     }
     if (ahead_ms < 0) {
-      last_rejection_ = RejectedFrame{RejectedFrame::Kind::backwards, frame.timestamp_ms, believed_timestamp_ms_, 0, 0,
-                                      now_s};
+      last_rejection_ =
+          RejectedFrame{RejectedFrame::Kind::backwards, frame.timestamp_ms, believed_timestamp_ms_, 0, 0, now_s};
       count(true);
       return Verdict::rejected;
     }
@@ -27,8 +27,12 @@ TactileFrameGate::Verdict TactileFrameGate::take(const dsacon::TactileFrame& fra
   const std::size_t n = texel_count < frame.texels.size() ? texel_count : frame.texels.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (frame.texels[i] > dsacon::kMaxFrameTexelValue) {
-      last_rejection_ = RejectedFrame{RejectedFrame::Kind::texel_out_of_range, frame.timestamp_ms,
-                                      believed_timestamp_ms_, i, frame.texels[i], now_s};
+      last_rejection_ = RejectedFrame{RejectedFrame::Kind::texel_out_of_range,
+                                      frame.timestamp_ms,
+                                      believed_timestamp_ms_,
+                                      i,
+                                      frame.texels[i],
+                                      now_s};
       count(true);
       return Verdict::rejected;
     }

@@ -51,7 +51,8 @@ void TactileLink::poll(double now_s, link::ByteChannel& channel) {
     if (now_s - failed_at_s_ < config_.restart_after_s) return;
     restart();
   }
-  if (client_.state() == dsacon::ClientState::streaming && client_.frame_age_s(now_s) > config_.restart_silent_after_s &&
+  if (client_.state() == dsacon::ClientState::streaming &&
+      client_.frame_age_s(now_s) > config_.restart_silent_after_s &&
       now_s - streaming_since_s_ > config_.restart_silent_after_s) {
     restart();
   }
@@ -83,8 +84,7 @@ void TactileLink::restart() {
 
 bool TactileLink::layout_matches() const {
   for (int i = 0; i < kFingers; ++i) {
-    const dsacon::MatrixSize size =
-        client_.layout().size(dsacon::matrix_index(sdh2_finger(i), dsacon::Part::distal));
+    const dsacon::MatrixSize size = client_.layout().size(dsacon::matrix_index(sdh2_finger(i), dsacon::Part::distal));
     if (size.cells_x != config_.distal_pad.cols || size.cells_y != config_.distal_pad.rows) return false;
   }
   return true;
@@ -93,8 +93,8 @@ bool TactileLink::layout_matches() const {
 void TactileLink::reduce_frame(const dsacon::TactileFrame& frame) {
   for (int i = 0; i < kFingers; ++i) {
     const std::size_t matrix = dsacon::matrix_index(sdh2_finger(i), dsacon::Part::distal);
-    contacts_[i] = process_pad(config_.distal_pad, pad_calibration_[i],
-                               dsacon::matrix_texels(frame, client_.layout(), matrix));
+    contacts_[i] =
+        process_pad(config_.distal_pad, pad_calibration_[i], dsacon::matrix_texels(frame, client_.layout(), matrix));
     counters_.invalid_texels += static_cast<std::uint64_t>(contacts_[i].invalid);
   }
   ++counters_.frames;

@@ -41,10 +41,10 @@ struct TactileLinkConfig {
 };
 
 struct TactileLinkCounters {
-  std::uint64_t frames = 0;           ///< frames reduced to contacts
-  std::uint64_t restarts = 0;         ///< bring-ups started again after a failure or a reconnect
+  std::uint64_t frames = 0;             ///< frames reduced to contacts
+  std::uint64_t restarts = 0;           ///< bring-ups started again after a failure or a reconnect
   std::uint64_t layout_mismatches = 0;  ///< streams whose fingertip matrices are not the pad's size
-  std::uint64_t invalid_texels = 0;   ///< texels process_pad refused, summed over frames
+  std::uint64_t invalid_texels = 0;     ///< texels process_pad refused, summed over frames
 };
 
 class TactileLink {

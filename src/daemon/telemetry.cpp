@@ -129,8 +129,10 @@ std::size_t write_json_line(const Telemetry& t, std::span<char> out) {
   w.key("s_f"), w.boolean(t.force_signal);
   w.key("s_g"), w.boolean(t.friction_signal);
   w.key("s_g_turn");
-  if (t.turn_friction_signal) w.boolean(*t.turn_friction_signal);
-  else w.raw("null");
+  if (t.turn_friction_signal)
+    w.boolean(*t.turn_friction_signal);
+  else
+    w.raw("null");
   w.key("joints_deg"), w.numbers(t.joints_deg);
   w.key("targets_deg"), w.numbers(t.targets_deg);
   w.key("squeeze_mm"), w.number(t.squeeze_mm);

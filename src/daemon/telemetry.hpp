@@ -21,7 +21,7 @@ namespace sdh::daemon {
 
 struct Telemetry {
   std::uint64_t tick = 0;
-  double time_s = 0.0;           ///< monotonic, since the daemon started
+  double time_s = 0.0;  ///< monotonic, since the daemon started
   State state = State::init;
   Command command = Command::none;
   Refusal refusal = Refusal::none;
@@ -44,25 +44,25 @@ struct Telemetry {
   std::array<double, 4> targets_deg{};  ///< axes 1, 2, 5, 6 as commanded
   double squeeze_mm = 0.0;
   std::array<double, kFingers> contact_along_mm{};  ///< each pad's contact from its joint end; 0 without
-  SlipReport slip{};             ///< a slip seen this tick, with its evidence (kind none otherwise)
-  double grip_raise_n = 0.0;     ///< how far the force band has risen for this grasp, by slips
-  std::array<double, 2> force_band_n{};  ///< the band the grip is held in, [F_min, F_max]
+  SlipReport slip{};                                ///< a slip seen this tick, with its evidence (kind none otherwise)
+  double grip_raise_n = 0.0;                        ///< how far the force band has risen for this grasp, by slips
+  std::array<double, 2> force_band_n{};             ///< the band the grip is held in, [F_min, F_max]
   double orientation_uncertainty_deg = 0.0;
   bool orientation_trusted = true;
-  int queued_steps = 0;          ///< turn steps waiting for the core
-  FaultSet faults{};             ///< latched
+  int queued_steps = 0;  ///< turn steps waiting for the core
+  FaultSet faults{};     ///< latched
   LinkPhase joint_link = LinkPhase::down;
   LinkPhase tactile_link = LinkPhase::down;
   AxesState axes = AxesState::off;  ///< whether the hand's axes are powered and opposed
   /// The close or open taken with the axes off, which runs once they are ready; none otherwise.
   Command after_axes = Command::none;
-  int joint_link_errno = 0;      ///< the transport's last failure (0: none), for the journal
+  int joint_link_errno = 0;  ///< the transport's last failure (0: none), for the journal
   int tactile_link_errno = 0;
-  double joints_age_s = 0.0;     ///< age of the joint reading; infinite before the first
-  double tactile_age_s = 0.0;    ///< age of the tactile frame; infinite before the first
+  double joints_age_s = 0.0;   ///< age of the joint reading; infinite before the first
+  double tactile_age_s = 0.0;  ///< age of the tactile frame; infinite before the first
   /// Requests the joint link's hand answered per second, over the latest loop report's interval.
   double joint_exchanges_per_s = 0.0;
-  StepPace pace{};               ///< the latest turn step's way through its stages (pace.hpp)
+  StepPace pace{};  ///< the latest turn step's way through its stages (pace.hpp)
 };
 
 /// Fills a record from the core's inputs and outputs of one tick.

@@ -12,9 +12,11 @@ namespace sdh::daemon {
 
 TelemetryLog::TelemetryLog(const std::string& joints, const std::string& tactile, double silent_link_report_s)
     : silent_link_report_s_(silent_link_report_s),
-      joint_link_{"joint link", "the joint controller on " + joints,
+      joint_link_{"joint link",
+                  "the joint controller on " + joints,
                   {LogEvent::joint_link_up, LogEvent::joint_link_lost, LogEvent::joint_link_silent}},
-      tactile_link_{"tactile link", "the tactile controller on " + tactile,
+      tactile_link_{"tactile link",
+                    "the tactile controller on " + tactile,
                     {LogEvent::tactile_link_up, LogEvent::tactile_link_lost, LogEvent::tactile_link_silent}} {}
 
 void TelemetryLog::update(const Telemetry& t) {
@@ -39,8 +41,8 @@ void TelemetryLog::log_after_axes(const Telemetry& t) {
   after_axes_ = t.after_axes;
   if (t.after_axes != Command::none) {
     journal_log(LogEvent::axes_preparing, std::string(to_string(t.after_axes)) +
-                                         " taken with the axes off: powering them and turning the base to the "
-                                         "opposed posture first");
+                                              " taken with the axes off: powering them and turning the base to the "
+                                              "opposed posture first");
     return;
   }
   // The record that no longer has it says why: the control thread drops it for a fault or a
@@ -48,11 +50,13 @@ void TelemetryLog::log_after_axes(const Telemetry& t) {
   if (t.axes == AxesState::ready && t.faults.empty()) {
     journal_log(LogEvent::axes_ready, "axes powered and opposed; " + was + " goes ahead");
   } else if (!t.faults.empty()) {
-    journal_log(LogEvent::axes_command_dropped, was + " dropped: " + fault_names(t.faults) + " latched while the axes were prepared");
+    journal_log(LogEvent::axes_command_dropped,
+                was + " dropped: " + fault_names(t.faults) + " latched while the axes were prepared");
   } else if (t.joint_link != LinkPhase::up) {
     journal_log(LogEvent::axes_command_dropped, was + " dropped: the joint link was lost while the axes were prepared");
   } else {
-    journal_log(LogEvent::axes_command_stopped, was + " dropped by stop; the axes' power-on and the base's turn under way finish");
+    journal_log(LogEvent::axes_command_stopped,
+                was + " dropped by stop; the axes' power-on and the base's turn under way finish");
   }
 }
 
@@ -65,8 +69,8 @@ void TelemetryLog::watch_link(LinkWatch& link, LinkPhase phase, int last_errno, 
   if (phase == LinkPhase::up) {
     // Each time it comes up: at start, after a loss, after a silence (said so already).
     if (!link.up) {
-      journal_log(link.events.up, link.silence.said ? link.what + " answers again"
-                                                     : link.name + " up: " + link.what + " answers");
+      journal_log(link.events.up,
+                  link.silence.said ? link.what + " answers again" : link.name + " up: " + link.what + " answers");
     }
     link.up = true;
     link.silence = Silence{};
@@ -99,7 +103,8 @@ void TelemetryLog::log_event(const Telemetry& t) {
     case Event::close_timeout:
       return journal_log(LogEvent::close_timeout, "close found no grasp in time; opening" + where, {event});
     case Event::object_lost:
-      return journal_log(LogEvent::object_lost, "object lost: the pads no longer feel it; holding still" + where, {event});
+      return journal_log(LogEvent::object_lost, "object lost: the pads no longer feel it; holding still" + where,
+                         {event});
     case Event::opened: return journal_log(LogEvent::opened, "opened", {event});
     case Event::move_timeout:
       return journal_log(LogEvent::move_timeout, "a motion did not settle in time" + where, {event});
@@ -108,7 +113,8 @@ void TelemetryLog::log_event(const Telemetry& t) {
                          {event, {"REFUSAL", to_string(t.refusal)}});
     case Event::slip: {
       char evidence[160];
-      std::snprintf(evidence, sizeof evidence, "object slipped (%s): pad %d moved %.1f mm at %.1f mm/s, grasp force fell %.2f N",
+      std::snprintf(evidence, sizeof evidence,
+                    "object slipped (%s): pad %d moved %.1f mm at %.1f mm/s, grasp force fell %.2f N",
                     to_string(t.slip.kind), t.slip.pad, t.slip.distance_mm, t.slip.speed_mm_s, t.slip.force_drop_n);
       return journal_log(LogEvent::slip, evidence + where, {event, {"SLIP", to_string(t.slip.kind)}});
     }

@@ -25,8 +25,7 @@ constexpr std::chrono::seconds kDeadline{15};
 
 }  // namespace
 
-ClientProcess::ClientProcess(const std::vector<std::string>& args,
-                             const std::vector<std::string>& extra_env) {
+ClientProcess::ClientProcess(const std::vector<std::string>& args, const std::vector<std::string>& extra_env) {
   int out_pipe[2];
   int err_pipe[2];
   if (::pipe2(out_pipe, O_CLOEXEC) != 0 || ::pipe2(err_pipe, O_CLOEXEC) != 0) {
@@ -124,8 +123,7 @@ ClientProcess::Result ClientProcess::finish() {
   return result;
 }
 
-ClientProcess::Result run_client(const std::vector<std::string>& args,
-                                 const std::vector<std::string>& extra_env) {
+ClientProcess::Result run_client(const std::vector<std::string>& args, const std::vector<std::string>& extra_env) {
   return ClientProcess(args, extra_env).finish();
 }
 

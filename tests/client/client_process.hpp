@@ -14,8 +14,7 @@ class ClientProcess {
  public:
   /// Starts the sdh-teleop binary with `args`. The environment is the test's without
   /// SDH_TELEOP_SOCKET, plus `extra_env` ("NAME=value").
-  explicit ClientProcess(const std::vector<std::string>& args,
-                         const std::vector<std::string>& extra_env = {});
+  explicit ClientProcess(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {});
   ClientProcess(const ClientProcess&) = delete;
   ClientProcess& operator=(const ClientProcess&) = delete;
   /// Kills the client if it still runs.
@@ -47,8 +46,7 @@ class ClientProcess {
 };
 
 /// Runs sdh-teleop to the end.
-ClientProcess::Result run_client(const std::vector<std::string>& args,
-                                 const std::vector<std::string>& extra_env = {});
+ClientProcess::Result run_client(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {});
 
 /// Polls `condition` until it holds; false after a generous deadline.
 bool wait_until(const std::function<bool()>& condition);

@@ -89,9 +89,7 @@ FakeDaemon::Script& FakeDaemon::Script::wait_for_hang_up() {
 }
 
 FakeDaemon::FakeDaemon(Script script)
-    : script_(std::move(script)),
-      directory_(make_temporary_directory()),
-      socket_path_(directory_ + "/command.sock") {
+    : script_(std::move(script)), directory_(make_temporary_directory()), socket_path_(directory_ + "/command.sock") {
   const int listen_fd = bound_socket(socket_path_);
   ::listen(listen_fd, 4);
   // Listening before the constructor returns: the client may connect at once.
@@ -131,9 +129,8 @@ void FakeDaemon::play(int listen_fd) {
       case Script::Kind::expect: {
         const LineReader::Status s = reader.next(line);
         if (s != LineReader::Status::line) {
-          problems_.push_back(
-              (s == LineReader::Status::closed ? "the client hung up" : "no request in time") +
-              std::string(" while '") + step.text + "' was expected");
+          problems_.push_back((s == LineReader::Status::closed ? "the client hung up" : "no request in time") +
+                              std::string(" while '") + step.text + "' was expected");
           ::close(fd);
           return;
         }
@@ -142,8 +139,7 @@ void FakeDaemon::play(int listen_fd) {
         break;
       }
       case Script::Kind::send:
-        if (::send(fd, step.text.data(), step.text.size(), MSG_NOSIGNAL) !=
-            static_cast<ssize_t>(step.text.size())) {
+        if (::send(fd, step.text.data(), step.text.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(step.text.size())) {
           problems_.push_back("could not send '" + step.text + "'");
         }
         break;

@@ -7,8 +7,7 @@
 using namespace sdh::client;
 using Catch::Detail::Approx;
 
-TEST_CASE("waits double from the first up to the ceiling, and start again after success",
-          "[client][backoff]") {
+TEST_CASE("waits double from the first up to the ceiling, and start again after success", "[client][backoff]") {
   ReconnectBackoff b({.first_s = 0.1, .max_s = 0.5});
   CHECK(b.after_failure_s() == Approx(0.1));
   CHECK(b.after_failure_s() == Approx(0.2));

@@ -26,8 +26,10 @@ std::string telemetry_line(int tick, double time_s) {
   std::ostringstream s;
   s << "{\"tick\":" << tick << ",\"time_s\":" << time_s
     << ",\"state\":\"grasp\",\"command\":\"none\",\"event\":\"none\",\"refusal\":\"none\",\"grasped\":true,"
-       "\"orientation_deg\":-1.250,\"contact_segment_deg\":-0.750,\"pad_force_n\":[2.000,2.100],\"grasp_force_n\":2.050,\"s_f\":true,"
-       "\"s_g\":true,\"s_g_turn\":null,\"joints_deg\":[-10.000,20.000,5.000,-2.500],\"targets_deg\":[-10.000,20.000,5.000,-2."
+       "\"orientation_deg\":-1.250,\"contact_segment_deg\":-0.750,\"pad_force_n\":[2.000,2.100],\"grasp_force_n\":2."
+       "050,\"s_f\":true,"
+       "\"s_g\":true,\"s_g_turn\":null,\"joints_deg\":[-10.000,20.000,5.000,-2.500],\"targets_deg\":[-10.000,20.000,5."
+       "000,-2."
        "500],"
        "\"squeeze_mm\":0.100,\"queued_steps\":0,\"faults\":[],\"joint_link\":\"up\",\"tactile_link\":\"up\","
        "\"joints_age_s\":0.001,\"tactile_age_s\":0.020}\n";
@@ -38,8 +40,8 @@ std::string telemetry_line(int tick, double time_s) {
 double seconds_since_epoch(const std::string& utc) {
   std::tm t{};
   int millis = -1;
-  if (std::sscanf(utc.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%3d", &t.tm_year, &t.tm_mon, &t.tm_mday, &t.tm_hour,
-                  &t.tm_min, &t.tm_sec, &millis) != 7) {
+  if (std::sscanf(utc.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%3d", &t.tm_year, &t.tm_mon, &t.tm_mday, &t.tm_hour, &t.tm_min,
+                  &t.tm_sec, &millis) != 7) {
     return std::nan("");
   }
   t.tm_year -= 1900;
@@ -105,15 +107,15 @@ TEST_CASE("status, status --json, stop, clear, help and open", "[client][e2e]") 
     std::string request;
     std::string reply;
   };
-  for (const Case& c : std::vector<Case>{
-           {{"status"},
-            "status",
-            "state=grasp grasped=true phi_deg=-1.250 force_n=2.00,2.10 faults=none links=up,up queued=0"},
-           {{"status", "--json"}, "status --json", "{\"tick\":5,\"loop\":{\"rate_hz\":1000}}"},
-           {{"stop"}, "stop", "stop cancelled=4"},
-           {{"clear"}, "clear", "clear"},
-           {{"open"}, "open", "open"},
-           {{"help"}, "help", "close open cw [n] ccw [n] stop status [--json] watch clear help"}}) {
+  for (const Case& c :
+       std::vector<Case>{{{"status"},
+                          "status",
+                          "state=grasp grasped=true phi_deg=-1.250 force_n=2.00,2.10 faults=none links=up,up queued=0"},
+                         {{"status", "--json"}, "status --json", "{\"tick\":5,\"loop\":{\"rate_hz\":1000}}"},
+                         {{"stop"}, "stop", "stop cancelled=4"},
+                         {{"clear"}, "clear", "clear"},
+                         {{"open"}, "open", "open"},
+                         {{"help"}, "help", "close open cw [n] ccw [n] stop status [--json] watch clear help"}}) {
     INFO(c.request);
     FakeDaemon daemon(Script().expect(c.request).send("ok " + c.reply + "\n").wait_for_hang_up());
     const auto r = run_against(daemon, c.args);
@@ -136,8 +138,7 @@ TEST_CASE("an err reply exits 1 with the daemon's message on stderr", "[client][
   CHECK(r.out.empty());
   CHECK(r.err == "sdh-teleop: close: err 6 refused: already_grasped\n");
 
-  FakeDaemon full(
-      Script().expect("ccw 60").send("err 5 60 steps would make 70 wait, at most 50\n").wait_for_hang_up());
+  FakeDaemon full(Script().expect("ccw 60").send("err 5 60 steps would make 70 wait, at most 50\n").wait_for_hang_up());
   r = run_against(full, {"ccw", "60"});
   CHECK(r.exit_status == 1);
   CHECK(r.err == "sdh-teleop: ccw 60: err 5 queue_full: 60 steps would make 70 wait, at most 50\n");
@@ -256,9 +257,10 @@ TEST_CASE("record writes a header and one row per line for --seconds of daemon t
   REQUIRE(rows[1].size() > 25);
   CHECK(rows[1].substr(23, 2) == "Z,");
   CHECK(std::abs(seconds_since_epoch(rows[1].substr(0, 23)) - static_cast<double>(std::time(nullptr))) < 60.0);
-  CHECK(rows[1].substr(25) ==
-        "1,10,grasp,none,none,none,1,-1.25,-0.75,2,2.1,2.05,1,1,,-10,20,5,-2.5,-10,20,5,-2.5,0.1,0,,up,up,0.001,0.02"
-        ",,,,,,,,,");  // the fake daemon's lines carry no contacts along the pads, slip, grip raise, band or uncertainty
+  CHECK(
+      rows[1].substr(25) ==
+      "1,10,grasp,none,none,none,1,-1.25,-0.75,2,2.1,2.05,1,1,,-10,20,5,-2.5,-10,20,5,-2.5,0.1,0,,up,up,0.001,0.02"
+      ",,,,,,,,,");  // the fake daemon's lines carry no contacts along the pads, slip, grip raise, band or uncertainty
   CHECK(rows[3].substr(25).starts_with("3,10.2,"));
   remove_temporary_directory(directory);
 }
@@ -266,10 +268,8 @@ TEST_CASE("record writes a header and one row per line for --seconds of daemon t
 TEST_CASE("a killed recording keeps every row received", "[client][e2e]") {
   const std::string directory = make_temporary_directory();
   const std::string csv = directory + "/killed.csv";
-  FakeDaemon daemon(Script()
-                        .expect("watch")
-                        .send("ok watch\n" + telemetry_line(1, 0.5) + telemetry_line(2, 0.6))
-                        .wait_for_hang_up());
+  FakeDaemon daemon(
+      Script().expect("watch").send("ok watch\n" + telemetry_line(1, 0.5) + telemetry_line(2, 0.6)).wait_for_hang_up());
   ClientProcess client({"--socket", daemon.socket_path(), "record", csv});
   REQUIRE(wait_until([&] { return count_lines(read_file(csv)) == 3; }));
   client.send_signal(SIGKILL);
@@ -286,11 +286,11 @@ TEST_CASE("a killed recording keeps every row received", "[client][e2e]") {
 TEST_CASE("record skips bad lines with a message and keeps going, a lost daemon exits 4", "[client][e2e]") {
   const std::string directory = make_temporary_directory();
   const std::string csv = directory + "/bad.csv";
-  FakeDaemon daemon(Script()
-                        .expect("watch")
-                        .send("ok watch\n" + telemetry_line(1, 1.0) + "{\"tick\":\"two\"}\n{not json\n" +
-                              telemetry_line(4, 1.3))
-                        .hang_up());
+  FakeDaemon daemon(
+      Script()
+          .expect("watch")
+          .send("ok watch\n" + telemetry_line(1, 1.0) + "{\"tick\":\"two\"}\n{not json\n" + telemetry_line(4, 1.3))
+          .hang_up());
   const auto r = run_against(daemon, {"record", csv});
   CHECK(r.exit_status == 4);
   CHECK(r.err.find("telemetry line skipped (field 'tick': expected a count") != std::string::npos);
@@ -359,6 +359,7 @@ TEST_CASE("calibrate without the weight on the pad exits 7 saying so", "[client]
   const auto r = run_against(daemon, {"calibrate", "--pad", "0", "--mass-g", "200", "--seconds", "1"});
   CHECK(r.exit_status == 7);
   CHECK(r.out.empty());
-  CHECK_THAT(r.err, Catch::Matchers::StartsWith(
-                        "sdh-teleop: calibrate: finger 0's pad felt nothing in 101 of 101 readings: is the weight on it"));
+  CHECK_THAT(r.err,
+             Catch::Matchers::StartsWith(
+                 "sdh-teleop: calibrate: finger 0's pad felt nothing in 101 of 101 readings: is the weight on it"));
 }

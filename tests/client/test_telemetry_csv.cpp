@@ -30,14 +30,13 @@ TelemetryRecord at(double time_s) {
 }  // namespace
 
 TEST_CASE("the header names every column, arrays one column per element", "[client][csv]") {
-  CHECK(
-      csv_header() ==
-      "wall_time_utc,tick,time_s,state,command,event,refusal,grasped,orientation_deg,contact_segment_deg,"
-      "pad_force_n_1,pad_force_n_2,grasp_force_n,s_f,s_g,s_g_turn,joint_axis1_deg,joint_axis2_deg,joint_axis5_deg,"
-      "joint_axis6_deg,target_axis1_deg,target_axis2_deg,target_axis5_deg,target_axis6_deg,squeeze_mm,queued_steps,"
-      "faults,joint_link,tactile_link,joints_age_s,tactile_age_s,contact_along_mm_1,contact_along_mm_2,slip,"
-      "slip_distance_mm,grip_raise_n,force_band_min_n,force_band_max_n,orientation_uncertainty_deg,"
-      "orientation_trusted\n");
+  CHECK(csv_header() ==
+        "wall_time_utc,tick,time_s,state,command,event,refusal,grasped,orientation_deg,contact_segment_deg,"
+        "pad_force_n_1,pad_force_n_2,grasp_force_n,s_f,s_g,s_g_turn,joint_axis1_deg,joint_axis2_deg,joint_axis5_deg,"
+        "joint_axis6_deg,target_axis1_deg,target_axis2_deg,target_axis5_deg,target_axis6_deg,squeeze_mm,queued_steps,"
+        "faults,joint_link,tactile_link,joints_age_s,tactile_age_s,contact_along_mm_1,contact_along_mm_2,slip,"
+        "slip_distance_mm,grip_raise_n,force_band_min_n,force_band_max_n,orientation_uncertainty_deg,"
+        "orientation_trusted\n");
 }
 
 TEST_CASE("a full record's row", "[client][csv]") {
@@ -89,8 +88,7 @@ TEST_CASE("absent fields are empty cells, NaN is nan, no faults an empty cell", 
   CHECK(row == "2026-03-14T09:26:53.589Z,1,,,,,,,nan,,,,,,,,,,,,,,,,,,,,,,,,,,,,,,,\n");
 }
 
-TEST_CASE("the wall-clock cell is UTC with milliseconds, midnight and the turn of a year included",
-          "[client][csv]") {
+TEST_CASE("the wall-clock cell is UTC with milliseconds, midnight and the turn of a year included", "[client][csv]") {
   CHECK(utc_text(kReadAt) == "2026-03-14T09:26:53.589Z");
   CHECK(utc_text(std::chrono::system_clock::time_point{}) == "1970-01-01T00:00:00.000Z");
   // 2026-12-31 23:59:59.999 and a millisecond later.

@@ -16,12 +16,14 @@ namespace {
 const std::string kFullLine =
     "{\"tick\":42,\"time_s\":12.500,\"state\":\"grasp\",\"command\":\"cw\",\"event\":\"turn_refused\","
     "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"pad_force_n\":[2.250,0.000],"
-    "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":true,\"s_g_turn\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
+    "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":true,\"s_g_turn\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500]"
+    ","
     "\"targets_deg\":[-9.000,21.000,6.000,-1.500],\"squeeze_mm\":1.000,\"queued_steps\":3,"
     "\"faults\":[\"tactile_stale\",\"bus_off\"],\"joint_link\":\"up\",\"tactile_link\":\"bringup\","
     "\"joints_age_s\":0.002,\"tactile_age_s\":0.250,\"contact_along_mm\":[12.500,30.250],"
     "\"slip\":{\"kind\":\"slide\",\"pad\":1,\"distance_mm\":0.900,\"speed_mm_s\":4.500,\"force_drop_n\":0.100,"
-    "\"along_mm\":[-0.800,-0.900]},\"grip_raise_n\":0.500,\"force_band_n\":[2.000,5.000],\"orientation_uncertainty_deg\":0.750,"
+    "\"along_mm\":[-0.800,-0.900]},\"grip_raise_n\":0.500,\"force_band_n\":[2.000,5.000],\"orientation_uncertainty_"
+    "deg\":0.750,"
     "\"orientation_trusted\":true}";
 
 }  // namespace
@@ -122,14 +124,13 @@ TEST_CASE("garbage and wrong types give an error naming what was wrong", "[clien
   CHECK(error_of("{\"targets_deg\":5}") == "field 'targets_deg': expected an array of 4 numbers");
   CHECK(error_of("{\"faults\":\"bus_off\"}") == "field 'faults': expected an array of names");
   CHECK(error_of("{\"faults\":[3]}") == "field 'faults': expected an array of names");
-  CHECK(error_of("{\"queued_steps\":null}") ==
-        "field 'queued_steps': expected a count (an integer of 0 or more)");
+  CHECK(error_of("{\"queued_steps\":null}") == "field 'queued_steps': expected a count (an integer of 0 or more)");
   // The first bad field is the one named.
-  CHECK(error_of("{\"tick\":\"x\",\"state\":3}") ==
-        "field 'tick': expected a count (an integer of 0 or more)");
+  CHECK(error_of("{\"tick\":\"x\",\"state\":3}") == "field 'tick': expected a count (an integer of 0 or more)");
 }
 
-TEST_CASE("s_g_turn is absent when null (no turn planned that tick) and refused when not a flag", "[client][telemetry]") {
+TEST_CASE("s_g_turn is absent when null (no turn planned that tick) and refused when not a flag",
+          "[client][telemetry]") {
   const TelemetryParse none = parse_telemetry_line("{\"tick\":7,\"s_g_turn\":null}");
   REQUIRE(none.record);
   CHECK_FALSE(none.record->s_g_turn);

@@ -134,11 +134,10 @@ TEST_CASE("the view fits 80×24 whole, sends keys and shows an old link stale", 
   }
   INFO(all);
   CHECK(screen[1].find("x clear faults  q quit") != std::string::npos);  // the key line, whole
-  for (const char* shown :
-       {"-14.88° ± 0.4°", "2.50–5.50 N  raised 1.00 N by slips  force outside",
-        "Δφ 0.25°/step  μ 0.40  squeeze ≤ 6.0 mm  grip ≤ 8.0 N", "2 turn step(s) of 50",
-        "tactile_stale   (x clears them once their cause is gone)", "powering, the base turning to opposed; then close",
-        "last error"}) {
+  for (const char* shown : {"-14.88° ± 0.4°", "2.50–5.50 N  raised 1.00 N by slips  force outside",
+                            "Δφ 0.25°/step  μ 0.40  squeeze ≤ 6.0 mm  grip ≤ 8.0 N", "2 turn step(s) of 50",
+                            "tactile_stale   (x clears them once their cause is gone)",
+                            "powering, the base turning to opposed; then close", "last error"}) {
     CHECK(all.find(shown) != std::string::npos);
   }
 

@@ -190,8 +190,7 @@ TEST_CASE("unreachable and lost connections are shown, keys are not sent then", 
   UiModel m("/run/test.sock");
   m.on_unreachable("cannot connect: No such file or directory");
   m.on_unreachable("cannot connect: No such file or directory");
-  CHECK(value(m, "daemon") ==
-        "daemon not reachable, retrying (attempt 2): cannot connect: No such file or directory");
+  CHECK(value(m, "daemon") == "daemon not reachable, retrying (attempt 2): cannot connect: No such file or directory");
   CHECK(tone(m, "daemon") == Tone::alert);
   CHECK_FALSE(m.on_action(Action::close));
   CHECK(value(m, "last error") == "close not sent: the daemon is not reachable");
@@ -214,14 +213,12 @@ TEST_CASE("unreachable and lost connections are shown, keys are not sent then", 
   CHECK(value(m, "daemon") == "connected to /run/test.sock");
 }
 
-TEST_CASE("bad lines and out-of-step replies are reported, the view keeps the last good record",
-          "[client][ui]") {
+TEST_CASE("bad lines and out-of-step replies are reported, the view keeps the last good record", "[client][ui]") {
   UiModel m = watching();
   m.on_line(telemetry());
   m.on_line("{\"tick\":\"x\"}");
   CHECK(m.bad_telemetry_lines() == 1);
-  CHECK(value(m, "last error") ==
-        "telemetry line skipped (field 'tick': expected a count (an integer of 0 or more))");
+  CHECK(value(m, "last error") == "telemetry line skipped (field 'tick': expected a count (an integer of 0 or more))");
   CHECK(value(m, "orientation φ") == "-14.88°");
   REQUIRE(m.on_action(Action::open));
   m.on_line("ok close");
@@ -285,8 +282,7 @@ TEST_CASE("φ carries on across a clear that takes over the same grasp", "[clien
   CHECK(value(m, "orientation φ") == "0.00° ± 0.4°");
 }
 
-TEST_CASE("φ says it restarted when the grasp taken over at a clear is not the one held",
-          "[client][ui][orientation]") {
+TEST_CASE("φ says it restarted when the grasp taken over at a clear is not the one held", "[client][ui][orientation]") {
   UiModel m = watching();
   m.on_line(held({.phi_deg = -14.88}));
   m.on_line(held({.phi_deg = -14.88, .faults = "[\"hand_link_timeout\"]", .tick = 43}));

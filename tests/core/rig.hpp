@@ -26,9 +26,7 @@ inline CoreConfig without_carry_grip() {
 }
 
 struct Rig {
-  explicit Rig(const CoreConfig& c = CoreConfig{}) : config(c), core(config) {
-    in.joints = symmetric(5.0, 5.0);
-  }
+  explicit Rig(const CoreConfig& c = CoreConfig{}) : config(c), core(config) { in.joints = symmetric(5.0, 5.0); }
 
   Outputs step(Command command = Command::none, double dt_s = 0.01) {
     in.time_s += dt_s;

@@ -41,10 +41,10 @@ TEST_CASE("12,000 steps through close, turns, regulation and open allocate nothi
     // The operator: close, then alternate bursts of turns; open near the end, close again.
     const int phase = k % 2500;
     if (phase == 0) plant = QuasiStaticPlant(config.hand, object, {config.params.open_pose, config.params.open_pose});
-    in.command = phase == 10 ? Command::close
-                 : phase == 2400 ? Command::open
+    in.command = phase == 10                       ? Command::close
+                 : phase == 2400                   ? Command::open
                  : (phase > 300 && phase % 7 == 0) ? ((phase / 400) % 2 ? Command::turn_cw : Command::turn_ccw)
-                                                    : Command::none;
+                                                   : Command::none;
     const Outputs out = core.step(in);
     if (out.targets_changed) plant.command(out.targets);
     return out;

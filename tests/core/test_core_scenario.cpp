@@ -13,9 +13,8 @@ using Catch::Detail::Approx;
 
 namespace {
 const std::vector<Presses> kSession = {
-    {Command::close, 1},   {Command::turn_ccw, 120}, {Command::turn_cw, 240},
-    {Command::turn_ccw, 1}, {Command::turn_cw, 1},   {Command::turn_ccw, 1},
-    {Command::turn_cw, 1}, {Command::open, 1},
+    {Command::close, 1},   {Command::turn_ccw, 120}, {Command::turn_cw, 240}, {Command::turn_ccw, 1},
+    {Command::turn_cw, 1}, {Command::turn_ccw, 1},   {Command::turn_cw, 1},   {Command::open, 1},
 };
 int refusals(const ScenarioSummary& s, Refusal r) { return s.refusals[static_cast<int>(r)]; }
 }  // namespace
@@ -30,8 +29,8 @@ TEST_CASE("grasp and turn to both limits without a fall", "[scenario]") {
       object.width_mm = width;
       object.face_tilt_rad = {deg_to_rad(tilt[0]), deg_to_rad(tilt[1])};
       const ScenarioSummary s = run_scenario(CoreConfig{}, object, kSession, 0.01);
-      INFO("faces tilted " << tilt[0] << "° and " << tilt[1] << "°, width " << width 
-           << "; refused for a slip " << refusals(s, Refusal::slip) << ", at a pad's edge " << refusals(s, Refusal::pad_edge));
+      INFO("faces tilted " << tilt[0] << "° and " << tilt[1] << "°, width " << width << "; refused for a slip "
+                           << refusals(s, Refusal::slip) << ", at a pad's edge " << refusals(s, Refusal::pad_edge));
       CHECK(s.grasped);
       CHECK_FALSE(s.dropped);
       CHECK(s.every_move_passed_friction);
@@ -55,16 +54,15 @@ TEST_CASE("at a limit the object stays put while commands keep coming", "[scenar
   double at_limit = 0.0;
   int refused_in_a_row = 0, longest_run = 0;
   double drift_at_limit = 0.0;
-  run_scenario(CoreConfig{}, object, {{Command::close, 1}, {Command::turn_ccw, 300}}, 0.01,
-               [&](const ScenarioStep& s) {
-                 if (s.out.event == Event::turn_refused) {
-                   if (refused_in_a_row++ == 0) at_limit = s.out.orientation_rad;
-                   drift_at_limit = std::max(drift_at_limit, std::abs(s.out.orientation_rad - at_limit));
-                   longest_run = std::max(longest_run, refused_in_a_row);
-                 } else if (s.out.event == Event::turn_started) {
-                   refused_in_a_row = 0;
-                 }
-               });
+  run_scenario(CoreConfig{}, object, {{Command::close, 1}, {Command::turn_ccw, 300}}, 0.01, [&](const ScenarioStep& s) {
+    if (s.out.event == Event::turn_refused) {
+      if (refused_in_a_row++ == 0) at_limit = s.out.orientation_rad;
+      drift_at_limit = std::max(drift_at_limit, std::abs(s.out.orientation_rad - at_limit));
+      longest_run = std::max(longest_run, refused_in_a_row);
+    } else if (s.out.event == Event::turn_started) {
+      refused_in_a_row = 0;
+    }
+  });
   CHECK(longest_run > 100);
   CHECK(drift_at_limit < 1e-9);
 }

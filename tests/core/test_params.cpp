@@ -51,7 +51,7 @@ TEST_CASE("each inconsistency is rejected with the field it concerns", "[params]
       {"slip_quiet_s", [](CoreConfig& c) { c.params.slip_quiet_s = -1.0; }},
       {"grip_step_n", [](CoreConfig& c) { c.params.grip_step_n = -0.5; }},
       {"max_grip_force_n", [](CoreConfig& c) { c.params.max_grip_force_n = 4.0; }},  // below F_max
-      {"carry_force_n", [](CoreConfig& c) { c.params.carry_force_n = 7.0; }},  // within half the band of max_grip
+      {"carry_force_n", [](CoreConfig& c) { c.params.carry_force_n = 7.0; }},        // within half the band of max_grip
       {"uncertainty_per_turn", [](CoreConfig& c) { c.params.uncertainty_per_turn = -0.1; }},
       {"uncertainty_per_friction_refusal", [](CoreConfig& c) { c.params.uncertainty_per_friction_refusal = -0.1; }},
       {"trusted_uncertainty_deg", [](CoreConfig& c) { c.params.trusted_uncertainty_rad = 0.0; }},

@@ -18,7 +18,8 @@ TEST_CASE("axes 1,2 are finger 1 and axes 5,6 finger 2, in radians, no offsets",
 
 TEST_CASE("writing targets touches only the four modelled axes", "[sdh_axes]") {
   SdhAxesDeg axes{90.0, 0.0, 0.0, 7.0, 8.0, 0.0, 0.0};
-  axes_deg_from_planar({FingerJoints{deg_to_rad(12.5), deg_to_rad(-3.0)}, FingerJoints{deg_to_rad(-4.0), deg_to_rad(60.0)}}, axes);
+  axes_deg_from_planar(
+      {FingerJoints{deg_to_rad(12.5), deg_to_rad(-3.0)}, FingerJoints{deg_to_rad(-4.0), deg_to_rad(60.0)}}, axes);
   CHECK(axes[0] == 90.0);
   CHECK(axes[1] == Approx(12.5));
   CHECK(axes[2] == Approx(-3.0));

@@ -136,8 +136,10 @@ TEST_CASE("slip detector: a slow creep is found once it has gone the threshold, 
       pads.along_mm[1] += 0.5 * kFrame_s;
       if (detector.observe(k * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n)).detected()) found_at = k;
     }
-    if (found_at < 0) ++missed;
-    else if (found_at * kFrame_s < 0.8) ++early;  // under half the threshold's distance
+    if (found_at < 0)
+      ++missed;
+    else if (found_at * kFrame_s < 0.8)
+      ++early;  // under half the threshold's distance
   }
   CHECK(missed == 0);
   CHECK(early == 0);
@@ -163,7 +165,8 @@ TEST_CASE("slip detector: contacts that rolled in a step are not a slip once the
     pads.along_mm[1] -= 1.2;
     detector.reset();
     for (int k = 6; k < 15; ++k) {
-      alarms += detector.observe((step * 15 + k) * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n)).detected();
+      alarms +=
+          detector.observe((step * 15 + k) * kFrame_s, pads.contacts(random, kNoise_mm, kForceNoise_n)).detected();
     }
     if (pads.along_mm[0] > 35.0) pads = Pads{};
   }

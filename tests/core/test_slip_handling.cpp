@@ -113,7 +113,8 @@ TEST_CASE("a slide at rest is a slip: reported with its evidence, the grip squee
   CHECK(press(rig, Command::turn_ccw).event == Event::turn_started);
 }
 
-TEST_CASE("each slip raises the force band: F_max up to max_grip_force_n, F_min to half the band's width below it", "[slip]") {
+TEST_CASE("each slip raises the force band: F_max up to max_grip_force_n, F_min to half the band's width below it",
+          "[slip]") {
   Rig rig(without_carry_grip());
   rig.grasp(2.2);
   const ManipulationParams& p = rig.config.params;
@@ -224,20 +225,21 @@ TEST_CASE("the estimate's uncertainty grows with each step and each slip, and sa
   CHECK(rig.last.orientation_trusted);
 }
 
-TEST_CASE("the carry grip: squeezed to carry_force_n, released only above max_grip_force_n, for the whole grasp", "[slip]") {
+TEST_CASE("the carry grip: squeezed to carry_force_n, released only above max_grip_force_n, for the whole grasp",
+          "[slip]") {
   Rig rig;
   const ManipulationParams& p = rig.config.params;
   REQUIRE(p.carry_force_n > p.force_band.max_n);
   rig.grasp(p.carry_force_n - 1.0);  // in the configured band, too weak to carry an unknown weight
   int squeezes = 0;
   for (int i = 0; i < 60; ++i) squeezes += rig.step().event == Event::force_adjusted;
-  CHECK(squeezes == 2);  // one per regulation interval
+  CHECK(squeezes == 2);              // one per regulation interval
   rig.touch(p.carry_force_n + 0.2);  // and now above the configured band's F_max
   const double squeeze = rig.last.squeeze_mm;
   REQUIRE(squeeze > 0.0);
   for (int i = 0; i < 1000; ++i) REQUIRE(rig.step().squeeze_mm == squeeze);  // 10 s: kept
   rig.touch(p.max_grip_force_n + 0.5);  // an overshoot beyond the most the pads may press
-  rig.run_for(0.2);  // within a regulation interval: one release
+  rig.run_for(0.2);                     // within a regulation interval: one release
   CHECK(rig.last.squeeze_mm == Approx(squeeze - p.force_band.release_step_mm));
   rig.touch(p.max_grip_force_n - 0.2);
   const double kept = rig.last.squeeze_mm;
@@ -256,7 +258,8 @@ TEST_CASE("without a carry grip the band is the configured one from the grasp on
   CHECK(rig.last.squeeze_mm == Approx(squeeze - rig.config.params.force_band.release_step_mm));
 }
 
-TEST_CASE("a grip above the band is loosened before a turn, with the fingers still, and the step never loosens", "[slip]") {
+TEST_CASE("a grip above the band is loosened before a turn, with the fingers still, and the step never loosens",
+          "[slip]") {
   Rig rig(without_carry_grip());
   const ManipulationParams& p = rig.config.params;
   rig.grasp(2.2);
@@ -294,7 +297,7 @@ TEST_CASE("a slide while a grip is loosened for a turn is seen, and the turn is 
   SlipReport slip{};
   for (int i = 0; i < 200 && out.event != Event::turn_started && out.event != Event::turn_refused; ++i) {
     if (out.event == Event::force_adjusted) rig.touch(p.force_band.max_n - 0.5);  // loosened into the band
-    for (Contact& c : rig.in.contacts) c.along_mm -= 0.2;  // and the object slides at 20 mm/s
+    for (Contact& c : rig.in.contacts) c.along_mm -= 0.2;                         // and the object slides at 20 mm/s
     out = rig.step();
     if (out.slip.detected()) slip = out.slip;
   }

@@ -24,9 +24,19 @@ void drive_to(Rig& rig, State state) {
     case State::close: rig.step(Command::close); break;
     case State::open: rig.step(Command::open); break;
     case State::grasp: rig.grasp(); break;
-    case State::turn_cw: rig.grasp(); rig.step(Command::turn_cw); break;
-    case State::turn_ccw: rig.grasp(); rig.step(Command::turn_ccw); break;
-    case State::move: rig.grasp(); rig.step(Command::turn_cw); rig.step(); break;
+    case State::turn_cw:
+      rig.grasp();
+      rig.step(Command::turn_cw);
+      break;
+    case State::turn_ccw:
+      rig.grasp();
+      rig.step(Command::turn_ccw);
+      break;
+    case State::move:
+      rig.grasp();
+      rig.step(Command::turn_cw);
+      rig.step();
+      break;
   }
   REQUIRE(rig.core.state() == state);
 }
@@ -148,7 +158,8 @@ TEST_CASE("closing moves the targets towards the closed pose at the configured s
         Approx((t.proximal_rad - deg_to_rad(5.0)) / (c.proximal_rad - deg_to_rad(5.0))));
 }
 
-TEST_CASE("closing targets advance only while the pads lead the measured ones by less than close_lead_mm", "[state_machine]") {
+TEST_CASE("closing targets advance only while the pads lead the measured ones by less than close_lead_mm",
+          "[state_machine]") {
   // The fingers stand still (blocked by an object whose touch no tactile frame reports yet):
   // however long that lasts, the targets stop within one step past the lead.
   Rig rig;
@@ -353,7 +364,8 @@ TEST_CASE("a move the hand reports ended is over once two readings and then two 
   CHECK(end_reported_move(rolling, rolling_end_s - rolling.in.time_s) == Approx(0.01).margin(0.005));
 }
 
-TEST_CASE("a move the hand reports is not over before its end, nor while the hand lacks the targets", "[state_machine]") {
+TEST_CASE("a move the hand reports is not over before its end, nor while the hand lacks the targets",
+          "[state_machine]") {
   // Fingers still and frames fresh all along: the move lasts as long as the hand said.
   Rig rig;
   drive_to(rig, State::move);
@@ -634,8 +646,8 @@ TEST_CASE("opening ends the grasp and drives to the open pose", "[state_machine]
 
 TEST_CASE("the same inputs give the same outputs", "[state_machine]") {
   Rig a, b;
-  const Command script[] = {Command::close, Command::none, Command::none, Command::turn_cw,
-                            Command::none, Command::turn_ccw, Command::open};
+  const Command script[] = {Command::close, Command::none,     Command::none, Command::turn_cw,
+                            Command::none,  Command::turn_ccw, Command::open};
   for (int i = 0; i < 300; ++i) {
     const Command c = script[i % std::size(script)];
     if (i == 5) a.touch(2.3), b.touch(2.3);

@@ -30,7 +30,7 @@ TEST_CASE("eq (17), sign corrected: too little force closes by λ, too much open
   CHECK(distance_change(kBand, 1.51) == 0.0);
   CHECK(distance_change(kBand, 2.0) == 0.0);
   CHECK(distance_change(kBand, 2.99) == 0.0);
-  CHECK(distance_change(kBand, 3.0) == kBand.release_step_mm);   // F_k >= F_max
+  CHECK(distance_change(kBand, 3.0) == kBand.release_step_mm);  // F_k >= F_max
   CHECK(distance_change(kBand, 10.0) == kBand.release_step_mm);
   CHECK(kBand.release_step_mm < kBand.step_mm);
 }
@@ -117,8 +117,10 @@ TEST_CASE("orientation: reading noise telescopes away, and moves without both co
   for (int n = 1; n <= 200; ++n) {
     OpposedJoints q{};
     for (int f = 0; f < kFingers; ++f) {
-      q[f].proximal_rad = q0[f].proximal_rad + (q1[f].proximal_rad - q0[f].proximal_rad) * n / 200.0 + (n < 200 ? noise(rng) : 0.0);
-      q[f].distal_rad = q0[f].distal_rad + (q1[f].distal_rad - q0[f].distal_rad) * n / 200.0 + (n < 200 ? noise(rng) : 0.0);
+      q[f].proximal_rad =
+          q0[f].proximal_rad + (q1[f].proximal_rad - q0[f].proximal_rad) * n / 200.0 + (n < 200 ? noise(rng) : 0.0);
+      q[f].distal_rad =
+          q0[f].distal_rad + (q1[f].distal_rad - q0[f].distal_rad) * n / 200.0 + (n < 200 ? noise(rng) : 0.0);
     }
     est.update(forward_poses(kHand, q), kPads);
   }

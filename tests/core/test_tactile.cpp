@@ -40,7 +40,8 @@ TEST_CASE("noise-only frames give no contact", "[tactile]") {
     DistalFrame f{};
     for (int row = 0; row < 13; ++row)
       for (int col = 0; col < 6; ++col)
-        if (kDistal.has_texel(row, col)) set(f, row, col, static_cast<std::uint16_t>(std::clamp(noise(rng), 0.0, 4095.0)));
+        if (kDistal.has_texel(row, col))
+          set(f, row, col, static_cast<std::uint16_t>(std::clamp(noise(rng), 0.0, 4095.0)));
     REQUIRE_FALSE(process_pad(kDistal, kCal, f).present);
   }
 }
@@ -52,8 +53,8 @@ TEST_CASE("one texel: force, position along and across the pad", "[tactile]") {
   const Contact c = process_pad(kDistal, kCal, f);
   REQUIRE(c.present);
   CHECK(c.force_n == Approx(2000 * kNewtonsPerCount));
-  CHECK(c.along_mm == Approx(1.7));    // half a 3.4 mm texel from the joint end
-  CHECK(c.across_mm == Approx(8.5));   // 2.5 texels from the centre line
+  CHECK(c.along_mm == Approx(1.7));   // half a 3.4 mm texel from the joint end
+  CHECK(c.across_mm == Approx(8.5));  // 2.5 texels from the centre line
   CHECK(c.area_mm2 == Approx(3.4 * 3.4));
   CHECK(c.texels == 1);
   CHECK(c.saturated == 0);
@@ -101,7 +102,7 @@ TEST_CASE("saturated texels are counted", "[tactile]") {
 
 TEST_CASE("texels that do not exist on the narrow tip, or exceed 12 bits, are ignored and counted", "[tactile]") {
   DistalFrame f{};
-  set(f, 0, 0, 900);   // rows 0-4 have only columns 1-4
+  set(f, 0, 0, 900);  // rows 0-4 have only columns 1-4
   set(f, 4, 5, 900);
   set(f, 5, 5, 4096);  // not a 12-bit value
   set(f, 5, 0, 900);   // row 5 is full width: a real texel

@@ -116,8 +116,7 @@ int main() {
       report(notifier.watchdog_ping());
       withheld_reported = false;
     } else if (gate.heartbeat_frozen() && !withheld_reported) {
-      report(
-          notifier.status("control loop heartbeat frozen at " + std::to_string(now) + "; watchdog withheld"));
+      report(notifier.status("control loop heartbeat frozen at " + std::to_string(now) + "; watchdog withheld"));
       withheld_reported = true;
     }
   }

@@ -57,8 +57,9 @@ TEST_CASE("another bitrate is refused or warned about as bitrate_check says, wit
   const BitrateVerdict refused = judge_bitrate(controller(500'000), joints(BitrateCheck::refuse));
   CHECK(refused.action == Action::refuse);
   CHECK(says(refused, "can0 runs at 500000 bit/s; the hand runs at 1000000 bit/s (links.joints.bitrate)"));
-  CHECK(says(refused, "`sudo ip link set can0 down && sudo ip link set can0 type can bitrate 1000000 restart-ms 100 "
-                      "&& sudo ip link set can0 up`"));
+  CHECK(says(refused,
+             "`sudo ip link set can0 down && sudo ip link set can0 type can bitrate 1000000 restart-ms 100 "
+             "&& sudo ip link set can0 up`"));
   CHECK(says(refused, "the joint link stays closed"));
 
   const BitrateVerdict warned = judge_bitrate(controller(500'000), joints(BitrateCheck::warn));
@@ -79,8 +80,7 @@ TEST_CASE("a hand set to another bitrate is matched against that one", "[bitrate
   CHECK(says(v, "type can bitrate 500000"));
 }
 
-TEST_CASE("a controller whose bitrate was never set, or a link that is no controller, is a mismatch",
-          "[bitrate]") {
+TEST_CASE("a controller whose bitrate was never set, or a link that is no controller, is a mismatch", "[bitrate]") {
   const BitrateVerdict unset = judge_bitrate(controller(std::nullopt), joints());
   CHECK(unset.action == Action::refuse);
   CHECK(says(unset, "can0 reports no bitrate: it was never set"));
@@ -97,8 +97,7 @@ TEST_CASE("a controller that would stay off the bus after a bus-off is accepted 
   CHECK(no_restart.action == Action::warn);
   CHECK(says(no_restart, "stays off until restarted by hand"));
 
-  const BitrateVerdict off_bus =
-      judge_bitrate(controller(1'000'000, 0, link::CanControllerState::bus_off), joints());
+  const BitrateVerdict off_bus = judge_bitrate(controller(1'000'000, 0, link::CanControllerState::bus_off), joints());
   CHECK(off_bus.action == Action::warn);
   CHECK(says(off_bus, "bus-off"));
   CHECK(says(off_bus, "`sudo ip link set can0 type can restart`"));
@@ -119,8 +118,7 @@ TEST_CASE("links not on CAN, and bitrate_check = off, are not asked about", "[bi
   CHECK(check_joint_interface(off).action == Action::accept);
 }
 
-TEST_CASE("the kernel is asked over rtnetlink: lo is no CAN controller, a missing interface is named",
-          "[bitrate]") {
+TEST_CASE("the kernel is asked over rtnetlink: lo is no CAN controller, a missing interface is named", "[bitrate]") {
   // Any Linux kernel answers these, with CAN or without.
   LinkConfig lo = joints(BitrateCheck::warn);
   lo.interface = "lo";

@@ -14,8 +14,8 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <functional>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -60,7 +60,9 @@ struct TestClient {
     setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
   }
   ~TestClient() { close(fd); }
-  void send_text(const std::string& text) const { REQUIRE(::send(fd, text.data(), text.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(text.size())); }
+  void send_text(const std::string& text) const {
+    REQUIRE(::send(fd, text.data(), text.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(text.size()));
+  }
   /// Reads what has arrived; returns false when the server closed the connection.
   bool read_available() {
     char buffer[4096];
@@ -102,7 +104,8 @@ struct FakeClock {
 
 struct Rig {
   explicit Rig(ServerSettings settings = {}, CommandServer::Log log = {})
-      : queues(std::make_unique<ControlQueues>()), server(listener.fd, *queues, with_clock(std::move(settings)), std::move(log)) {
+      : queues(std::make_unique<ControlQueues>()),
+        server(listener.fd, *queues, with_clock(std::move(settings)), std::move(log)) {
     server.set_control_running(true);
   }
   ServerSettings with_clock(ServerSettings settings) {
@@ -148,7 +151,6 @@ struct Rig {
   std::vector<OperatorRequest> requests;
   std::vector<OperatorRequest> taken;
 };
-
 
 }  // namespace
 
@@ -391,7 +393,8 @@ TEST_CASE("a client that sends nothing for the idle timeout is disconnected, a w
   ServerSettings settings;
   settings.idle_timeout_s = 60;
   std::vector<std::pair<LogEvent, std::string>> log;
-  Rig rig(settings, [&](LogEvent kind, const std::string& line, std::span<const LogField>) { log.emplace_back(kind, line); });
+  Rig rig(settings,
+          [&](LogEvent kind, const std::string& line, std::span<const LogField>) { log.emplace_back(kind, line); });
   TestClient idle(rig.listener.path);
   TestClient talker(rig.listener.path);
   TestClient watcher(rig.listener.path);
@@ -435,8 +438,9 @@ TEST_CASE("with every client slot taken, stop, open and status still get through
   operator_client.send_text("watch\ncw\nstop\nopen\nstatus\n");
   const auto lines = rig.serve(operator_client, 5, ok_reply);
   REQUIRE(lines.size() == 5);
-  CHECK(lines[0] == "err 10 watch not allowed: all 32 client slots are taken; this connection has a control slot, "
-                    "for stop, open, status and help only");
+  CHECK(lines[0] ==
+        "err 10 watch not allowed: all 32 client slots are taken; this connection has a control slot, "
+        "for stop, open, status and help only");
   CHECK(lines[1].rfind("err 10 cw not allowed", 0) == 0);
   CHECK(lines[2] == "ok stop cancelled=0");
   CHECK(lines[3] == "ok open");
@@ -469,8 +473,9 @@ TEST_CASE("a read-only peer may watch and ask for status, motion commands are re
   viewer.send_text("close\ncw 3\nstop\nclear\nopen\nstatus\nhelp\nwatch\n");
   const auto lines = rig.serve(viewer, 8, ok_reply);
   REQUIRE(lines.size() == 8);
-  CHECK(lines[0] == "err 10 close not allowed: this connection is read-only (its user is not in the group "
-                    "sdh-operators, socket.control_group); status, watch and help only");
+  CHECK(lines[0] ==
+        "err 10 close not allowed: this connection is read-only (its user is not in the group "
+        "sdh-operators, socket.control_group); status, watch and help only");
   for (std::size_t i = 1; i < 5; ++i) CHECK(lines[i].rfind("err 10 ", 0) == 0);
   CHECK(lines[5].rfind("ok state=", 0) == 0);
   CHECK(lines[6].rfind("ok close open", 0) == 0);
@@ -510,7 +515,10 @@ TEST_CASE("a reconnect loop's journal lines are bounded: a summary line instead 
     kinds.push_back(kind);
   });
   for (int i = 0; i < 200; ++i) {
-    { TestClient client(rig.listener.path); rig.server.poll(0); }
+    {
+      TestClient client(rig.listener.path);
+      rig.server.poll(0);
+    }
     rig.server.poll(0);
     rig.clock.now_s += 0.01;  // 2 s in all: one window
   }
@@ -522,12 +530,16 @@ TEST_CASE("a reconnect loop's journal lines are bounded: a summary line instead 
   const std::string uid = std::to_string(getuid());
   INFO(log.back());
   CHECK(log.back().rfind("200 connections and 200 disconnections in the last 10 s; 390 of their lines not logged one "
-                         "by one (uid " + uid,
+                         "by one (uid " +
+                             uid,
                          0) == 0);
   CHECK(rig.server.counters().log_lines_suppressed == 390);
   CHECK(kinds.back() == LogEvent::client_lines_summarised);
   // A quiet window after it: each line again.
-  { TestClient client(rig.listener.path); rig.server.poll(1); }
+  {
+    TestClient client(rig.listener.path);
+    rig.server.poll(1);
+  }
   for (int i = 0; i < 5; ++i) rig.server.poll(1);
   CHECK(log.size() == ServerSettings{}.log_lines_per_window + 3);
 }
@@ -546,7 +558,10 @@ TEST_CASE("line assembler: CRLF, chunking, overlong lines") {
   LineAssembler lines;
   std::vector<std::pair<std::string, bool>> got;
   const auto collect = [&](std::string_view line, bool too_long) { got.emplace_back(std::string(line), too_long); };
-  const std::string input = "cw 3\r\nst" "atus\n" + std::string(400, 'y') + "\nhelp\n";
+  const std::string input =
+      "cw 3\r\nst"
+      "atus\n" +
+      std::string(400, 'y') + "\nhelp\n";
   for (char c : input) lines.feed(std::span<const char>(&c, 1), collect);
   REQUIRE(got.size() == 4);
   CHECK(got[0] == std::make_pair(std::string("cw 3"), false));

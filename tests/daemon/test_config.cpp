@@ -67,7 +67,8 @@ TEST_CASE("the shipped configuration file is the built-in defaults", "[config]")
   CHECK(p.uncertainty_per_friction_refusal == q.uncertainty_per_friction_refusal);
   CHECK(p.uncertainty_per_slip_mm_rad == Approx(q.uncertainty_per_slip_mm_rad));
   CHECK(p.trusted_uncertainty_rad == Approx(q.trusted_uncertainty_rad));
-  CHECK(c.core.tactile.pressure_n_per_mm2_per_count == Approx(d.core.tactile.pressure_n_per_mm2_per_count).epsilon(1e-5));
+  CHECK(c.core.tactile.pressure_n_per_mm2_per_count ==
+        Approx(d.core.tactile.pressure_n_per_mm2_per_count).epsilon(1e-5));
   CHECK(c.core.tactile.contact_threshold == d.core.tactile.contact_threshold);
   CHECK(c.pad_scale == d.pad_scale);
   CHECK(d.pad_scale == std::array<double, 2>{1.0, 1.0});
@@ -80,8 +81,7 @@ TEST_CASE("the shipped configuration file is the built-in defaults", "[config]")
   CHECK(c.recorder_max_files == d.recorder_max_files);
 }
 
-TEST_CASE("a file that names the tactile port is the defaults otherwise, and single keys override them",
-          "[config]") {
+TEST_CASE("a file that names the tactile port is the defaults otherwise, and single keys override them", "[config]") {
   // Serial is the tactile link's default, and its port has none: a file must name it, or
   // choose another transport.
   CHECK(parse_config("", "empty.toml").error ==
@@ -203,7 +203,8 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
        "recover from one lost reply"},
       // RS-232 drains 0.5 s after a resync where CAN and TCP drain 50 ms (joint_exchange.hpp).
       {"[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/ttyUSB1\"\n[faults]\njoint_link_timeout_s = 0.5\n",
-       "bad.toml:5:24: faults.joint_link_timeout_s: must be above 0.6 s, what the joint link takes on RS-232 to recover "
+       "bad.toml:5:24: faults.joint_link_timeout_s: must be above 0.6 s, what the joint link takes on RS-232 to "
+       "recover "
        "from one lost reply"},
       {"[faults]\ntactile_stale_s = 0.05\n",
        "bad.toml:2:19: faults.tactile_stale_s: must be above 0.0666667 s, two of the tactile controller's frame "
@@ -212,7 +213,8 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
       {"[tactile]\npad_scale = [1.2]\n", "tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
       {"[tactile]\npad_scale = [1.2, 1.0, 1.0]\n", "tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
       {"[tactile]\npad_scale = [1.2, \"one\"]\n", "tactile.pad_scale: must be [finger_0, finger_2], two numbers"},
-      {"[tactile]\npad_scale = [1.2, 0.2]\n", "bad.toml:2:19: tactile.pad_scale: each must be from 0.25 to 4 (got 0.2)"},
+      {"[tactile]\npad_scale = [1.2, 0.2]\n",
+       "bad.toml:2:19: tactile.pad_scale: each must be from 0.25 to 4 (got 0.2)"},
       {"[tactile]\npad_scale = [4.5, 1.0]\n", "tactile.pad_scale: each must be from 0.25 to 4 (got 4.5)"},
       {"[tactile]\npad_scale = [-1, 1.0]\n", "tactile.pad_scale: each must be from 0.25 to 4 (got -1)"},
       {"[tactile]\npad_scales = [1.0, 1.0]\n", "tactile.pad_scales: is not a known setting"},
@@ -231,20 +233,22 @@ TEST_CASE("each bad value is refused with file, line, key and reason", "[config]
 }
 
 TEST_CASE("the joint link's bitrate and its check are read", "[config]") {
-  const ConfigResult r =
-      parse_config("[links.joints]\nbitrate = 500000\nbitrate_check = \"warn\"\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "some.toml");
+  const ConfigResult r = parse_config(
+      "[links.joints]\nbitrate = 500000\nbitrate_check = \"warn\"\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n",
+      "some.toml");
   INFO(r.error);
   REQUIRE(r.config);
   CHECK(r.config->joints.bitrate == 500'000);
   CHECK(r.config->joints.bitrate_check == BitrateCheck::warn);
-  const ConfigResult off = parse_config("[links.joints]\nbitrate_check = \"off\"\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "some.toml");
+  const ConfigResult off = parse_config(
+      "[links.joints]\nbitrate_check = \"off\"\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "some.toml");
   REQUIRE(off.config);
   CHECK(off.config->joints.bitrate_check == BitrateCheck::off);
 }
 
 TEST_CASE("each pad's force scale is read, integers too, the bounds included", "[config]") {
-  const ConfigResult r = parse_config(
-      "[tactile]\npad_scale = [1.4286, 0.8]\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "some.toml");
+  const ConfigResult r =
+      parse_config("[tactile]\npad_scale = [1.4286, 0.8]\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "some.toml");
   INFO(r.error);
   REQUIRE(r.config);
   CHECK(r.config->pad_scale == std::array<double, 2>{1.4286, 0.8});
@@ -279,7 +283,8 @@ TEST_CASE("every safety value has a lower and an upper bound, each named with it
       {"[params]\nfriction_coefficient = 100\n",
        "bad.toml:2:24: params.friction_coefficient: must be from 0.05 to 1 (got 100)"},
       {"[params]\nfriction_coefficient = 0.01\n", "params.friction_coefficient: must be from 0.05 to 1 (got 0.01)"},
-      {"[params]\nmax_input_age_s = 1000\n", "bad.toml:2:19: params.max_input_age_s: must be from 0.05 to 5 (got 1000)"},
+      {"[params]\nmax_input_age_s = 1000\n",
+       "bad.toml:2:19: params.max_input_age_s: must be from 0.05 to 5 (got 1000)"},
       {"[params]\nmax_input_age_s = 0.01\n", "params.max_input_age_s: must be from 0.05 to 5 (got 0.01)"},
       {"[params]\nlost_after_s = 0\n", "bad.toml:2:16: params.lost_after_s: must be from 0.1 to 2 (got 0)"},
       {"[params]\nlost_after_s = 30\n", "params.lost_after_s: must be from 0.1 to 2 (got 30)"},
@@ -353,11 +358,14 @@ TEST_CASE("what no single key can say is cross-checked, with the place of the ke
        "links.tactile.hand_to_host_id: uses CAN ID 0x2B on can0 as the joint link does"},
       {"[links.joints]\ntransport = \"tcp\"\nport = 13000\n[links.tactile]\ntransport = \"tcp\"\n",
        "links.tactile.port: is the joint link's too (192.168.1.42:13000)"},
-      {"[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/ttyUSB0\"\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n",
+      {"[links.joints]\ntransport = \"serial\"\ndevice = \"/dev/ttyUSB0\"\n[links.tactile]\ndevice = "
+       "\"/dev/ttyUSB0\"\n",
        "bad.toml:5:10: links.tactile.device: is the joint link's too (/dev/ttyUSB0)"},
-      {"[links.joints]\ninterface = \"can0/../x\"\n", "bad.toml:2:13: links.joints.interface: 'can0/../x' is no network "
-                                                      "interface name"},
-      {"[links.joints]\ninterface = \"a_very_long_can_name\"\n", "links.joints.interface: 'a_very_long_can_name' is no"},
+      {"[links.joints]\ninterface = \"can0/../x\"\n",
+       "bad.toml:2:13: links.joints.interface: 'can0/../x' is no network "
+       "interface name"},
+      {"[links.joints]\ninterface = \"a_very_long_can_name\"\n",
+       "links.joints.interface: 'a_very_long_can_name' is no"},
       {"[params]\nmax_input_age_s = 2\n",
        "bad.toml:2:19: params.max_input_age_s: must be at most faults.joint_link_timeout_s (1 s)"},
       {"[socket]\nmax_requests_in_flight = 8\n",
@@ -368,7 +376,9 @@ TEST_CASE("what no single key can say is cross-checked, with the place of the ke
       {"[socket]\nlog_lines_per_window = 101\nlog_window_s = 1\n",
        "bad.toml:2:24: socket.log_lines_per_window: must be at most 100 in 1 s (100 a second): a reconnect loop could "
        "trip journald's rate limit and hide the fault lines"},
-      {"[socket]\npath = \"/run/sdh-teleop/a-socket-path-far-too-long-for-sun-path-xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx.sock\"\n",
+      {"[socket]\npath = "
+       "\"/run/sdh-teleop/"
+       "a-socket-path-far-too-long-for-sun-path-xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx.sock\"\n",
        "bad.toml:2:8: socket.path: is 112 bytes long; a Unix socket path has at most 107"},
       {"[tactile]\ncontroller_threshold = 81\n",
        "bad.toml:2:24: tactile.controller_threshold: must be at most tactile.contact_threshold (80): the controller "

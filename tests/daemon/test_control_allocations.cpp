@@ -60,9 +60,9 @@ TEST_CASE("the control tick makes no heap allocation over a whole session") {
   REQUIRE(rig.request(Verb::stop).ok);
   REQUIRE(rig.request(Verb::open).ok);
   rig.run_for(3.0);
-  CHECK(ticks > 1000);  // about 15 s at 100 Hz
+  CHECK(ticks > 1000);         // about 15 s at 100 Hz
   CHECK(services > 9 * 1000);  // and the joint link's service between ticks, every millisecond
-  CHECK(dumps == 2);     // the request's and the fault's
+  CHECK(dumps == 2);           // the request's and the fault's
   CHECK(rig.control->recorder().size() > 300);
   CHECK(allocations == 0);
 }

@@ -178,7 +178,7 @@ TEST_CASE("a silent tactile controller latches tactile_stale: nothing moves unti
   // The joint link still carries targets: the operator can let go of the object.
   REQUIRE(rig.request(Verb::open).ok);
   REQUIRE(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
-  CHECK(rig.dropped());  // nobody holds it under the hand
+  CHECK(rig.dropped());                                    // nobody holds it under the hand
   CHECK(rig.control->faults().has(Fault::tactile_stale));  // still latched: nothing else moves
   CHECK(rig.request(Verb::close).error == CommandError::faulted);
   const OperatorReply clear = rig.request(Verb::clear);
@@ -483,13 +483,14 @@ TEST_CASE("a firmware that answers m with an absurd duration is counted and does
   CHECK(rig.run_until(10.0, [&] { return rig.state() == State::init; }));
 }
 
-TEST_CASE("every shipped object grasped by the daemon and held 10 s stays put: the emulator's friction does not creep") {
+TEST_CASE(
+    "every shipped object grasped by the daemon and held 10 s stays put: the emulator's friction does not creep") {
   // Held well inside the friction cone, an object must not move. With MuJoCo's impratio at 10
   // the wood cylinder rolled down one pad and slid on the other, 2.7° and 0.8 mm in 10 s, where
   // the daemon grasps it (on the pads' arcs); the estimate, which assumes no slip, cannot see
   // that, and every later figure inherits it.
-  for (const char* name : {"wood_cylinder", "plastic_cylinder", "plastic_ellipse", "cardboard_box", "wood_block",
-                           "wood_prism"}) {
+  for (const char* name :
+       {"wood_cylinder", "plastic_cylinder", "plastic_ellipse", "cardboard_box", "wood_block", "wood_prism"}) {
     CAPTURE(name);
     ControlRig rig(name);
     grasp(rig);

@@ -62,8 +62,8 @@ DamagedSession damaged_session(double rate) {
   JumpWatch watch;
   rig.after_tick = [&] {
     const State state = rig.state();
-    const bool holding = state == State::grasp || state == State::turn_cw || state == State::turn_ccw ||
-                         state == State::move;
+    const bool holding =
+        state == State::grasp || state == State::turn_cw || state == State::turn_ccw || state == State::move;
     const bool fresh = rig.now_s - rig.control->joint_link().reading_s() <= kFreshReading_s;
     watch.observe(rig.telemetry(), rig.simulator.truth().object_angle_rad * kRadToDeg, holding && fresh);
   };

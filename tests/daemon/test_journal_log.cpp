@@ -25,9 +25,7 @@ std::string line_of(LogPriority priority, std::string_view message, std::initial
   return format_log_line(priority, message, std::span<const LogField>(fields.begin(), fields.size()));
 }
 
-std::string stream_id(const struct stat& st) {
-  return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
-}
+std::string stream_id(const struct stat& st) { return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino); }
 
 /// Runs `body` with this process's stderr going to a file, and returns what was written there.
 template <class Body>
@@ -58,9 +56,9 @@ TEST_CASE("the stderr line: identifier, priority, message, fields", "[journal_lo
 }
 
 TEST_CASE("the stderr line stays one line, and values with blanks are quoted", "[journal_log]") {
-  CHECK(line_of(LogPriority::err, "two\nlines",
-                {{"PEER_USER", "ann marie"}, {"NOTE", "say \"hi\"\n"}, {"EMPTY", ""}}) ==
-        "sdh-teleopd: error: two\\nlines (PEER_USER=\"ann marie\" NOTE=\"say \\\"hi\\\"\\n\" EMPTY=\"\")\n");
+  CHECK(
+      line_of(LogPriority::err, "two\nlines", {{"PEER_USER", "ann marie"}, {"NOTE", "say \"hi\"\n"}, {"EMPTY", ""}}) ==
+      "sdh-teleopd: error: two\\nlines (PEER_USER=\"ann marie\" NOTE=\"say \\\"hi\\\"\\n\" EMPTY=\"\")\n");
 }
 
 TEST_CASE("journal field names", "[journal_log]") {
@@ -102,15 +100,13 @@ TEST_CASE("away from the journal an entry is one line on stderr, and a bad field
   env.unset("JOURNAL_STREAM");
   const std::uint64_t rejected_before = rejected_log_fields();
   const std::string written = captured_stderr(dir, [] {
-    journal_log(LogPriority::warning, "peer connected",
-                {{"PEER_UID", "1000"}, {"peer-pid", "77"}, {"PRIORITY", "0"}});
+    journal_log(LogPriority::warning, "peer connected", {{"PEER_UID", "1000"}, {"peer-pid", "77"}, {"PRIORITY", "0"}});
   });
-  CHECK(
-      written ==
-      "sdh-teleopd: warning: peer connected (PEER_UID=1000)\n"
-      "sdh-teleopd: error: log field 'peer-pid' is not a journal field name (A-Z, 0-9, '_'; not first '_' or "
-      "a "
-      "digit; at most 64); left out of: peer connected\n"
-      "sdh-teleopd: error: log field 'PRIORITY' is set by journal_log itself; left out of: peer connected\n");
+  CHECK(written ==
+        "sdh-teleopd: warning: peer connected (PEER_UID=1000)\n"
+        "sdh-teleopd: error: log field 'peer-pid' is not a journal field name (A-Z, 0-9, '_'; not first '_' or "
+        "a "
+        "digit; at most 64); left out of: peer connected\n"
+        "sdh-teleopd: error: log field 'PRIORITY' is set by journal_log itself; left out of: peer connected\n");
   CHECK(rejected_log_fields() - rejected_before == 2);
 }

@@ -67,9 +67,7 @@ std::optional<std::pair<std::string, gid_t>> another_usable_group() {
 }
 
 /// No systemd sockets for this process: open() must take the path.
-void without_socket_activation(ScopedEnv& env) {
-  env.unset("LISTEN_FDS").unset("LISTEN_PID").unset("LISTEN_FDNAMES");
-}
+void without_socket_activation(ScopedEnv& env) { env.unset("LISTEN_FDS").unset("LISTEN_PID").unset("LISTEN_FDNAMES"); }
 
 }  // namespace
 
@@ -157,8 +155,7 @@ TEST_CASE("a file that is not a socket is left alone", "[listen_socket]") {
   CHECK(content == "notes");
 }
 
-TEST_CASE("the socket's group: by name, or an unknown name refused before anything is made",
-          "[listen_socket]") {
+TEST_CASE("the socket's group: by name, or an unknown name refused before anything is made", "[listen_socket]") {
   TempDir dir;
   ScopedEnv env;
   without_socket_activation(env);
@@ -182,8 +179,7 @@ TEST_CASE("the socket's group: by name, or an unknown name refused before anythi
     INFO(opened.error);
     REQUIRE(opened.socket);
     CHECK(stat_of(path)->st_gid == other->second);
-    CHECK(opened.socket->describe() ==
-          "command socket " + path + ", created (mode 0660, group " + other->first + ")");
+    CHECK(opened.socket->describe() == "command socket " + path + ", created (mode 0660, group " + other->first + ")");
   }
 }
 

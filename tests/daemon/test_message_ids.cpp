@@ -65,26 +65,26 @@ TEST_CASE("priorities follow the severity policy") {
     CHECK(priority(e) == LogPriority::err);
   }
   // warning: ridden out, but worth a look; every link loss and silence among them.
-  for (const LogEvent e : {LogEvent::joint_link_lost, LogEvent::joint_link_silent, LogEvent::tactile_link_lost,
-                           LogEvent::tactile_link_silent, LogEvent::object_lost, LogEvent::slip,
-                           LogEvent::close_timeout, LogEvent::move_timeout, LogEvent::joint_crc_errors,
-                           LogEvent::joint_readings_rejected, LogEvent::tactile_frames_rejected,
-                           LogEvent::axes_command_dropped,
-                           LogEvent::realtime_degraded, LogEvent::joint_bitrate_warning}) {
+  for (const LogEvent e :
+       {LogEvent::joint_link_lost, LogEvent::joint_link_silent, LogEvent::tactile_link_lost,
+        LogEvent::tactile_link_silent, LogEvent::object_lost, LogEvent::slip, LogEvent::close_timeout,
+        LogEvent::move_timeout, LogEvent::joint_crc_errors, LogEvent::joint_readings_rejected,
+        LogEvent::tactile_frames_rejected, LogEvent::axes_command_dropped, LogEvent::realtime_degraded,
+        LogEvent::joint_bitrate_warning}) {
     INFO(to_string(e));
     CHECK(priority(e) == LogPriority::warning);
   }
   // notice: significant changes of state.
-  for (const LogEvent e : {LogEvent::hand_up, LogEvent::joint_link_up, LogEvent::tactile_link_up,
-                           LogEvent::fault_cleared, LogEvent::grasped, LogEvent::grasp_resumed,
-                           LogEvent::dump_written}) {
+  for (const LogEvent e :
+       {LogEvent::hand_up, LogEvent::joint_link_up, LogEvent::tactile_link_up, LogEvent::fault_cleared,
+        LogEvent::grasped, LogEvent::grasp_resumed, LogEvent::dump_written}) {
     INFO(to_string(e));
     CHECK(priority(e) == LogPriority::notice);
   }
   // info: routine.
-  for (const LogEvent e : {LogEvent::daemon_starting, LogEvent::daemon_stopping, LogEvent::client_connected,
-                           LogEvent::client_left, LogEvent::client_dropped, LogEvent::client_lines_summarised,
-                           LogEvent::turn_refused, LogEvent::opened}) {
+  for (const LogEvent e :
+       {LogEvent::daemon_starting, LogEvent::daemon_stopping, LogEvent::client_connected, LogEvent::client_left,
+        LogEvent::client_dropped, LogEvent::client_lines_summarised, LogEvent::turn_refused, LogEvent::opened}) {
     INFO(to_string(e));
     CHECK(priority(e) == LogPriority::info);
   }

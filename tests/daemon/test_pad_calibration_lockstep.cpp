@@ -108,8 +108,8 @@ TEST_CASE("pad calibration: with the scale found loaded, the daemon reads the pa
     pad_scale = r.pad_scale;
     // The line the operator pastes, as the configuration parser reads it back.
     const std::string line = client::pad_scale_line(pad_scale);
-    const ConfigResult parsed = parse_config("[tactile]\n" + line + "\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n",
-                                             "calibrated.toml");
+    const ConfigResult parsed =
+        parse_config("[tactile]\n" + line + "\n[links.tactile]\ndevice = \"/dev/ttyUSB0\"\n", "calibrated.toml");
     INFO(line << " -> " << parsed.error);
     REQUIRE(parsed.config);
     CHECK(parsed.config->pad_scale[0] == Approx(pad_scale[0]).margin(0.0005));

@@ -27,8 +27,8 @@ TEST_CASE("a socketpair's peer is this process, with its user's name", "[peer_cr
   const passwd* me = ::getpwuid(::geteuid());
   REQUIRE(me);
   CHECK(peer.user == me->pw_name);
-  CHECK(describe(peer) == "pid " + std::to_string(::getpid()) + ", uid " + std::to_string(::geteuid()) +
-                              " (" + me->pw_name + "), gid " + std::to_string(::getegid()));
+  CHECK(describe(peer) == "pid " + std::to_string(::getpid()) + ", uid " + std::to_string(::geteuid()) + " (" +
+                              me->pw_name + "), gid " + std::to_string(::getegid()));
 }
 
 TEST_CASE("a peer's groups are its primary and supplementary groups when it connected", "[peer_credentials]") {

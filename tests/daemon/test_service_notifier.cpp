@@ -57,8 +57,7 @@ TEST_CASE("under systemd each call sends its assignments, from this process", "[
   REQUIRE(notifier.watchdog().enabled);
   CHECK(notifier.watchdog().timeout_s == Approx(3.0));
   CHECK(notifier.watchdog().ping_interval_s == Approx(1.5));
-  CHECK(notifier.describe() ==
-        "notifying systemd on " + systemd.path() + "; watchdog every 1.5 s (WatchdogSec=3 s)");
+  CHECK(notifier.describe() == "notifying systemd on " + systemd.path() + "; watchdog every 1.5 s (WatchdogSec=3 s)");
 
   struct Case {
     NotifyResult result;
@@ -110,8 +109,7 @@ TEST_CASE("a notify socket nobody listens on is a failure naming it", "[service_
   ServiceNotifier notifier;
   const NotifyResult r = notifier.watchdog_ping();
   CHECK(r.outcome == NotifyOutcome::failed);
-  CHECK(r.error ==
-        "cannot notify systemd on " + (dir / "nobody-here") + " (WATCHDOG=1): No such file or directory");
+  CHECK(r.error == "cannot notify systemd on " + (dir / "nobody-here") + " (WATCHDOG=1): No such file or directory");
   CHECK(notifier.failed() == 1);
   CHECK(notifier.sent() == 0);
 }
@@ -142,8 +140,7 @@ TEST_CASE("why the watchdog is off is said in words", "[service_notifier]") {
     env.set("WATCHDOG_USEC", "soon");
     const ServiceNotifier notifier;
     CHECK_FALSE(notifier.watchdog().enabled);
-    CHECK_THAT(notifier.watchdog().reason,
-               Catch::StartsWith("WATCHDOG_USEC='soon' WATCHDOG_PID='' are not valid: "));
+    CHECK_THAT(notifier.watchdog().reason, Catch::StartsWith("WATCHDOG_USEC='soon' WATCHDOG_PID='' are not valid: "));
   }
   SECTION("without WATCHDOG_PID the watchdog is this process's") {
     env.set("WATCHDOG_USEC", "500000");

@@ -28,9 +28,7 @@ namespace {
 /// For anything that must happen: generous, so that a loaded machine only makes it slow.
 constexpr double kDeadline_s = 20.0;
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 /// Calls `attempt` until it returns a descriptor or the deadline passes (-1): the launcher binds
 /// its sockets some time after it has been started.
@@ -89,8 +87,7 @@ std::string exchange_line(int fd, const std::string& line) {
   std::string answer;
   char c = 0;
   pollfd readable{fd, POLLIN, 0};
-  while (::poll(&readable, 1, static_cast<int>(kDeadline_s * 1000)) > 0 && ::read(fd, &c, 1) == 1 &&
-         c != '\n') {
+  while (::poll(&readable, 1, static_cast<int>(kDeadline_s * 1000)) > 0 && ::read(fd, &c, 1) == 1 && c != '\n') {
     answer += c;
   }
   return answer;
@@ -123,8 +120,7 @@ struct Launch {
 
 }  // namespace
 
-TEST_CASE("the socket systemd passes is taken, and its client answered with its credentials",
-          "[socket_activation]") {
+TEST_CASE("the socket systemd passes is taken, and its client answered with its credentials", "[socket_activation]") {
   Launch launch;
   const std::string path = launch.dir / "command.sock";
   ChildProcess probe(launch.under_launcher({"-l", path}), launch.options);
@@ -135,12 +131,11 @@ TEST_CASE("the socket systemd passes is taken, and its client answered with its 
   ::close(client);
   const passwd* me = ::getpwuid(::geteuid());
   REQUIRE(me);
-  CHECK(answer == "hello from pid " + std::to_string(::getpid()) + ", uid " + std::to_string(::geteuid()) +
-                      " (" + me->pw_name + "), gid " + std::to_string(::getegid()));
+  CHECK(answer == "hello from pid " + std::to_string(::getpid()) + ", uid " + std::to_string(::geteuid()) + " (" +
+                      me->pw_name + "), gid " + std::to_string(::getegid()));
   CHECK(probe.wait_exit(kDeadline_s) == 0);
   INFO("stderr: " << read_file(launch.options.stderr_path));
-  CHECK_THAT(launch.out(),
-             Catch::StartsWith("command socket " + path + ", passed by systemd (socket activation)"));
+  CHECK_THAT(launch.out(), Catch::StartsWith("command socket " + path + ", passed by systemd (socket activation)"));
   struct stat st {};
   CHECK(::stat((launch.dir / "not-made.sock").c_str(), &st) != 0);  // the configured path is not used
 }
@@ -178,8 +173,7 @@ TEST_CASE("a TCP socket from systemd is refused, naming its address", "[socket_a
 TEST_CASE("two sockets from systemd are refused, each named", "[socket_activation]") {
   Launch launch;
   const std::string first = launch.dir / "first.sock", second = launch.dir / "second.sock";
-  ChildProcess probe(launch.under_launcher({"-l", first, "-l", second, "--fdname", "command:extra"}),
-                     launch.options);
+  ChildProcess probe(launch.under_launcher({"-l", first, "-l", second, "--fdname", "command:extra"}), launch.options);
   const int client = connect_unix(first, SOCK_STREAM);
   REQUIRE(client >= 0);
   CHECK(probe.wait_exit(kDeadline_s) == 2);

@@ -33,8 +33,12 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
   out.targets = in.joints;
   out.squeeze_mm = 1.0;
   out.contact_along_mm = {12.5, 30.25};
-  out.slip = SlipReport{.kind = SlipKind::slide, .pad = 1, .distance_mm = 0.9, .speed_mm_s = 4.5,
-                        .force_drop_n = 0.1, .along_mm = {-0.8, -0.9}};
+  out.slip = SlipReport{.kind = SlipKind::slide,
+                        .pad = 1,
+                        .distance_mm = 0.9,
+                        .speed_mm_s = 4.5,
+                        .force_drop_n = 0.1,
+                        .along_mm = {-0.8, -0.9}};
   out.grip_raise_n = 0.5;
   out.force_band_n = {6.0, 8.0};
   out.orientation_uncertainty_rad = deg_to_rad(0.75);
@@ -46,23 +50,33 @@ TEST_CASE("a tick's telemetry as one JSON line", "[telemetry]") {
   REQUIRE(n > 0);
   CHECK(std::string(buffer.data(), n) ==
         "{\"tick\":42,\"time_s\":12.500,\"state\":\"grasp\",\"command\":\"cw\",\"event\":\"turn_refused\","
-        "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"contact_segment_deg\":-9.000,\"pad_force_n\":[2.250,0.000],"
+        "\"refusal\":\"friction\",\"grasped\":true,\"orientation_deg\":-14.880,\"contact_segment_deg\":-9.000,\"pad_"
+        "force_n\":[2.250,0.000],"
         "\"pad_scale\":[1.429,1.000],\"pad_saturated\":[2,0],"
-        "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":false,\"s_g_turn\":false,\"joints_deg\":[-10.000,20.000,5.000,-2.500],"
+        "\"grasp_force_n\":1.125,\"s_f\":false,\"s_g\":false,\"s_g_turn\":false,\"joints_deg\":[-10.000,20.000,5.000,-"
+        "2.500],"
         "\"targets_deg\":[-10.000,20.000,5.000,-2.500],\"squeeze_mm\":1.000,\"contact_along_mm\":[12.500,30.250],"
         "\"slip\":{\"kind\":\"slide\",\"pad\":1,\"distance_mm\":0.900,\"speed_mm_s\":4.500,\"force_drop_n\":0.100,"
         "\"along_mm\":[-0.800,-0.900]},\"grip_raise_n\":0.500,\"force_band_n\":[6.000,8.000],"
         "\"orientation_uncertainty_deg\":0.750,\"orientation_trusted\":true,\"queued_steps\":3,"
         "\"faults\":[],\"joint_link\":\"down\",\"tactile_link\":\"down\",\"axes\":\"off\",\"after_axes\":\"none\","
-        "\"joints_age_s\":0.000,\"tactile_age_s\":0.000,\"joint_exchanges_per_s\":0.000,\"pace\":{\"step\":0,\"refused\":false,\"taken_s\":null,"
+        "\"joints_age_s\":0.000,\"tactile_age_s\":0.000,\"joint_exchanges_per_s\":0.000,\"pace\":{\"step\":0,"
+        "\"refused\":false,\"taken_s\":null,"
         "\"planned_s\":null,\"sent_s\":null,\"answered_s\":null,\"move_end_s\":null,\"frame_s\":null,"
         "\"ready_s\":null}}\n");
 }
 
 TEST_CASE("a turn step's stages in the JSON line", "[telemetry]") {
   Telemetry t;
-  t.pace = StepPace{.step = 7, .refused = false, .taken_s = 10.0, .planned_s = 10.01, .sent_s = 10.0105,
-                    .answered_s = 10.021, .move_end_s = 10.046, .frame_s = 10.05, .ready_s = StepPace::kNotYet};
+  t.pace = StepPace{.step = 7,
+                    .refused = false,
+                    .taken_s = 10.0,
+                    .planned_s = 10.01,
+                    .sent_s = 10.0105,
+                    .answered_s = 10.021,
+                    .move_end_s = 10.046,
+                    .frame_s = 10.05,
+                    .ready_s = StepPace::kNotYet};
   std::array<char, kMaxJsonBytes> buffer{};
   const std::size_t n = write_json_line(t, buffer);
   REQUIRE(n > 0);
@@ -87,11 +101,11 @@ TEST_CASE("latched faults, link phases and missing readings in the JSON line", "
   REQUIRE(n > 0);
   const std::string line(buffer.data(), n);
   CHECK_THAT(line, Catch::Matchers::Contains("\"s_g\":false,\"s_g_turn\":null,"));  // no turn computed
-  CHECK_THAT(line, Catch::Matchers::Contains("\"slip\":null,"));                      // no slip seen
-  CHECK_THAT(line, Catch::Matchers::Contains(
-                       "\"faults\":[\"hand_link_timeout\",\"tactile_stale\"],\"joint_link\":\"up\","
-                       "\"tactile_link\":\"bringup\",\"axes\":\"powering\",\"after_axes\":\"close\","
-                       "\"joints_age_s\":0.012,\"tactile_age_s\":null,"));
+  CHECK_THAT(line, Catch::Matchers::Contains("\"slip\":null,"));                    // no slip seen
+  CHECK_THAT(line,
+             Catch::Matchers::Contains("\"faults\":[\"hand_link_timeout\",\"tactile_stale\"],\"joint_link\":\"up\","
+                                       "\"tactile_link\":\"bringup\",\"axes\":\"powering\",\"after_axes\":\"close\","
+                                       "\"joints_age_s\":0.012,\"tactile_age_s\":null,"));
 }
 
 TEST_CASE("the longest record fits kMaxJsonBytes", "[telemetry]") {
@@ -112,15 +126,25 @@ TEST_CASE("the longest record fits kMaxJsonBytes", "[telemetry]") {
   t.joint_link = t.tactile_link = LinkPhase::bringup;
   t.turn_friction_signal = false;
   t.contact_along_mm.fill(-1e15);
-  t.slip = SlipReport{.kind = SlipKind::force_drop, .pad = 1, .distance_mm = -1e15, .speed_mm_s = -1e15,
-                      .force_drop_n = -1e15, .along_mm = {-1e15, -1e15}};
+  t.slip = SlipReport{.kind = SlipKind::force_drop,
+                      .pad = 1,
+                      .distance_mm = -1e15,
+                      .speed_mm_s = -1e15,
+                      .force_drop_n = -1e15,
+                      .along_mm = {-1e15, -1e15}};
   t.grip_raise_n = t.orientation_uncertainty_deg = -1e15;
   t.force_band_n.fill(-1e15);
   t.orientation_trusted = false;
   t.joint_exchanges_per_s = -1e15;
-  t.pace = StepPace{.step = std::numeric_limits<std::uint64_t>::max(), .refused = true, .taken_s = -1e15,
-                    .planned_s = -1e15, .sent_s = -1e15, .answered_s = -1e15, .move_end_s = -1e15,
-                    .frame_s = -1e15, .ready_s = -1e15};
+  t.pace = StepPace{.step = std::numeric_limits<std::uint64_t>::max(),
+                    .refused = true,
+                    .taken_s = -1e15,
+                    .planned_s = -1e15,
+                    .sent_s = -1e15,
+                    .answered_s = -1e15,
+                    .move_end_s = -1e15,
+                    .frame_s = -1e15,
+                    .ready_s = -1e15};
   std::array<char, kMaxJsonBytes> buffer{};
   CHECK(write_json_line(t, buffer) > 0);
 }

@@ -80,7 +80,8 @@ TEST_CASE("the joint link's up, lost, silent and up again are each an entry of t
   down.joint_link_errno = ENODEV;
   telemetry.update(down);
   REQUIRE(log.events() == std::vector{LogEvent::joint_link_lost});
-  CHECK(log.entries[0].message.starts_with("joint link lost: the joint controller on vcan0 0x42/0x43 is not connected ("));
+  CHECK(log.entries[0].message.starts_with(
+      "joint link lost: the joint controller on vcan0 0x42/0x43 is not connected ("));
   telemetry.update(record(10.0, LinkPhase::bringup, LinkPhase::up));
   CHECK(log.events().size() == 1);  // one loss, one entry
   telemetry.update(record(17.5, LinkPhase::bringup, LinkPhase::up));
@@ -105,9 +106,10 @@ TEST_CASE("the tactile link's up, stale and up again are each an entry of their 
   stale.faults.add(Fault::tactile_stale);
   telemetry.update(stale);
   REQUIRE(log.events() == std::vector{LogEvent::tactile_link_lost, LogEvent::fault_latched});
-  CHECK(log.entries[0].message == "tactile link lost: the tactile controller on /dev/ttyUSB0 does not answer; trying again");
-  CHECK(log.entries[1].fields == std::vector<std::pair<std::string, std::string>>{{"FAULT", "tactile_stale"},
-                                                                                  {"FAULT_CODE", "2"}});
+  CHECK(log.entries[0].message ==
+        "tactile link lost: the tactile controller on /dev/ttyUSB0 does not answer; trying again");
+  CHECK(log.entries[1].fields ==
+        std::vector<std::pair<std::string, std::string>>{{"FAULT", "tactile_stale"}, {"FAULT_CODE", "2"}});
   Telemetry back = record(3.0, LinkPhase::up, LinkPhase::up);
   back.faults.add(Fault::tactile_stale);
   telemetry.update(back);
@@ -128,11 +130,14 @@ TEST_CASE("the core's events are entries of their own kinds, with EVENT=") {
   TelemetryLog telemetry("j", "t", 15.0);
   telemetry.update(record(0.0, LinkPhase::up, LinkPhase::up));
   log.entries.clear();
-  const std::vector<std::pair<Event, LogEvent>> kinds{
-      {Event::grasped, LogEvent::grasped},           {Event::nothing_grasped, LogEvent::nothing_grasped},
-      {Event::close_timeout, LogEvent::close_timeout}, {Event::object_lost, LogEvent::object_lost},
-      {Event::opened, LogEvent::opened},             {Event::move_timeout, LogEvent::move_timeout},
-      {Event::turn_refused, LogEvent::turn_refused}, {Event::slip, LogEvent::slip}};
+  const std::vector<std::pair<Event, LogEvent>> kinds{{Event::grasped, LogEvent::grasped},
+                                                      {Event::nothing_grasped, LogEvent::nothing_grasped},
+                                                      {Event::close_timeout, LogEvent::close_timeout},
+                                                      {Event::object_lost, LogEvent::object_lost},
+                                                      {Event::opened, LogEvent::opened},
+                                                      {Event::move_timeout, LogEvent::move_timeout},
+                                                      {Event::turn_refused, LogEvent::turn_refused},
+                                                      {Event::slip, LogEvent::slip}};
   for (const auto& [event, kind] : kinds) {
     Telemetry t = record(1.0, LinkPhase::up, LinkPhase::up);
     t.event = event;

@@ -143,8 +143,10 @@ class Session {
     max_error_deg = std::max(max_error_deg, error);
     // In the band the core held the grip in (the carry grip's, raised by slips), or below it with
     // the targets pressed as far as max_squeeze_mm lets them: a compliant object gives no more.
-    const bool at_squeeze_limit = t.squeeze_mm >= rig.config.core.params.max_squeeze_mm && t.grasp_force_n <= t.force_band_n[0];
-    if (at_squeeze_limit || (t.grasp_force_n > t.force_band_n[0] && t.grasp_force_n < t.force_band_n[1])) ++force_in_band;
+    const bool at_squeeze_limit =
+        t.squeeze_mm >= rig.config.core.params.max_squeeze_mm && t.grasp_force_n <= t.force_band_n[0];
+    if (at_squeeze_limit || (t.grasp_force_n > t.force_band_n[0] && t.grasp_force_n < t.force_band_n[1]))
+      ++force_in_band;
   }
 
   const sim::ObjectSpec object_;
@@ -161,7 +163,8 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   const auto refusals_and_slips = [&] {
     std::string text = std::to_string(s.slips) + " slips; refusals:";
     for (std::size_t r = 0; r < s.refusals.size(); ++r) {
-      if (s.refusals[r] > 0) text += std::string(" ") + to_string(static_cast<Refusal>(r)) + " " + std::to_string(s.refusals[r]);
+      if (s.refusals[r] > 0)
+        text += std::string(" ") + to_string(static_cast<Refusal>(r)) + " " + std::to_string(s.refusals[r]);
     }
     return text;
   };
@@ -192,10 +195,12 @@ TEST_CASE("each shipped object turned to both limits and back, held throughout, 
   for (int n = 0; n < 12; ++n) CHECK(s.turn(n % 2 == 0 ? Verb::cw : Verb::ccw));
 
   // The README's limits table comes from these lines.
-  std::printf("%s: limits %+.1f° / %+.1f°, estimate error max %.2f°, force in band (or at the squeeze limit) %.1f%% of %d presses, "
-              "contacts %.1f–%.1f mm along the pads, %s\n",
-              object.c_str(), ccw_limit_deg, cw_limit_deg, s.max_error_deg, 100.0 * s.force_in_band / s.presses,
-              s.presses, s.min_along_mm, s.max_along_mm, refusals_and_slips().c_str());
+  std::printf(
+      "%s: limits %+.1f° / %+.1f°, estimate error max %.2f°, force in band (or at the squeeze limit) %.1f%% of %d "
+      "presses, "
+      "contacts %.1f–%.1f mm along the pads, %s\n",
+      object.c_str(), ccw_limit_deg, cw_limit_deg, s.max_error_deg, 100.0 * s.force_in_band / s.presses, s.presses,
+      s.min_along_mm, s.max_along_mm, refusals_and_slips().c_str());
   INFO(refusals_and_slips());
   CHECK(s.every_move_passed_friction);
   CHECK(s.unexplained_refusals == 0);

@@ -17,8 +17,8 @@ namespace {
 
 /// Runs the gate for `duration_s` with checks every `check_s`, the heartbeat moving by `step`
 /// per check; returns the times it said ping.
-std::vector<double> run(WatchdogGate& gate, std::uint64_t& heartbeat, double start_s, double duration_s,
-                        double check_s, std::uint64_t step) {
+std::vector<double> run(WatchdogGate& gate, std::uint64_t& heartbeat, double start_s, double duration_s, double check_s,
+                        std::uint64_t step) {
   std::vector<double> pings;
   const int checks = static_cast<int>(std::lround(duration_s / check_s));
   for (int i = 1; i <= checks; ++i) {
@@ -44,8 +44,7 @@ TEST_CASE("an advancing heartbeat is pinged about once per ping interval", "[wat
   CHECK_FALSE(gate.heartbeat_frozen());
 }
 
-TEST_CASE("a heartbeat that never moves is never pinged, and every due check is withheld",
-          "[watchdog_gate]") {
+TEST_CASE("a heartbeat that never moves is never pinged, and every due check is withheld", "[watchdog_gate]") {
   WatchdogGate gate(1.0, 42);
   std::uint64_t heartbeat = 42;
   CHECK(run(gate, heartbeat, 0.0, 10.0, 0.5, 0).empty());
@@ -62,8 +61,7 @@ TEST_CASE("the first ping waits for the heartbeat to move from its value at star
   CHECK_FALSE(gate.heartbeat_frozen());
 }
 
-TEST_CASE("after a stall at most one more ping, then none until the heartbeat moves again",
-          "[watchdog_gate]") {
+TEST_CASE("after a stall at most one more ping, then none until the heartbeat moves again", "[watchdog_gate]") {
   WatchdogGate gate(1.0);
   std::uint64_t heartbeat = 0;
   REQUIRE(run(gate, heartbeat, 0.0, 5.0, 0.25, 10).size() == 5);

@@ -20,9 +20,7 @@ constexpr double kWatchdog_s = 0.2;  // WatchdogSec=: pings every 0.1 s, checks 
 /// Deadline for anything that must come: generous, so that a loaded machine only makes it slow.
 constexpr double kDeadline_s = 20.0;
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 /// Receives until a message satisfies `wanted` (returned) or the deadline passes (none); counts
 /// the WATCHDOG=1 pings seen on the way in `pings`.
@@ -70,8 +68,8 @@ TEST_CASE("WATCHDOG=1 comes while the heartbeat advances and stops when it stall
   // Stalled: the probe says it withholds the watchdog, and from then on no ping comes.
   probe.send_line("stall");
   const auto withheld = receive_until(
-      systemd, probe.pid(),
-      [](const NotifyMessage& m) { return m.value("STATUS").ends_with("watchdog withheld"); }, pings);
+      systemd, probe.pid(), [](const NotifyMessage& m) { return m.value("STATUS").ends_with("watchdog withheld"); },
+      pings);
   if (!withheld) FAIL("the probe never said it withheld the watchdog; it said: " << probe_said());
   CHECK(withheld->value("STATUS").starts_with("control loop heartbeat frozen at "));
   // Ten watchdog intervals, twenty ping intervals: a gate that ignored the heartbeat would have
@@ -113,6 +111,5 @@ TEST_CASE("a watchdog meant for another process is no watchdog", "[watchdog][sys
   options.stderr_path = dir / "probe.err";
   ChildProcess probe({SDH_NOTIFIER_PROBE}, options);
   CHECK(probe.wait_exit(kDeadline_s) == 2);
-  CHECK_THAT(read_file(options.stderr_path),
-             Catch::Contains("needs a watchdog: WATCHDOG_PID=1 is another process"));
+  CHECK_THAT(read_file(options.stderr_path), Catch::Contains("needs a watchdog: WATCHDOG_PID=1 is another process"));
 }

@@ -114,8 +114,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   // A small layout from the seed, besides the SDH2's, so that short inputs decode too.
   SensorLayout small;
-  const MatrixSize sizes[2] = {{static_cast<std::uint16_t>(1 + data[1] % 6), static_cast<std::uint16_t>(1 + data[2] % 6)},
-                               {static_cast<std::uint16_t>(1 + data[3] % 4), 1}};
+  const MatrixSize sizes[2] = {
+      {static_cast<std::uint16_t>(1 + data[1] % 6), static_cast<std::uint16_t>(1 + data[2] % 6)},
+      {static_cast<std::uint16_t>(1 + data[3] % 4), 1}};
   require(small.assign(sizes));
   const SensorLayout sdh2;
   for (const Seen& p : whole.packets) {

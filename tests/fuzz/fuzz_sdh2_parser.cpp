@@ -67,13 +67,15 @@ void check(const ReceivedRequest& q) {
   require(valid_axis(q.axis), "request axis");
   require(q.value_count <= (q.encoding == Encoding::binary ? kAxisCount : kMaxValues), "request value count");
   if (q.command) require(is_command_code(static_cast<std::uint8_t>(*q.command)), "request command");
-  require(q.command.has_value() || (q.encoding == Encoding::ascii && (q.error == ReturnCode::cmd_unknown ||
-                                                                      q.error == ReturnCode::cmd_format_error)),
+  require(q.command.has_value() || (q.encoding == Encoding::ascii &&
+                                    (q.error == ReturnCode::cmd_unknown || q.error == ReturnCode::cmd_format_error)),
           "only a refused ASCII line lacks a command");
   if (q.error != ReturnCode::ok) require(q.value_count == 0, "a refused request has no values");
   for (std::size_t i = 0; i < kMaxValues; ++i) {
-    if (i < q.value_count) require(std::isfinite(q.values[i]), "request values finite");
-    else require(q.values[i] == 0.0, "request values past the count are 0");
+    if (i < q.value_count)
+      require(std::isfinite(q.values[i]), "request values finite");
+    else
+      require(q.values[i] == 0.0, "request values past the count are 0");
   }
 }
 

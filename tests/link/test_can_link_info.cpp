@@ -91,11 +91,10 @@ Bytes new_link(const Bytes& attributes, unsigned flags = IFF_UP | IFF_RUNNING | 
 
 /// The parts of a real controller's record the parser reads, amid ones it skips (MTU, qdisc).
 Bytes can_link(const std::string& name, const Bytes& can_data) {
-  return new_link(concat({attribute(IFLA_IFNAME, text(name)), attribute(IFLA_MTU, u32(16)),
-                          attribute(IFLA_QDISC, text("pfifo_fast")),
-                          attribute(IFLA_LINKINFO | NLA_F_NESTED,
-                                    concat({attribute(IFLA_INFO_KIND, text("can")),
-                                            attribute(IFLA_INFO_DATA | NLA_F_NESTED, can_data)}))}));
+  return new_link(concat(
+      {attribute(IFLA_IFNAME, text(name)), attribute(IFLA_MTU, u32(16)), attribute(IFLA_QDISC, text("pfifo_fast")),
+       attribute(IFLA_LINKINFO | NLA_F_NESTED, concat({attribute(IFLA_INFO_KIND, text("can")),
+                                                       attribute(IFLA_INFO_DATA | NLA_F_NESTED, can_data)}))}));
 }
 
 CanLinkInfo parsed(const Bytes& message) {
@@ -108,10 +107,9 @@ CanLinkInfo parsed(const Bytes& message) {
 }  // namespace
 
 TEST_CASE("A real controller's record gives its bitrate, state and restart-ms", "[can_link_info]") {
-  const CanLinkInfo info =
-      parsed(can_link("can0", concat({attribute(IFLA_CAN_BITTIMING, bittiming(1'000'000)),
-                                      attribute(IFLA_CAN_STATE, u32(CAN_STATE_ERROR_ACTIVE)),
-                                      attribute(IFLA_CAN_RESTART_MS, u32(100))})));
+  const CanLinkInfo info = parsed(can_link("can0", concat({attribute(IFLA_CAN_BITTIMING, bittiming(1'000'000)),
+                                                           attribute(IFLA_CAN_STATE, u32(CAN_STATE_ERROR_ACTIVE)),
+                                                           attribute(IFLA_CAN_RESTART_MS, u32(100))})));
   CHECK(info.name == "can0");
   CHECK(info.up);
   CHECK(info.kind == "can");
@@ -121,8 +119,7 @@ TEST_CASE("A real controller's record gives its bitrate, state and restart-ms", 
   CHECK(info.restart_ms == 100u);
 }
 
-TEST_CASE("Each controller state the kernel reports is read, one it may add later stays unknown",
-          "[can_link_info]") {
+TEST_CASE("Each controller state the kernel reports is read, one it may add later stays unknown", "[can_link_info]") {
   CHECK(parsed(can_link("can0", attribute(IFLA_CAN_STATE, u32(CAN_STATE_BUS_OFF)))).state ==
         CanControllerState::bus_off);
   CHECK(parsed(can_link("can0", attribute(IFLA_CAN_STATE, u32(CAN_STATE_STOPPED)))).state ==
@@ -138,8 +135,7 @@ TEST_CASE("A controller whose bitrate was never set reports none", "[can_link_in
   CHECK_FALSE(parsed(can_link("can0", attribute(IFLA_CAN_STATE, u32(CAN_STATE_STOPPED)))).bitrate);
   CHECK_FALSE(parsed(can_link("can0", attribute(IFLA_CAN_BITTIMING, bittiming(0)))).bitrate);
   const CanLinkInfo down = parsed(new_link(
-      concat({attribute(IFLA_IFNAME, text("can1")),
-              attribute(IFLA_LINKINFO, attribute(IFLA_INFO_KIND, text("can")))}),
+      concat({attribute(IFLA_IFNAME, text("can1")), attribute(IFLA_LINKINFO, attribute(IFLA_INFO_KIND, text("can")))}),
       0));
   CHECK_FALSE(down.up);
   CHECK(down.kind == "can");

@@ -13,7 +13,8 @@ using namespace dsacon_test;
 using sdh::test::start_counting_allocations;
 using sdh::test::stop_counting_allocations;
 
-TEST_CASE("bring-up with pending, lost and corrupted replies, then streaming, allocates nothing", "[dsacon][allocations]") {
+TEST_CASE("bring-up with pending, lost and corrupted replies, then streaming, allocates nothing",
+          "[dsacon][allocations]") {
   Rig rig;
   rig.hand.pending_replies[command_byte(Command::sensor_info)] = 2;
   rig.hand.drop_replies[command_byte(Command::controller_info)] = 1;
@@ -43,7 +44,8 @@ TEST_CASE("the parser, the frame codec and the request encoders allocate nothing
   Bytes payload(kMaxPayloadBytes);
   Bytes stream;
   for (int k = 0; k < 20; ++k) {
-    const std::size_t n = encode_frame(static_cast<std::uint32_t>(k), texels, k % 2 ? FrameEncoding::rle : FrameEncoding::raw, payload);
+    const std::size_t n =
+        encode_frame(static_cast<std::uint32_t>(k), texels, k % 2 ? FrameEncoding::rle : FrameEncoding::raw, payload);
     Bytes packet(packet_size(n));
     REQUIRE(encode_packet(0x00, std::span(payload).first(n), packet) == packet.size());
     stream.insert(stream.end(), packet.begin(), packet.end());
@@ -57,9 +59,8 @@ TEST_CASE("the parser, the frame codec and the request encoders allocate nothing
 
   start_counting_allocations();
   for (std::size_t at = 0; at < stream.size(); at += 37) {
-    parser.feed(std::span(stream).subspan(at, std::min<std::size_t>(37, stream.size() - at)), [&](const Packet& p) {
-      good_frames += decode_frame(p.payload, layout, frame) == FrameError::none;
-    });
+    parser.feed(std::span(stream).subspan(at, std::min<std::size_t>(37, stream.size() - at)),
+                [&](const Packet& p) { good_frames += decode_frame(p.payload, layout, frame) == FrameError::none; });
   }
   parser.drain([](const Packet&) {});
   const std::size_t rle_bytes = encode_frame(1, texels, FrameEncoding::rle, out);

@@ -100,7 +100,8 @@ TEST_CASE("streaming keeps the latest frame with its timestamp and age", "[dsaco
   CHECK(distal[0] == rig.hand.last_texels[408]);
 }
 
-TEST_CASE("after power-up: silent for 8 s, the terminal query ESC 5n three times, stop push retried", "[dsacon][client]") {
+TEST_CASE("after power-up: silent for 8 s, the terminal query ESC 5n three times, stop push retried",
+          "[dsacon][client]") {
   Rig rig;
   rig.hand.ready_at_s = 8.0;
   rig.hand.escape_at_s = {7.0, 7.4, 7.8};
@@ -323,7 +324,8 @@ TEST_CASE("what arrives while flushing is thrown away, for flush_s", "[dsacon][c
   ControllerInfo stale;
   stale.serial_no = 1;
   const auto stale_bytes = encode_controller_info(stale);
-  rig.hand.after_reply[command_byte(Command::configure_acquisition)] = concat({hex("00"), rig.hand.packet(0x01, stale_bytes)});
+  rig.hand.after_reply[command_byte(Command::configure_acquisition)] =
+      concat({hex("00"), rig.hand.packet(0x01, stale_bytes)});
   REQUIRE(rig.streaming(5.0));
   CHECK(rig.client.controller_info().serial_no == kSerial);
   CHECK(rig.client.counters().unexpected_packets == 0);
@@ -337,7 +339,9 @@ class Trickle final : public ByteChannel {
  public:
   explicit Trickle(ByteChannel& inner) : inner_(inner) {}
   std::size_t receive(std::span<std::uint8_t> out) override { return inner_.receive(out); }
-  std::size_t send(std::span<const std::uint8_t> bytes) override { return inner_.send(bytes.first(std::min<std::size_t>(3, bytes.size()))); }
+  std::size_t send(std::span<const std::uint8_t> bytes) override {
+    return inner_.send(bytes.first(std::min<std::size_t>(3, bytes.size())));
+  }
   void service() override {}
   bool connected() const override { return true; }
 

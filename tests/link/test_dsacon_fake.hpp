@@ -33,10 +33,10 @@ class FakeController {
   explicit FakeController(ByteChannel& wire) : wire_(wire) {}
 
   // Scripted behaviour.
-  double ready_at_s = 0.0;              ///< requests before this are ignored (booting)
-  std::vector<double> escape_at_s;      ///< when to send ESC[5n
-  bool pushing = false;                 ///< acquisition running
-  bool floods = false;                  ///< pushes frames whatever it is told
+  double ready_at_s = 0.0;          ///< requests before this are ignored (booting)
+  std::vector<double> escape_at_s;  ///< when to send ESC[5n
+  bool pushing = false;             ///< acquisition running
+  bool floods = false;              ///< pushes frames whatever it is told
   bool rle = true;
   std::vector<MatrixSize> matrices{{6, 14}, {6, 13}, {6, 14}, {6, 13}, {6, 14}, {6, 13}};
   std::uint16_t nb_matrices = 6;
@@ -78,16 +78,17 @@ class FakeController {
   }
 
   std::size_t count(Command command) const {
-    return static_cast<std::size_t>(std::count_if(requests.begin(), requests.end(), [&](const Request& r) {
-      return r.packet.command == command_byte(command);
-    }));
+    return static_cast<std::size_t>(std::count_if(
+        requests.begin(), requests.end(), [&](const Request& r) { return r.packet.command == command_byte(command); }));
   }
 
   std::vector<std::uint16_t> texel_pattern(int frame) const {
     std::size_t total = 0;
-    for (std::size_t m = 0; m < nb_matrices && m < matrices.size(); ++m) total += std::size_t{matrices[m].cells_x} * matrices[m].cells_y;
+    for (std::size_t m = 0; m < nb_matrices && m < matrices.size(); ++m)
+      total += std::size_t{matrices[m].cells_x} * matrices[m].cells_y;
     std::vector<std::uint16_t> texels(total);
-    for (std::size_t i = 0; i < total; ++i) texels[i] = static_cast<std::uint16_t>((i * 7 + static_cast<std::size_t>(frame) * 13) % 4096);
+    for (std::size_t i = 0; i < total; ++i)
+      texels[i] = static_cast<std::uint16_t>((i * 7 + static_cast<std::size_t>(frame) * 13) % 4096);
     return texels;
   }
 
@@ -103,7 +104,8 @@ class FakeController {
     last_texels = texel_pattern(frames_sent);
     last_timestamp_ms = static_cast<std::uint32_t>(now_s * 1000.0);
     Bytes payload(kMaxPayloadBytes);
-    payload.resize(encode_frame(last_timestamp_ms, last_texels, rle ? FrameEncoding::rle : FrameEncoding::raw, payload));
+    payload.resize(
+        encode_frame(last_timestamp_ms, last_texels, rle ? FrameEncoding::rle : FrameEncoding::raw, payload));
     send(packet(0x00, payload));
     ++frames_sent;
   }
@@ -151,9 +153,7 @@ class FakeController {
         const auto ack = encode_acknowledge(0);
         return Bytes(ack.begin(), ack.end());
       }
-      default:
-        FAIL("the client sent an unexpected command");
-        return {};
+      default: FAIL("the client sent an unexpected command"); return {};
     }
   }
 

@@ -28,14 +28,14 @@ const Bytes kRle4 = hex("04 03 02 01 01 05 30 23 11");              // 3 × 5, 1
 
 // The SDH2's 486 texels in RLE, all 0 but texel 104 = 1000 (matrix 1, x 2, y 3) and texel 485 =
 // 4095 (matrix 5's last); timestamp 123456 ms.
-const Bytes kSdh2Rle = hex(
-    "40 e2 01 00 01"
-    " 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 e0"  // 6 × 15 + 14 = 104 zeros
-    " e8 13"                                      // 1 × 1000
-    " 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0"
-    " 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0"  // 25 × 15
-    " 00 50"                                      // + 5 = 380 zeros
-    " ff 1f");                                    // 1 × 4095
+const Bytes kSdh2Rle =
+    hex("40 e2 01 00 01"
+        " 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 e0"  // 6 × 15 + 14 = 104 zeros
+        " e8 13"                                      // 1 × 1000
+        " 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0"
+        " 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0 00 f0"  // 25 × 15
+        " 00 50"                                                                    // + 5 = 380 zeros
+        " ff 1f");                                                                  // 1 × 4095
 
 std::vector<std::uint16_t> decoded(const TactileFrame& frame, std::size_t count) {
   return {frame.texels.begin(), frame.texels.begin() + static_cast<std::ptrdiff_t>(count)};
@@ -67,7 +67,8 @@ TEST_CASE("the SDH2 layout: six matrices, proximal 6x14 and distal 6x13, 486 tex
   CHECK(layout.size(6).cells_x == 0);
 }
 
-TEST_CASE("a layout is refused when empty, too large or with an empty matrix, and the old one kept", "[dsacon][frame]") {
+TEST_CASE("a layout is refused when empty, too large or with an empty matrix, and the old one kept",
+          "[dsacon][frame]") {
   SensorLayout layout;
   CHECK_FALSE(layout.assign({}));
   const std::array<MatrixSize, 7> seven{};
@@ -121,7 +122,8 @@ TEST_CASE("malformed frames are rejected with their reason", "[dsacon][frame]") 
   CHECK(decode_frame(hex("01 02 03 04"), layout, frame) == FrameError::too_short);
   CHECK(decode_frame({}, layout, frame) == FrameError::too_short);
   CHECK(decode_frame(hex("04 03 02 01 00 0a 00 0b 00 ff 0f"), layout, frame) == FrameError::raw_wrong_length);
-  CHECK(decode_frame(hex("04 03 02 01 00 0a 00 0b 00 ff 0f 00 00 00 00"), layout, frame) == FrameError::raw_wrong_length);
+  CHECK(decode_frame(hex("04 03 02 01 00 0a 00 0b 00 ff 0f 00 00 00 00"), layout, frame) ==
+        FrameError::raw_wrong_length);
   CHECK(decode_frame(hex("04 03 02 01 00 0a 00 0b 00 ff 0f 00"), layout, frame) == FrameError::raw_wrong_length);
   CHECK(decode_frame(hex("04 03 02 01 01 05 30"), layout, frame) == FrameError::rle_too_few_texels);
   CHECK(decode_frame(hex("04 03 02 01 01"), layout, frame) == FrameError::rle_too_few_texels);

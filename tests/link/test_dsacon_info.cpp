@@ -24,11 +24,11 @@ const Bytes kControllerInfo = hex("00 00 78 56 34 12 21 20 01 c0 20 03 01 40 42 
 const Bytes kSensorInfo = hex("00 00 06 00 02 01 05 ef be ad de 80");
 // err 0, texels 3.4 × 3.4 mm, 6 × 14 cells, uid 01..06, reserved 0, hw rev 7, centre (0, 1.5, -2),
 // theta (0, 0, 90), fullscale 4095.0 (a float: 52 bytes in all), flags 1.
-const Bytes kMatrixInfo = hex(
-    "00 00 9a 99 59 40 9a 99 59 40 06 00 0e 00 01 02 03 04 05 06 00 00 07"
-    " 00 00 00 00 00 00 c0 3f 00 00 00 c0"
-    " 00 00 00 00 00 00 00 00 00 00 b4 42"
-    " 00 f0 7f 45 01");
+const Bytes kMatrixInfo =
+    hex("00 00 9a 99 59 40 9a 99 59 40 06 00 0e 00 01 02 03 04 05 06 00 00 07"
+        " 00 00 00 00 00 00 c0 3f 00 00 00 c0"
+        " 00 00 00 00 00 00 00 00 00 00 b4 42"
+        " 00 f0 7f 45 01");
 // err 0, adjustable (bit 1), current 0.75, factory 0.5.
 const Bytes kSensitivityInfo = hex("00 00 02 00 00 40 3f 00 00 00 3f");
 

@@ -18,8 +18,7 @@ const Bytes kStopPush = hex("aa aa aa 03 03 00 01 00 00 2f 6a");
 const Bytes kControllerInfoRequest = hex("aa aa aa 01 00 00");
 const Bytes kMatrixInfoRequest3 = hex("aa aa aa 0b 01 00 03 a8 cb");
 const Bytes kAckOk = hex("aa aa aa 03 02 00 00 00 4b b9");
-const Bytes kControllerInfo = hex(
-    "aa aa aa 01 12 00 00 00 78 56 34 12 21 20 01 c0 20 03 01 40 42 0f 00 2a 3d 3e");
+const Bytes kControllerInfo = hex("aa aa aa 01 12 00 00 00 78 56 34 12 21 20 01 c0 20 03 01 40 42 0f 00 2a 3d 3e");
 const Bytes kFrame4Raw = hex("aa aa aa 00 0d 00 04 03 02 01 00 0a 00 0b 00 ff 0f 00 00 b0 3c");
 
 const Parsed kStopPushParsed{0x03, hex("01 00 00")};
@@ -113,8 +112,9 @@ TEST_CASE("each reference packet parses in every chunking", "[dsacon][packet]") 
 TEST_CASE("several packets in one feed come out in order", "[dsacon][packet]") {
   const Bytes stream = concat({kStopPush, kAckOk, kControllerInfoRequest, kFrame4Raw, kControllerInfoRequest, kAckOk});
   for_every_chunking(stream, [&](const PacketParser& parser, const std::vector<Parsed>& packets) {
-    const std::vector<Parsed> expected{kStopPushParsed, kAckOkParsed, kControllerInfoRequestParsed,
-                                       kFrame4RawParsed, kControllerInfoRequestParsed, kAckOkParsed};
+    const std::vector<Parsed> expected{
+        kStopPushParsed, kAckOkParsed, kControllerInfoRequestParsed, kFrame4RawParsed, kControllerInfoRequestParsed,
+        kAckOkParsed};
     CHECK(packets == expected);
     CHECK(parser.counters().packets == 6);
     CHECK(parser.counters().garbage_bytes == 0);
@@ -211,7 +211,9 @@ TEST_CASE("drain gives up a candidate whose length never came and finds the pack
     CHECK(packets.empty());
     CHECK(parser.buffered() == stream.size());
     std::vector<Parsed> drained;
-    parser.drain([&](const Packet& p) { drained.push_back(Parsed{p.command, Bytes(p.payload.begin(), p.payload.end())}); });
+    parser.drain([&](const Packet& p) {
+      drained.push_back(Parsed{p.command, Bytes(p.payload.begin(), p.payload.end())});
+    });
     const std::vector<Parsed> expected{kAckOkParsed};
     CHECK(drained == expected);
     CHECK(parser.counters().truncated == 1);

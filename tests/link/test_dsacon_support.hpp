@@ -29,8 +29,8 @@ enum class Chunking { whole, one_byte, random_splits };
 
 /// Feeds `bytes` to `parser` cut as `chunking` says (random splits of 0 to 40 bytes from `seed`,
 /// empty chunks included) and returns the packets in order.
-inline std::vector<Parsed> feed(sdh::dsacon::PacketParser& parser, std::span<const std::uint8_t> bytes, Chunking chunking,
-                                unsigned seed = 1) {
+inline std::vector<Parsed> feed(sdh::dsacon::PacketParser& parser, std::span<const std::uint8_t> bytes,
+                                Chunking chunking, unsigned seed = 1) {
   std::vector<Parsed> out;
   const auto collect = [&](const sdh::dsacon::Packet& p) {
     out.push_back(Parsed{p.command, Bytes(p.payload.begin(), p.payload.end())});

@@ -90,8 +90,8 @@ TEST_CASE("axis states and the binary and text commands", "[sdh2][commands]") {
   CHECK(static_cast<int>(Controller::velocity_acceleration) == 2);
   CHECK(static_cast<int>(VelocityProfile::ramp) == 1);
   // The commands sdhserial.cpp sends through BinaryAxisCommand, and no others.
-  for (const Command c : {Command::v, Command::vel, Command::rvel, Command::pos, Command::state, Command::p,
-                          Command::a, Command::tpap, Command::tvav, Command::ilim, Command::power})
+  for (const Command c : {Command::v, Command::vel, Command::rvel, Command::pos, Command::state, Command::p, Command::a,
+                          Command::tpap, Command::tvav, Command::ilim, Command::power})
     CHECK(has_binary_form(c));
   for (const Command c : {Command::m, Command::stop, Command::vlim, Command::con, Command::ver, Command::temp})
     CHECK_FALSE(has_binary_form(c));

@@ -27,8 +27,7 @@ namespace {
 // the CRC low byte first. Worked out by hand below.
 const Bytes kPosReadCrc = hex("83 03 00 dc 1e");
 // The `pos` reply of the protocol reference with its CRC: nb_data_bytes 0x20 = 32.
-const Bytes kPosReplyCrc =
-    hex("83 20 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041 4e 5a");
+const Bytes kPosReplyCrc = hex("83 20 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041 4e 5a");
 const Bytes kPosReplyPlain = hex("83 1e 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041");
 // The reference's worked example p = [0, -10, 10, -10, 10, -10, 10] with its CRC: 33 bytes.
 const Bytes kPWriteCrc = hex("85 1f 07 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041 c5 00");

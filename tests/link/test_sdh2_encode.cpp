@@ -18,8 +18,6 @@ using namespace sdh::test;
 
 namespace {
 
-
-
 std::array<std::uint8_t, 256> buffer{};
 
 std::vector<std::uint8_t> used(std::size_t n) { return {buffer.begin(), buffer.begin() + static_cast<long>(n)}; }
@@ -39,8 +37,7 @@ TEST_CASE("a binary read is code, 1, 0", "[sdh2][encode]") {
 
 TEST_CASE("a binary write of all axes is the reference's worked example", "[sdh2][encode]") {
   // p = [0, -10, 10, -10, 10, -10, 10]: 85 1d 07, then 7 float32 little-endian.
-  const auto expected = hex(
-      "85 1d 07 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041");
+  const auto expected = hex("85 1d 07 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041");
   REQUIRE(expected.size() == 31);
   CHECK(used(encode_binary_write(buffer, Command::p, kWorkedExample)) == expected);
 }
@@ -80,12 +77,15 @@ TEST_CASE("ASCII reads are the lower-case name and CR LF", "[sdh2][encode]") {
     Command command;
     const char* line;
   } cases[] = {
-      {Command::ver, "ver\r\n"},       {Command::ver_date, "ver_date\r\n"}, {Command::id, "id\r\n"},
-      {Command::sn, "sn\r\n"},         {Command::numaxis, "numaxis\r\n"},   {Command::vlim, "vlim\r\n"},
-      {Command::alim, "alim\r\n"},     {Command::p_min, "p_min\r\n"},       {Command::p_max, "p_max\r\n"},
-      {Command::con, "con\r\n"},       {Command::vp, "vp\r\n"},             {Command::m, "m\r\n"},
-      {Command::stop, "stop\r\n"},     {Command::temp, "temp\r\n"},         {Command::power, "power\r\n"},
-      {Command::p, "p\r\n"},           {Command::pos, "pos\r\n"},           {Command::state, "state\r\n"},
+      {Command::ver, "ver\r\n"},         {Command::ver_date, "ver_date\r\n"},
+      {Command::id, "id\r\n"},           {Command::sn, "sn\r\n"},
+      {Command::numaxis, "numaxis\r\n"}, {Command::vlim, "vlim\r\n"},
+      {Command::alim, "alim\r\n"},       {Command::p_min, "p_min\r\n"},
+      {Command::p_max, "p_max\r\n"},     {Command::con, "con\r\n"},
+      {Command::vp, "vp\r\n"},           {Command::m, "m\r\n"},
+      {Command::stop, "stop\r\n"},       {Command::temp, "temp\r\n"},
+      {Command::power, "power\r\n"},     {Command::p, "p\r\n"},
+      {Command::pos, "pos\r\n"},         {Command::state, "state\r\n"},
   };
   for (const auto& c : cases) {
     INFO(c.line);
@@ -102,8 +102,7 @@ TEST_CASE("ASCII writes list the values after the name", "[sdh2][encode]") {
   const std::array<double, 1> ramp{1};
   CHECK(used(encode_ascii_write(buffer, Command::vp, ramp)) == ascii("vp=1\r\n"));
   const std::array<double, 7> currents{0.5, 0.25, 0.125, 0.1, 0.2, 0.05, 1};
-  CHECK(used(encode_ascii_write(buffer, Command::ilim, currents)) ==
-        ascii("ilim=0.5,0.25,0.125,0.1,0.2,0.05,1\r\n"));
+  CHECK(used(encode_ascii_write(buffer, Command::ilim, currents)) == ascii("ilim=0.5,0.25,0.125,0.1,0.2,0.05,1\r\n"));
   const std::array<double, 7> fine{1.23456, -0.0001, 45.5, 0, 0, 0, 0};
   CHECK(used(encode_ascii_write(buffer, Command::p, fine)) == ascii("p=1.235,0,45.5,0,0,0,0\r\n"));
 }

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // The host's request/response tracker against a scripted hand on the other end of a MemoryPipe.
 // The hand reads requests with the hand-side parser and answers with bytes written by hand.
+#include "sdh/link/memory_channel.hpp"
 #include "sdh/link/sdh2_exchange.hpp"
 #include "sdh/link/sdh2_hand_encode.hpp"
 #include "sdh/link/sdh2_hand_parser.hpp"
-#include "sdh/link/memory_channel.hpp"
 
 #include "bytes.hpp"
 
@@ -20,15 +20,11 @@
 
 using namespace sdh::sdh2;
 using namespace sdh::test;
+using Catch::Detail::Approx;
 using sdh::link::ByteChannel;
 using sdh::link::MemoryPipe;
-using Catch::Detail::Approx;
 
 namespace {
-
-
-
-
 
 const Bytes kPosRead = hex("83 01 00");
 const Bytes kResync = hex("20 0d 0a");
@@ -193,9 +189,7 @@ TEST_CASE("a late reply during the drain is thrown away, not taken for the retry
   MemoryPipe pipe;
   FakeHand hand(pipe.hand());
   // The first answer comes 0.2 s late (timeout 0.1 s); it carries other values than the second.
-  hand.respond = [](const ReceivedRequest&, int i) {
-    return i == 0 ? Answer{kNanPosReply, 0.2} : Answer{kPosReply};
-  };
+  hand.respond = [](const ReceivedRequest&, int i) { return i == 0 ? Answer{kNanPosReply, 0.2} : Answer{kPosReply}; };
   Exchange exchange;
   REQUIRE(exchange.submit(binary_read_request(Command::pos, 0)));
   const auto results = run(exchange, pipe.host(), hand, 0, 1000);
@@ -270,7 +264,8 @@ TEST_CASE("an E<n> reply fails the outstanding request once the hand refuses it 
   CHECK(exchange.counters().retries == 1);
 }
 
-TEST_CASE("a refusal the hand does not repeat was damage: the second asking completes the request", "[sdh2][exchange]") {
+TEST_CASE("a refusal the hand does not repeat was damage: the second asking completes the request",
+          "[sdh2][exchange]") {
   MemoryPipe pipe;
   FakeHand hand(pipe.hand());
   const Bytes accepted = hex("85 1e 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041");
@@ -291,8 +286,8 @@ TEST_CASE("on RS-232 a binary refusal is final at once: its CRC vouches for it",
   hand.parser = RequestParser(BinaryCrc::crc16);
   hand.respond = [](const ReceivedRequest& r, int) {
     std::array<std::uint8_t, 64> out{};
-    const std::size_t n = encode_binary_response(out, *r.command, ReturnCode::range_error,
-                                                 std::span(r.values).first(7), BinaryCrc::crc16);
+    const std::size_t n = encode_binary_response(out, *r.command, ReturnCode::range_error, std::span(r.values).first(7),
+                                                 BinaryCrc::crc16);
     return Answer{Bytes(out.begin(), out.begin() + static_cast<long>(n))};
   };
   ExchangeConfig config;
@@ -514,7 +509,9 @@ class TrickleChannel final : public ByteChannel {
  public:
   explicit TrickleChannel(ByteChannel& inner) : inner_(inner) {}
   std::size_t receive(std::span<std::uint8_t> out) override { return inner_.receive(out); }
-  std::size_t send(std::span<const std::uint8_t> bytes) override { return inner_.send(bytes.first(std::min<std::size_t>(bytes.size(), 1))); }
+  std::size_t send(std::span<const std::uint8_t> bytes) override {
+    return inner_.send(bytes.first(std::min<std::size_t>(bytes.size(), 1)));
+  }
   void service() override {}
   bool connected() const override { return true; }
 
@@ -583,8 +580,8 @@ TEST_CASE("on RS-232 binary requests go out with their CRC and replies with a go
   hand.parser = RequestParser(BinaryCrc::crc16);
   hand.respond = [](const ReceivedRequest& r, int) {
     std::array<std::uint8_t, 64> out{};
-    const std::size_t n = encode_binary_response(out, *r.command, ReturnCode::ok, std::span(r.values).first(7),
-                                                 BinaryCrc::crc16);
+    const std::size_t n =
+        encode_binary_response(out, *r.command, ReturnCode::ok, std::span(r.values).first(7), BinaryCrc::crc16);
     return Answer{Bytes(out.begin(), out.begin() + static_cast<long>(n))};
   };
   ExchangeConfig config;

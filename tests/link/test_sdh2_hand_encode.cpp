@@ -18,8 +18,6 @@ using namespace sdh::test;
 
 namespace {
 
-
-
 std::array<std::uint8_t, 256> buffer{};
 
 std::vector<std::uint8_t> used(std::size_t n) { return {buffer.begin(), buffer.begin() + static_cast<long>(n)}; }

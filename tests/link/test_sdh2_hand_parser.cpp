@@ -17,10 +17,6 @@ using namespace sdh::test;
 
 namespace {
 
-
-
-
-
 // The reference's worked example: p = [0, -10, 10, -10, 10, -10, 10].
 const Bytes kWritePositions = hex("85 1d 07 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041");
 const Bytes kReadPositions = hex("83 01 00");
@@ -60,8 +56,8 @@ void check_accounting(const RequestParser& parser) {
 }
 
 // What Schunk's library sends on connecting and then in a session, in one stream.
-const Bytes kSession = ascii(" \r\n") + ascii("ver\r\n") + ascii("vlim\r\n") + ascii("con=1\r\n") +
-                       kReadPositions + kWritePositions + ascii("p(3)=12.5\r\n") + ascii("m\r\n") + hex("84 01 00") +
+const Bytes kSession = ascii(" \r\n") + ascii("ver\r\n") + ascii("vlim\r\n") + ascii("con=1\r\n") + kReadPositions +
+                       kWritePositions + ascii("p(3)=12.5\r\n") + ascii("m\r\n") + hex("84 01 00") +
                        ascii("power=0,0,0,0,0,0,0\r\n") + ascii("p(3)\r\n");
 
 const std::vector<std::string> kSessionRequests{
@@ -164,8 +160,8 @@ TEST_CASE("impossible binary request headers are dropped and the next request pa
 
 TEST_CASE("hand-side garbage, cut lines and overlong lines are counted", "[sdh2][hand_parser]") {
   RequestParser parser;
-  const Bytes stream = hex("00 07") + ascii("ve") + kReadPositions + ascii(std::string(300, 'x') + "\r\n") +
-                       ascii("vlim\r\n");
+  const Bytes stream =
+      hex("00 07") + ascii("ve") + kReadPositions + ascii(std::string(300, 'x') + "\r\n") + ascii("vlim\r\n");
   CHECK(parse(parser, stream, {3}) == std::vector<std::string>{"binary pos ok []", "ascii vlim ok []"});
   const RequestCounters c = parser.counters();
   CHECK(c.frames.garbage_bytes == 2);

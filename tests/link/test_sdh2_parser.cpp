@@ -19,10 +19,6 @@ using Catch::Detail::Approx;
 
 namespace {
 
-
-
-
-
 // The reply to a binary `pos` read: angles 0, -10, 10, -10, 10, -10, 10, status ok.
 const Bytes kPosReply = hex("83 1e 07 00 00000000 000020c1 00002041 000020c1 00002041 000020c1 00002041");
 // `state`: 0 idle, 1 positioning, 1, 0, 0, 6 disabled, 7 limits reached.
@@ -261,7 +257,8 @@ TEST_CASE("a session of mixed replies parses the same in every chunking", "[sdh2
 
 TEST_CASE("control bytes before a reply are garbage, and the reply still parses", "[sdh2][parser]") {
   ReplyParser parser;
-  CHECK(parse_whole(parser, hex("00 01 1b 7f") + ascii("M=4.51\r\n")) == std::vector<std::string>{"ascii m ok [4.51] '4.51'"});
+  CHECK(parse_whole(parser, hex("00 01 1b 7f") + ascii("M=4.51\r\n")) ==
+        std::vector<std::string>{"ascii m ok [4.51] '4.51'"});
   CHECK(parser.counters().frames.garbage_bytes == 4);
   CHECK(parser.counters().frames.cut_lines == 0);
   check_accounting(parser);
@@ -354,8 +351,8 @@ TEST_CASE("a truncated binary message waits, and is dropped by discard_pending",
 
 TEST_CASE("a truncated ASCII line glued to the next is one bad line and the one after parses", "[sdh2][parser]") {
   ReplyParser parser;
-  const auto out = parse_whole(parser, ascii("VLIM=83,14") + ascii("VLIM=83,140,200,140,200,140,200\r\n") +
-                                           ascii("M=4.51\r\n"));
+  const auto out =
+      parse_whole(parser, ascii("VLIM=83,14") + ascii("VLIM=83,140,200,140,200,140,200\r\n") + ascii("M=4.51\r\n"));
   CHECK(out == std::vector<std::string>{"ascii m ok [4.51] '4.51'"});
   CHECK(parser.counters().bad_number_lines == 1);
   check_accounting(parser);
@@ -374,8 +371,8 @@ TEST_CASE("values that are not numbers, or too many, make a bad line", "[sdh2][p
 }
 
 TEST_CASE("lines not shaped like a reply are malformed and unknown names are counted apart", "[sdh2][parser]") {
-  for (const char* line : {"vlim=1,2\r\n", "=1\r\n", "P(7)=1\r\n", "P(x)=1\r\n", "P(3=1\r\n", "1,2,3\r\n",
-                           "VLIM 1\r\n"}) {
+  for (const char* line :
+       {"vlim=1,2\r\n", "=1\r\n", "P(7)=1\r\n", "P(x)=1\r\n", "P(3=1\r\n", "1,2,3\r\n", "VLIM 1\r\n"}) {
     ReplyParser parser;
     INFO(line);
     CHECK(parse_whole(parser, ascii(line) + ascii("M=1\r\n")) == std::vector<std::string>{"ascii m ok [1] '1'"});

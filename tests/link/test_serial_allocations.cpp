@@ -5,8 +5,8 @@
 
 #include "sdh/link/serial_channel.hpp"
 
-#include "temp_dir.hpp"
 #include "pty_pair.hpp"
+#include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
 

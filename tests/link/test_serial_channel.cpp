@@ -6,8 +6,8 @@
 
 #include "service_until.hpp"
 
-#include "temp_dir.hpp"
 #include "pty_pair.hpp"
+#include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
 

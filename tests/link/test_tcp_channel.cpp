@@ -62,7 +62,8 @@ TEST_CASE("connects without blocking and carries bytes both ways", "[tcp]") {
   TcpByteChannel& channel = *opened.channel;
   CHECK_FALSE(channel.connected());
   int peer = -1;
-  REQUIRE(service_until(channel, [&] { return channel.connected() && (peer >= 0 || (peer = listener.accept_now()) >= 0); }));
+  REQUIRE(service_until(channel,
+                        [&] { return channel.connected() && (peer >= 0 || (peer = listener.accept_now()) >= 0); }));
   CHECK(channel.counters().connects == 1);
 
   const std::array<std::uint8_t, 3> request{0x84, 0x01, 0x00};  // a binary "state" read
@@ -77,7 +78,8 @@ TEST_CASE("connects without blocking and carries bytes both ways", "[tcp]") {
   std::vector<std::uint8_t> received;
   REQUIRE(service_until(channel, [&] {
     std::array<std::uint8_t, 5> chunk{};  // read in small pieces: boundaries mean nothing
-    for (std::size_t n; (n = channel.receive(chunk)) > 0;) received.insert(received.end(), chunk.begin(), chunk.begin() + n);
+    for (std::size_t n; (n = channel.receive(chunk)) > 0;)
+      received.insert(received.end(), chunk.begin(), chunk.begin() + n);
     return received.size() == sizeof reply - 1;
   }));
   CHECK(std::string(received.begin(), received.end()) == reply);
@@ -107,11 +109,13 @@ TEST_CASE("when the far end closes, the channel reconnects", "[tcp]") {
   REQUIRE(opened.channel);
   TcpByteChannel& channel = *opened.channel;
   int peer = -1;
-  REQUIRE(service_until(channel, [&] { return channel.connected() && (peer >= 0 || (peer = listener.accept_now()) >= 0); }));
+  REQUIRE(service_until(channel,
+                        [&] { return channel.connected() && (peer >= 0 || (peer = listener.accept_now()) >= 0); }));
   ::close(peer);
   REQUIRE(service_until(channel, [&] { return channel.counters().disconnects == 1; }));
   peer = -1;
-  REQUIRE(service_until(channel, [&] { return channel.connected() && (peer >= 0 || (peer = listener.accept_now()) >= 0); }));
+  REQUIRE(service_until(channel,
+                        [&] { return channel.connected() && (peer >= 0 || (peer = listener.accept_now()) >= 0); }));
   CHECK(channel.counters().connects == 2);
   ::close(peer);
 }

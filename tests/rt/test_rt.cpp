@@ -62,9 +62,9 @@ TEST_CASE("spsc: a full queue refuses, an empty one gives nothing", "[rt]") {
 
 TEST_CASE("histogram: percentiles by bin, the exact maximum, and overflow", "[rt]") {
   LatencyHistogram h;
-  for (int i = 0; i < 90; ++i) h.record(10'500);   // 10 µs bin
-  for (int i = 0; i < 9; ++i) h.record(50'200);    // 50 µs bin
-  h.record(20'000'000);                            // 20 ms: overflow
+  for (int i = 0; i < 90; ++i) h.record(10'500);  // 10 µs bin
+  for (int i = 0; i < 9; ++i) h.record(50'200);   // 50 µs bin
+  h.record(20'000'000);                           // 20 ms: overflow
   CHECK(h.count() == 100);
   CHECK(h.overflow() == 1);
   CHECK(h.percentile_us(0.5) == 11.0);
@@ -78,7 +78,7 @@ TEST_CASE("histogram: percentiles by bin, the exact maximum, and overflow", "[rt
 }
 
 TEST_CASE("loop: an overrun skips to the next deadline in the future, never bursts", "[rt]") {
-  PeriodicLoop loop(1'000'000);  // 1 ms
+  PeriodicLoop loop(1'000'000);                                     // 1 ms
   CHECK(loop.next_deadline(10'000'000, 10'500'000) == 11'000'000);  // on time
   CHECK(loop.stats().overruns == 0);
   CHECK(loop.next_deadline(10'000'000, 11'000'000) == 12'000'000);  // exactly at the next deadline

@@ -10,8 +10,7 @@
 
 namespace sdh::test {
 
-QuasiStaticPlant::QuasiStaticPlant(const HandGeometry& hand, const SlabObject& object,
-                                   const OpposedJoints& joints)
+QuasiStaticPlant::QuasiStaticPlant(const HandGeometry& hand, const SlabObject& object, const OpposedJoints& joints)
     : hand_(hand), object_(object), joints_(joints) {
   place_contacts(joints);
 }

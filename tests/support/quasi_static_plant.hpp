@@ -23,8 +23,8 @@ namespace sdh::test {
 struct SlabObject {
   double width_mm = 30.0;
   double center_x_mm = 33.0;
-  double friction_coefficient = 0.6;    ///< μ_true
-  double stiffness_n_per_mm = 2.5;      ///< of the servo pressing into the object (the emulator: 2.2–2.9)
+  double friction_coefficient = 0.6;  ///< μ_true
+  double stiffness_n_per_mm = 2.5;    ///< of the servo pressing into the object (the emulator: 2.2–2.9)
   /// Tilt of the face each finger meets, from vertical, positive with its top leaning towards
   /// that finger. Non-zero tilts put the contacts at unknown, uneven places on the pads.
   std::array<double, kFingers> face_tilt_rad{0.0, 0.0};

@@ -10,9 +10,8 @@ namespace {
 bool ready_for_operator(State s) { return s == State::init || s == State::grasp; }
 }  // namespace
 
-ScenarioSummary run_scenario(const CoreConfig& config, const SlabObject& object,
-                             const std::vector<Presses>& script, double tick_s,
-                             const std::function<void(const ScenarioStep&)>& on_step) {
+ScenarioSummary run_scenario(const CoreConfig& config, const SlabObject& object, const std::vector<Presses>& script,
+                             double tick_s, const std::function<void(const ScenarioStep&)>& on_step) {
   Core core(config);
   QuasiStaticPlant plant(config.hand, object, {config.params.open_pose, config.params.open_pose});
   ScenarioSummary summary;
@@ -51,7 +50,8 @@ ScenarioSummary run_scenario(const CoreConfig& config, const SlabObject& object,
     summary.dropped = summary.dropped || (plant.dropped() && !released);
     if (out.event == Event::turn_started) {
       ++summary.executed_turns;
-      summary.every_move_passed_friction = summary.every_move_passed_friction && out.planned_friction && out.planned_friction->holds;
+      summary.every_move_passed_friction =
+          summary.every_move_passed_friction && out.planned_friction && out.planned_friction->holds;
     }
     if (out.event == Event::turn_refused) {
       ++summary.refused_turns;
@@ -60,8 +60,8 @@ ScenarioSummary run_scenario(const CoreConfig& config, const SlabObject& object,
     if (out.grasp_established && out.both_contacts) {
       summary.min_orientation_rad = std::min(summary.min_orientation_rad, out.orientation_rad);
       summary.max_orientation_rad = std::max(summary.max_orientation_rad, out.orientation_rad);
-      summary.max_estimate_error_rad = std::max(summary.max_estimate_error_rad,
-                                                std::abs(out.orientation_rad - truth_now));
+      summary.max_estimate_error_rad =
+          std::max(summary.max_estimate_error_rad, std::abs(out.orientation_rad - truth_now));
     }
     record.step = tick;
     record.pressed = in.command;

@@ -19,8 +19,8 @@ struct Presses {
 };
 
 struct ScenarioStep {
-  int step = 0;          ///< control ticks since the start
-  int press = 0;         ///< operator presses so far
+  int step = 0;   ///< control ticks since the start
+  int press = 0;  ///< operator presses so far
   Command pressed = Command::none;
   Outputs out{};
   double true_orientation_rad = 0.0;
@@ -39,8 +39,7 @@ struct ScenarioSummary {
   bool every_move_passed_friction = true;
 };
 
-ScenarioSummary run_scenario(const CoreConfig& config, const SlabObject& object,
-                             const std::vector<Presses>& script, double tick_s,
-                             const std::function<void(const ScenarioStep&)>& on_step = {});
+ScenarioSummary run_scenario(const CoreConfig& config, const SlabObject& object, const std::vector<Presses>& script,
+                             double tick_s, const std::function<void(const ScenarioStep&)>& on_step = {});
 
 }  // namespace sdh::test

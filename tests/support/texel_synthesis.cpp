@@ -6,9 +6,8 @@
 
 namespace sdh::test {
 
-void synthesize_pad(const PadLayout& layout, const TactileCalibration& calibration,
-                    const ContactBlob& blob, std::span<std::uint16_t> texels, std::mt19937* rng,
-                    double noise_counts) {
+void synthesize_pad(const PadLayout& layout, const TactileCalibration& calibration, const ContactBlob& blob,
+                    std::span<std::uint16_t> texels, std::mt19937* rng, double noise_counts) {
   const double texel_area = layout.pitch_mm * layout.pitch_mm;
   const double newtons_per_count = calibration.pressure_n_per_mm2_per_count * texel_area;
   double weight_sum = 0.0;

@@ -130,9 +130,9 @@ class Injector {
 
 // p = [0, -10, 10, -10, 10, -10, 10] as the SDH2 reference writes it: code 0x85, 29 data
 // bytes, 7 valid parameters, then the float32s little-endian.
-const std::vector<std::uint8_t> kSetTargets = {
-    0x85, 0x1d, 0x07, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x20, 0xc1, 0x00, 0x00, 0x20, 0x41, 0x00,
-    0x00, 0x20, 0xc1, 0x00, 0x00, 0x20, 0x41, 0x00, 0x00, 0x20, 0xc1, 0x00, 0x00, 0x20, 0x41};
+const std::vector<std::uint8_t> kSetTargets = {0x85, 0x1d, 0x07, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x20, 0xc1,
+                                               0x00, 0x00, 0x20, 0x41, 0x00, 0x00, 0x20, 0xc1, 0x00, 0x00, 0x20,
+                                               0x41, 0x00, 0x00, 0x20, 0xc1, 0x00, 0x00, 0x20, 0x41};
 
 }  // namespace
 
@@ -143,8 +143,8 @@ TEST_CASE("a 31-byte binary command goes out as 8, 8, 8 and 7-byte frames on 0x0
   flush(host);
   const std::vector<std::string> lines = dump.stream_lines(4);
   // candump -L prints "(seconds.micros) vcan0 02A#851D070000000000".
-  const std::array<std::string, 4> expected{"02A#851D070000000000", "02A#0020C10000204100",
-                                            "02A#0020C10000204100", "02A#0020C100002041"};
+  const std::array<std::string, 4> expected{"02A#851D070000000000", "02A#0020C10000204100", "02A#0020C10000204100",
+                                            "02A#0020C100002041"};
   REQUIRE(lines.size() == expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
     INFO(lines[i]);
@@ -161,8 +161,8 @@ TEST_CASE("replies from cansend frames of any size are concatenated in order", "
   run("cansend " + bus + " 02B#564552 && cansend " + bus + " 02B#3D302E302E332E31 && cansend " + bus +
       " 02B#0A && cansend " + bus + " 02B#8401000000");
   const std::vector<std::uint8_t> bytes = drain(host);
-  const std::vector<std::uint8_t> expected = {'V', 'E', 'R', '=', '0', '.', '0', '.', '3', '.', '1', '\n',
-                                              0x84, 0x01, 0x00, 0x00, 0x00};
+  const std::vector<std::uint8_t> expected = {'V', 'E', 'R',  '=',  '0',  '.',  '0',  '.', '3',
+                                              '.', '1', '\n', 0x84, 0x01, 0x00, 0x00, 0x00};
   CHECK(bytes == expected);
 }
 

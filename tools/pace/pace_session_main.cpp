@@ -31,8 +31,7 @@ struct Session {
   int presses = 0;
 
   bool settled() const {
-    return rig.state() == State::grasp && rig.control->queued_steps() == 0 &&
-           !std::isnan(rig.telemetry().pace.ready_s);
+    return rig.state() == State::grasp && rig.control->queued_steps() == 0 && !std::isnan(rig.telemetry().pace.ready_s);
   }
 
   /// One press of one step; its refusal, or none when it ran.
@@ -49,8 +48,10 @@ struct Session {
     int in_a_row = 0;
     for (int i = 0; i < max_presses && in_a_row < 5; ++i) {
       const Refusal r = press(verb);
-      if (r == Refusal::none) in_a_row = 0;
-      else if (limit(r)) ++in_a_row;
+      if (r == Refusal::none)
+        in_a_row = 0;
+      else if (limit(r))
+        ++in_a_row;
     }
   }
 };

@@ -100,13 +100,11 @@ class Episode {
     const double rotation_deg = truth_deg - grasped_truth_deg_;
     const double estimate_deg = rig_->telemetry().orientation_deg;
     result_.error_deg.push_back(std::abs(estimate_deg - rotation_deg));
-    result_.press_records.push_back(PressRecord{result_.presses_made - 1, estimate_deg - before_estimate_deg_,
-                                                truth_deg - before_truth_deg_, press_events_, press_slip_kinds_,
-                                                std::max(press_slip_mm_[0], press_slip_mm_[1]),
-                                                std::abs(estimate_deg - rotation_deg),
-                                                rig_->telemetry().orientation_uncertainty_deg,
-                                                rig_->telemetry().orientation_trusted, press_cone_use_,
-                                                press_turn_deg_, press_refusal_, slip_seen_mm_});
+    result_.press_records.push_back(PressRecord{
+        result_.presses_made - 1, estimate_deg - before_estimate_deg_, truth_deg - before_truth_deg_, press_events_,
+        press_slip_kinds_, std::max(press_slip_mm_[0], press_slip_mm_[1]), std::abs(estimate_deg - rotation_deg),
+        rig_->telemetry().orientation_uncertainty_deg, rig_->telemetry().orientation_trusted, press_cone_use_,
+        press_turn_deg_, press_refusal_, slip_seen_mm_});
     slip_seen_mm_ = 0.0;
     result_.min_rotation_deg = std::min(result_.min_rotation_deg, rotation_deg);
     result_.max_rotation_deg = std::max(result_.max_rotation_deg, rotation_deg);

@@ -22,7 +22,7 @@ enum class Ending {
   /// The object fell while the fingers closed, before any grasp or turn: a touch that was not yet
   /// a pinch ended the hand-over. Not a fall of the turning controller, so counted apart.
   dropped_closing,
-  stuck,        ///< a press was not finished within 10 simulated seconds
+  stuck,  ///< a press was not finished within 10 simulated seconds
   /// Grasped, but when the hand-over let go (the wide draw's operator waits for that before
   /// the first press) the object fell: the grasp could not carry its weight.
   fell_at_release,
@@ -72,7 +72,7 @@ struct PressRecord {
 /// The pads' share over the first 0.1 s of the grasp, by the truth (each pad's largest normal
 /// force, and where along the distal pads it was): which pads the object met.
 struct GraspContact {
-  std::array<double, 2> distal_n{};    ///< fingers 0 and 2
+  std::array<double, 2> distal_n{};  ///< fingers 0 and 2
   std::array<double, 2> proximal_n{};
   std::array<double, 2> distal_along_mm{};  ///< along the fingertip pad: 0–16 flat, then the arc
 };

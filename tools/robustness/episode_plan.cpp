@@ -57,7 +57,8 @@ std::vector<sim::Vertex2> irregular_prism(Random& random, double width_mm, doubl
 std::string toml_outline(const std::vector<sim::Vertex2>& outline) {
   std::ostringstream s;
   s << "vertices = [";
-  for (std::size_t i = 0; i < outline.size(); ++i) s << (i ? ", [" : "[") << outline[i].x_mm << ", " << outline[i].z_mm << "]";
+  for (std::size_t i = 0; i < outline.size(); ++i)
+    s << (i ? ", [" : "[") << outline[i].x_mm << ", " << outline[i].z_mm << "]";
   s << "]\n";
   return s.str();
 }
@@ -75,9 +76,7 @@ std::string object_toml_v1(Random& random, ObjectFamily family) {
     case ObjectFamily::box:
       s << "kind = \"box\"\nwidth_mm = " << width_mm << "\nheight_mm = " << height_mm << "\n";
       break;
-    case ObjectFamily::cylinder:
-      s << "kind = \"cylinder\"\nradius_mm = " << 0.5 * width_mm << "\n";
-      break;
+    case ObjectFamily::cylinder: s << "kind = \"cylinder\"\nradius_mm = " << 0.5 * width_mm << "\n"; break;
     case ObjectFamily::ellipse:
       s << "kind = \"ellipse\"\nwidth_mm = " << width_mm << "\nheight_mm = " << uniform(random, 0.8, 1.5) * width_mm
         << "\n";
@@ -88,8 +87,7 @@ std::string object_toml_v1(Random& random, ObjectFamily family) {
     case ObjectFamily::prism:
       s << "kind = \"prism\"\n" << toml_outline(irregular_prism(random, width_mm, height_mm));
       break;
-    default:
-      break;  // v1 draws the first five families only
+    default: break;  // v1 draws the first five families only
   }
   s << "depth_mm = " << uniform(random, 30.0, 50.0) << "\n";
   s << "mass_kg = " << uniform(random, 0.015, 0.060) << "\n";
@@ -255,7 +253,7 @@ std::vector<sim::Vertex2> d_outline(double width_mm, double cut, bool flat_left,
   const double r = width_mm / (1.0 + cut);
   // The flat at x = −cut·r, the round's far point at x = r: width (1 + cut)·r, centred across.
   const double shift = 0.5 * (r - cut * r) - r;  // puts x from −w/2 to w/2
-  const double end = std::acos(-cut);             // the round's ends, from the +x axis
+  const double end = std::acos(-cut);            // the round's ends, from the +x axis
   constexpr int kPoints = 26;
   std::vector<sim::Vertex2> out;
   for (int k = 0; k < kPoints; ++k) {
@@ -333,7 +331,8 @@ Shape draw_shape(Random& random, ObjectFamily family) {
       // drawn is scaled into what that leaves (up to 50 mm at twice, 25 mm at four times).
       const double ratio = uniform(random, 2.0, 4.0);
       const double widest = std::min(kMaxWidth_mm, 100.0 / ratio);
-      const double w = kMinWidth_mm + (width_mm - kMinWidth_mm) * (widest - kMinWidth_mm) / (kMaxWidth_mm - kMinWidth_mm);
+      const double w =
+          kMinWidth_mm + (width_mm - kMinWidth_mm) * (widest - kMinWidth_mm) / (kMaxWidth_mm - kMinWidth_mm);
       const double h = std::min(100.0, ratio * w);  // rounding must not reach past the loader's range
       shape.outline = box_outline(w, h);
       s << "kind = \"box\"\nwidth_mm = " << w << "\nheight_mm = " << h << "\n";
@@ -353,9 +352,7 @@ Shape draw_shape(Random& random, ObjectFamily family) {
       prism(rounded_box(width_mm, height_mm + 2.0 * corner, corner));
       break;
     }
-    case ObjectFamily::prism:
-      prism(irregular_prism(random, width_mm, height_mm + 8.0));
-      break;
+    case ObjectFamily::prism: prism(irregular_prism(random, width_mm, height_mm + 8.0)); break;
     case ObjectFamily::polygon: {
       const int n = uniform_int(random, 6, 8);
       const bool flat_left = uniform_int(random, 0, 1) == 1;
@@ -414,7 +411,8 @@ bool proximal_clear(const Hand& hand, const std::vector<Point>& outline, double 
 
 std::vector<Point> mirrored(const Hand& hand, const std::vector<Point>& outline) {
   std::vector<Point> out;
-  for (auto it = outline.rbegin(); it != outline.rend(); ++it) out.push_back({hand.geometry.base_distance_mm - it->x, it->z});
+  for (auto it = outline.rbegin(); it != outline.rend(); ++it)
+    out.push_back({hand.geometry.base_distance_mm - it->x, it->z});
   return out;
 }
 
@@ -494,7 +492,8 @@ std::optional<Pose> place(Random& random, const Hand& hand, const Shape& shape) 
     int pinches = 0;
     for (int side = 0; side < 2 && fits; ++side) {
       const std::vector<Point> pts = side == 0 ? world : mirrored(hand, world);
-      const double leftmost = std::min_element(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.x < b.x; })->x;
+      const double leftmost =
+          std::min_element(pts.begin(), pts.end(), [](const Point& a, const Point& b) { return a.x < b.x; })->x;
       if (leftmost < pad_point(hand, hand.params.open_pose.proximal_rad, hand.gamma_rad()).x + 1.5) fits = false;
       const SideKind kind = side == 0 ? shape.left : shape.right;
       double proximal_rad = 0.0;
@@ -507,12 +506,13 @@ std::optional<Pose> place(Random& random, const Hand& hand, const Shape& shape) 
         pinch_sum += pc.at.z;
         ++pinches;
       } else {
-        proximal_rad = std::asin(std::clamp((leftmost - pad_point(hand, 0.0, hand.gamma_rad()).x) /
-                                                hand.geometry.proximal_link_mm, -1.0, 1.0));
+        proximal_rad = std::asin(std::clamp(
+            (leftmost - pad_point(hand, 0.0, hand.gamma_rad()).x) / hand.geometry.proximal_link_mm, -1.0, 1.0));
       }
       if (fits && !proximal_clear(hand, pts, proximal_rad)) fits = false;
     }
-    const double lowest = std::min_element(world.begin(), world.end(), [](const Point& a, const Point& b) { return a.z < b.z; })->z;
+    const double lowest =
+        std::min_element(world.begin(), world.end(), [](const Point& a, const Point& b) { return a.z < b.z; })->z;
     if (!fits || lowest < -5.0) continue;
     pose.pinch_above_centre_mm = pinch_sum / pinches - pose.z_mm;
     (void)contact_z;
@@ -543,8 +543,8 @@ std::string object_toml_wide(Random& random, ObjectFamily family, double& pinch)
       pose = *p;
     }
     pinch = pose.pinch_above_centre_mm;
-    s << shape.keys << "x_mm = " << pose.x_mm << "\nz_mm = " << pose.z_mm << "\nangle_deg = " << rad_to_deg(pose.tilt_rad)
-      << "\n";
+    s << shape.keys << "x_mm = " << pose.x_mm << "\nz_mm = " << pose.z_mm
+      << "\nangle_deg = " << rad_to_deg(pose.tilt_rad) << "\n";
     return s.str();
   }
 }
@@ -640,7 +640,8 @@ std::string describe(const EpisodePlan& plan) {
   if (plan.draw == Draw::wide) {
     if (o.kind == sim::ObjectKind::box) s << ", " << o.width_mm << " × " << o.height_mm << " mm";
     if (o.kind == sim::ObjectKind::prism) s << ", " << o.vertices.size() << " vertices";
-    if (!std::isnan(plan.pinch_above_centre_mm)) s << ", pinched " << plan.pinch_above_centre_mm << " mm above its centre";
+    if (!std::isnan(plan.pinch_above_centre_mm))
+      s << ", pinched " << plan.pinch_above_centre_mm << " mm above its centre";
   }
   s << "; presses ";
   // Run-length form: +12 is twelve ccw presses, -3 three cw.

@@ -16,8 +16,8 @@ double binomial_cdf(int k, int n, double p) {
   if (p >= 1.0) return k >= n ? 1.0 : 0.0;
   double sum = 0.0;
   for (int i = 0; i <= k; ++i) {
-    const double log_term = std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
-                            i * std::log(p) + (n - i) * std::log1p(-p);
+    const double log_term = std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) + i * std::log(p) +
+                            (n - i) * std::log1p(-p);
     sum += std::exp(log_term);
   }
   return sum;
@@ -52,7 +52,8 @@ int band_of(const std::array<double, 4>& edges, double value) {
   for (int b = 0; b < kBands; ++b) {
     const bool last = b == kBands - 1;
     if (value >= edges[static_cast<std::size_t>(b)] - 1e-9 &&
-        (value < edges[static_cast<std::size_t>(b) + 1] || (last && value <= edges[static_cast<std::size_t>(b) + 1] + 1e-9))) {
+        (value < edges[static_cast<std::size_t>(b) + 1] ||
+         (last && value <= edges[static_cast<std::size_t>(b) + 1] + 1e-9))) {
       return b;
     }
   }
@@ -155,9 +156,10 @@ void print_row(std::FILE* out, const std::string& name, Row row) {
   if (row.episodes == 0) return;
   const double p95 = percentile(row.error_deg, 95.0);
   const double max = percentile(row.error_deg, 100.0);
-  std::fprintf(out, "    %-14s %5d %6d %4d+%-4d %5d %5d %6.2f° / %5.1f° %6d %5d %8d / %-5d %7d", name.c_str(), row.episodes,
-               row.grasped, row.falls, row.fell_at_release, row.dropped_closing + row.not_grasped + row.not_carried, row.beyond_bound, p95,
-               max, row.slipped_episodes, row.fine_slipped_episodes, row.slipped_presses, row.fine_slipped_presses,
+  std::fprintf(out, "    %-14s %5d %6d %4d+%-4d %5d %5d %6.2f° / %5.1f° %6d %5d %8d / %-5d %7d", name.c_str(),
+               row.episodes, row.grasped, row.falls, row.fell_at_release,
+               row.dropped_closing + row.not_grasped + row.not_carried, row.beyond_bound, p95, max,
+               row.slipped_episodes, row.fine_slipped_episodes, row.slipped_presses, row.fine_slipped_presses,
                row.presses_judged);
   std::fprintf(out, " %6d / %-6d %6.2f\n", row.slips_found, row.slips_to_find,
                row.presses_judged > 0 ? 1000.0 * row.false_alarms / row.presses_judged : 0.0);
@@ -165,25 +167,31 @@ void print_row(std::FILE* out, const std::string& name, Row row) {
 
 std::string band_name(const std::array<double, 4>& edges, int band, const char* format) {
   char text[48];
-  std::snprintf(text, sizeof text, format, edges[static_cast<std::size_t>(band)], edges[static_cast<std::size_t>(band) + 1]);
+  std::snprintf(text, sizeof text, format, edges[static_cast<std::size_t>(band)],
+                edges[static_cast<std::size_t>(band) + 1]);
   return text;
 }
 
 /// Falls, estimate error and slips by family, mass band and μ_true band.
 void print_breakdown(std::FILE* out, const Figures& f) {
-  std::fprintf(out, "  by family, mass and mu_true: falls while turning + when the hand-over let go; not held: dropped\n"
-                    "  while closing, not grasped or never carried; slips: presses while held whose true and estimated rotation over\n"
-                    "  the press differ by more than %.1f° (%.1f°), and the episodes with one; the slip detector: presses\n"
-                    "  that slipped (%.1f°, or %.1f mm along a pad by the truth) in which the core saw a slip, and slips\n"
-                    "  it saw per 1,000 presses in which nothing slipped (under %.1f° and %.2f mm)\n",
+  std::fprintf(out,
+               "  by family, mass and mu_true: falls while turning + when the hand-over let go; not held: dropped\n"
+               "  while closing, not grasped or never carried; slips: presses while held whose true and estimated "
+               "rotation over\n"
+               "  the press differ by more than %.1f° (%.1f°), and the episodes with one; the slip detector: presses\n"
+               "  that slipped (%.1f°, or %.1f mm along a pad by the truth) in which the core saw a slip, and slips\n"
+               "  it saw per 1,000 presses in which nothing slipped (under %.1f° and %.2f mm)\n",
                kSlipDeg, kFineSlipDeg, kSlipDeg, kSlidMm, kFineSlipDeg, kStillMm);
-  std::fprintf(out, "    %-14s %5s %6s %9s %5s %5s %16s %6s %5s %16s %7s %15s %10s\n", "", "eps", "held", "falls", "unheld",
-               ">2°", "err p95 / max", "slip1", "slip½", "presses >1/>½", "judged", " seen / slipped", "false/1000");
+  std::fprintf(out, "    %-14s %5s %6s %9s %5s %5s %16s %6s %5s %16s %7s %15s %10s\n", "", "eps", "held", "falls",
+               "unheld", ">2°", "err p95 / max", "slip1", "slip½", "presses >1/>½", "judged", " seen / slipped",
+               "false/1000");
   for (int k = 0; k < kObjectFamilies; ++k) {
     print_row(out, to_string(static_cast<ObjectFamily>(k)), f.by_family[static_cast<std::size_t>(k)]);
   }
-  for (int b = 0; b < kBands; ++b) print_row(out, band_name(kMassBandsG, b, "%.0f-%.0f g"), f.by_mass[static_cast<std::size_t>(b)]);
-  for (int b = 0; b < kBands; ++b) print_row(out, band_name(kMuBands, b, "mu %.2f-%.2f"), f.by_mu[static_cast<std::size_t>(b)]);
+  for (int b = 0; b < kBands; ++b)
+    print_row(out, band_name(kMassBandsG, b, "%.0f-%.0f g"), f.by_mass[static_cast<std::size_t>(b)]);
+  for (int b = 0; b < kBands; ++b)
+    print_row(out, band_name(kMuBands, b, "mu %.2f-%.2f"), f.by_mu[static_cast<std::size_t>(b)]);
   print_row(out, "all", f.all);
 }
 
@@ -211,14 +219,16 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
   std::fprintf(out, "  beyond %.0f°:           %d of %d held episodes, after some press\n", kEstimateBoundDeg,
                f.episodes_beyond_bound, f.grasped);
   const Row& all = f.all;
-  std::fprintf(out, "  estimate honesty:    error beyond its reported uncertainty (+%.2f°) after %d presses (%.2f%%); "
-                    "%.0f° or more off while trusted after %d; trusted after %.1f%%\n",
+  std::fprintf(out,
+               "  estimate honesty:    error beyond its reported uncertainty (+%.2f°) after %d presses (%.2f%%); "
+               "%.0f° or more off while trusted after %d; trusted after %.1f%%\n",
                kEstimateResolutionDeg, all.error_beyond_uncertainty,
                all.presses_judged > 0 ? 100.0 * all.error_beyond_uncertainty / all.presses_judged : 0.0,
                kEstimateBoundDeg, all.trusted_beyond_bound,
                all.presses_judged > 0 ? 100.0 * all.trusted_presses / all.presses_judged : 0.0);
-  std::fprintf(out, "  slip detector:       saw %d of the %d presses that slipped (%.0f° or %.1f mm by the truth); "
-                    "%.2f false alarms per 1,000 presses\n",
+  std::fprintf(out,
+               "  slip detector:       saw %d of the %d presses that slipped (%.0f° or %.1f mm by the truth); "
+               "%.2f false alarms per 1,000 presses\n",
                all.slips_found, all.slips_to_find, kSlipDeg, kSlidMm,
                all.presses_judged > 0 ? 1000.0 * all.false_alarms / all.presses_judged : 0.0);
   std::fprintf(out, "    by how it showed:  ");
@@ -230,8 +240,9 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
   const double max_grip_n = ManipulationParams{}.max_grip_force_n;
   const auto above = std::count_if(f.max_pad_force_n.begin(), f.max_pad_force_n.end(),
                                    [&](double force_n) { return force_n > max_grip_n; });
-  std::fprintf(out, "  pad force, most:     p50 %.2f N, p95 %.2f N, max %.2f N over held episodes, sustained over 10 ms "
-                    "(truth); above max_grip_force_n (%.1f N) in %ld; one physics step's peak p95 %.2f N, max %.2f N\n",
+  std::fprintf(out,
+               "  pad force, most:     p50 %.2f N, p95 %.2f N, max %.2f N over held episodes, sustained over 10 ms "
+               "(truth); above max_grip_force_n (%.1f N) in %ld; one physics step's peak p95 %.2f N, max %.2f N\n",
                percentile(f.max_pad_force_n, 50.0), percentile(f.max_pad_force_n, 95.0),
                percentile(f.max_pad_force_n, 100.0), max_grip_n, static_cast<long>(above),
                percentile(f.max_pad_peak_n, 95.0), percentile(f.max_pad_peak_n, 100.0));
@@ -244,7 +255,8 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
     if (f.refusals[i] > 0) std::fprintf(out, " %s %ld", to_string(static_cast<Refusal>(i)), f.refusals[i]);
   }
   std::fprintf(out, "\n  rotation reached (true, from the grasp; median and extreme over episodes):\n");
-  std::fprintf(out, "    %-12s %8s %6s %18s %18s\n", "object", "episodes", "falls", "ccw median / max", "cw median / min");
+  std::fprintf(out, "    %-12s %8s %6s %18s %18s\n", "object", "episodes", "falls", "ccw median / max",
+               "cw median / min");
   for (int k = 0; k < kObjectFamilies; ++k) {
     if (f.families[static_cast<std::size_t>(k)].episodes == 0) continue;  // v1 draws five families
     FamilyFigures& family = f.families[static_cast<std::size_t>(k)];
@@ -256,8 +268,9 @@ void print(std::FILE* out, const char* title, Figures f, double wall_s, int jobs
                  family.episodes, family.falls, ccw_median, ccw_max, cw_median, cw_min);
   }
   print_breakdown(out, f);
-  std::fprintf(out, "  rate:                %.2f episodes/s on %d jobs, %.1f× real time in all (%.0f s simulated in %.0f s)\n",
-               f.episodes / wall_s, jobs, f.simulated_s / wall_s, f.simulated_s, wall_s);
+  std::fprintf(
+      out, "  rate:                %.2f episodes/s on %d jobs, %.1f× real time in all (%.0f s simulated in %.0f s)\n",
+      f.episodes / wall_s, jobs, f.simulated_s / wall_s, f.simulated_s, wall_s);
 }
 
 }  // namespace sdh::robustness

@@ -56,17 +56,17 @@ constexpr int kBands = 3;
 struct Row {
   int episodes = 0;
   int grasped = 0;
-  int falls = 0;             ///< fell while turning (Ending::fell)
-  int fell_at_release = 0;   ///< fell when the hand-over let go, before any press
+  int falls = 0;            ///< fell while turning (Ending::fell)
+  int fell_at_release = 0;  ///< fell when the hand-over let go, before any press
   int dropped_closing = 0;
   int not_grasped = 0;
-  int not_carried = 0;       ///< grasped, never carried: the hand-over kept the object
-  int beyond_bound = 0;      ///< grasped episodes whose estimate left kEstimateBoundDeg
+  int not_carried = 0;   ///< grasped, never carried: the hand-over kept the object
+  int beyond_bound = 0;  ///< grasped episodes whose estimate left kEstimateBoundDeg
   std::vector<double> error_deg;
-  int presses_judged = 0;    ///< presses while grasped
-  int slipped_presses = 0;   ///< by more than kSlipDeg
+  int presses_judged = 0;        ///< presses while grasped
+  int slipped_presses = 0;       ///< by more than kSlipDeg
   int fine_slipped_presses = 0;  ///< by more than kFineSlipDeg
-  int slipped_episodes = 0;  ///< with a press slipped by more than kSlipDeg
+  int slipped_episodes = 0;      ///< with a press slipped by more than kSlipDeg
   int fine_slipped_episodes = 0;
   /// The slip detector judged by the truth: presses that slipped (by kSlipDeg of rotation, or
   /// kSlidMm along a pad), those of them during which the core saw a slip, and its false alarms:

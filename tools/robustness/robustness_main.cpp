@@ -17,9 +17,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <map>
 #include <string>
-#include <cstdio>
 #include <thread>
 #include <vector>
 
@@ -72,10 +72,11 @@ Figures figures_of(const Run& run, bool verbose) {
           slipped += p.slip_deg() > kSlipDeg ? 1 : 0;
           worst_slip_deg = std::max(worst_slip_deg, p.slip_deg());
         }
-        std::printf("; at the grasp distal %.2f/%.2f N at %.1f/%.1f mm, proximal %.2f/%.2f N, let go %+.2f s; "
-                    "%d presses slipped > %.0f°, worst %.2f°",
-                    g.distal_n[0], g.distal_n[1], g.distal_along_mm[0], g.distal_along_mm[1], g.proximal_n[0],
-                    g.proximal_n[1], r.released_after_grasp_s, slipped, kSlipDeg, worst_slip_deg);
+        std::printf(
+            "; at the grasp distal %.2f/%.2f N at %.1f/%.1f mm, proximal %.2f/%.2f N, let go %+.2f s; "
+            "%d presses slipped > %.0f°, worst %.2f°",
+            g.distal_n[0], g.distal_n[1], g.distal_along_mm[0], g.distal_along_mm[1], g.proximal_n[0], g.proximal_n[1],
+            r.released_after_grasp_s, slipped, kSlipDeg, worst_slip_deg);
       }
       std::printf(") — %s\n", describe(run.plans[i]).c_str());
     }
@@ -120,8 +121,10 @@ int main(int argc, char** argv) {
                  "the episode set: wide (default; nine families, 12–56 mm, 15–300 g, mu 0.40–0.9, the "
                  "hand-over that waits for the weight) or v1 (the first draw, as its figures were measured)")
       ->transform(CLI::CheckedTransformer(draws, CLI::ignore_case));
-  app.footer("Exit status: 0 when no object fell in the main run, 1 when one did, 2 for a bad command line or a press log that "
-             "cannot be written.");
+  app.footer(
+      "Exit status: 0 when no object fell in the main run, 1 when one did, 2 for a bad command line or a press log "
+      "that "
+      "cannot be written.");
   if (const std::optional<int> exit_status = sdh::cli::parse_or_exit_status(app, argc, argv, "sdh-robustness")) {
     return *exit_status;
   }
@@ -155,13 +158,15 @@ int main(int argc, char** argv) {
     }
   }
   Figures figures = figures_of(run, verbose);
-  const bool all_on = protections.enforce_friction_check && protections.enforce_pad_edge && protections.enforce_slip_handling;
+  const bool all_on =
+      protections.enforce_friction_check && protections.enforce_pad_edge && protections.enforce_slip_handling;
   print(stdout, all_on ? "with every protection (the controller as it ships)" : "with the protections named above off",
         figures, run.wall_s, jobs);
   std::fflush(stdout);  // the main figures stand on their own while the control runs
 
   if (control_episodes > 0) {
-    const EpisodeOptions off{.enforce_friction_check = false, .enforce_pad_edge = false, .enforce_slip_handling = false};
+    const EpisodeOptions off{
+        .enforce_friction_check = false, .enforce_pad_edge = false, .enforce_slip_handling = false};
     const Run control_run = run_all(control, off, jobs);
     print(stdout, "control: the same episodes with the friction check, the pad-edge bound and slip handling off",
           figures_of(control_run, verbose), control_run.wall_s, jobs);

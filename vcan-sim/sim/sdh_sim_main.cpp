@@ -161,7 +161,9 @@ CanErrorWindow bus_fault_window(const SimOptions& options) {
 /// on pseudo-terminals the transport carries nothing: "pty only".
 std::string streams_description(const SimOptions& options, const Opened& sdh2, const Opened& tactile) {
   const bool tcp = options.transport == Transport::tcp;
-  std::string text = sdh2.pty && tactile.pty ? std::string("pty only") : tcp ? std::string("tcp 127.0.0.1") : options.interface;
+  std::string text = sdh2.pty && tactile.pty ? std::string("pty only")
+                     : tcp                   ? std::string("tcp 127.0.0.1")
+                                             : options.interface;
   if (sdh2.pty) {
     text += ", sdh2 pty " + std::string(sdh2.pty->slave_path()) + " at " + sdh2.pty->link_path() + ", crc16";
   } else if (tcp) {
@@ -206,11 +208,11 @@ void report_truth(const TruthWriter& truth) {
               static_cast<unsigned long long>(c.file_lines_lost));
   if (const TruthSocket* socket = truth.socket()) {
     const TruthSocketCounters& s = socket->counters();
-    std::printf("sdh-sim: truth socket: %llu readers (%llu refused), %llu lines sent, %llu dropped for "
-                "readers that fell behind\n",
-                static_cast<unsigned long long>(s.readers_accepted),
-                static_cast<unsigned long long>(s.readers_refused), static_cast<unsigned long long>(s.lines_sent),
-                static_cast<unsigned long long>(s.lines_dropped));
+    std::printf(
+        "sdh-sim: truth socket: %llu readers (%llu refused), %llu lines sent, %llu dropped for "
+        "readers that fell behind\n",
+        static_cast<unsigned long long>(s.readers_accepted), static_cast<unsigned long long>(s.readers_refused),
+        static_cast<unsigned long long>(s.lines_sent), static_cast<unsigned long long>(s.lines_dropped));
   }
 }
 
@@ -241,12 +243,13 @@ class Sdh2Sessions {
     open_ = false;
     double total_deg = 0.0;
     for (const double deg : travel_deg_) total_deg += deg;
-    std::printf("sdh-sim: sdh2 session %llu ended after %.1f s: %llu requests, %llu moves, axes moved %.1f deg "
-                "(%.1f %.1f %.1f %.1f %.1f %.1f %.1f)\n",
-                static_cast<unsigned long long>(sessions_), now_s - start_s_,
-                static_cast<unsigned long long>(counters.requests - requests_),
-                static_cast<unsigned long long>(counters.moves - moves_), total_deg, travel_deg_[0], travel_deg_[1],
-                travel_deg_[2], travel_deg_[3], travel_deg_[4], travel_deg_[5], travel_deg_[6]);
+    std::printf(
+        "sdh-sim: sdh2 session %llu ended after %.1f s: %llu requests, %llu moves, axes moved %.1f deg "
+        "(%.1f %.1f %.1f %.1f %.1f %.1f %.1f)\n",
+        static_cast<unsigned long long>(sessions_), now_s - start_s_,
+        static_cast<unsigned long long>(counters.requests - requests_),
+        static_cast<unsigned long long>(counters.moves - moves_), total_deg, travel_deg_[0], travel_deg_[1],
+        travel_deg_[2], travel_deg_[3], travel_deg_[4], travel_deg_[5], travel_deg_[6]);
     std::fflush(stdout);
   }
 
@@ -272,16 +275,15 @@ int run(const SimOptions& options) {
   SimulatorJointPlant joints(simulator);
   SimulatorTactilePlant tactile(simulator, config.tactile.frame_rate_hz);
 
-  Opened sdh2_stream = options.joints_pty_path.empty()
-                           ? open_stream(options, sdh::link::kSdh2CanIds, options.sdh2_port)
-                           : open_pty_stream(options.joints_pty_path);
+  Opened sdh2_stream = options.joints_pty_path.empty() ? open_stream(options, sdh::link::kSdh2CanIds, options.sdh2_port)
+                                                       : open_pty_stream(options.joints_pty_path);
   if (!sdh2_stream.channel) {
     std::fprintf(stderr, "sdh-sim: %s\n", sdh2_stream.error.c_str());
     return 1;
   }
-  Opened tactile_stream =
-      options.tactile_pty_path.empty() ? open_stream(options, sdh::link::kTactileCanIds, options.tactile_port)
-                                       : open_pty_stream(options.tactile_pty_path);
+  Opened tactile_stream = options.tactile_pty_path.empty()
+                              ? open_stream(options, sdh::link::kTactileCanIds, options.tactile_port)
+                              : open_pty_stream(options.tactile_pty_path);
   if (!tactile_stream.channel) {
     std::fprintf(stderr, "sdh-sim: %s\n", tactile_stream.error.c_str());
     return 1;
@@ -366,14 +368,16 @@ int run(const SimOptions& options) {
       const TimeWindow silence = toggled(sdh2_channel.silence(), now_s);
       sdh2_channel.set_silence(silence);
       tactile_channel.set_silence(silence);
-      std::printf("sdh-sim: SIGUSR1: links %s at %.3f s\n", silence.contains(now_s) ? "silent" : "answering again", now_s);
+      std::printf("sdh-sim: SIGUSR1: links %s at %.3f s\n", silence.contains(now_s) ? "silent" : "answering again",
+                  now_s);
       std::fflush(stdout);
     }
     if (g_dropout_signals != dropout_signals_seen) {
       ++dropout_signals_seen;
       const TimeWindow dropout = toggled(dsacon_server.frame_blackout(), now_s);
       dsacon_server.set_frame_blackout(dropout);
-      std::printf("sdh-sim: SIGUSR2: tactile frames %s at %.3f s\n", dropout.contains(now_s) ? "stopped" : "pushed again", now_s);
+      std::printf("sdh-sim: SIGUSR2: tactile frames %s at %.3f s\n",
+                  dropout.contains(now_s) ? "stopped" : "pushed again", now_s);
       std::fflush(stdout);
     }
     if (g_rates_signals != rates_signals_seen) {
@@ -392,8 +396,7 @@ int run(const SimOptions& options) {
     serve(sdh2_server, sdh2_channel, now_s);
     serve(dsacon_server, tactile_channel, now_s);
     if (options.transport == Transport::tcp) {
-      sessions.update(sdh2_channel.connected(), before_serving, sdh2_server.counters(), simulator.controller(),
-                      now_s);
+      sessions.update(sdh2_channel.connected(), before_serving, sdh2_server.counters(), simulator.controller(), now_s);
     }
     if (bus_errors) {
       // A frame the kernel refuses (its queue full) is due again next tick.
@@ -404,18 +407,19 @@ int run(const SimOptions& options) {
     if (truth && ticks % truth_every_ticks == 0) truth->push(simulator.truth());
     ++ticks;
   }
-  std::printf("sdh-sim: stopped after %.3f s of physics, %lld ticks (%lld late), %llu sdh2 requests, "
-              "%llu frames (%llu left out by the dropout)\n",
-              simulator.time_s(), ticks, overruns,
-              static_cast<unsigned long long>(sdh2_server.counters().requests),
-              static_cast<unsigned long long>(dsacon_server.counters().frames_sent),
-              static_cast<unsigned long long>(dsacon_server.counters().frames_dropped));
+  std::printf(
+      "sdh-sim: stopped after %.3f s of physics, %lld ticks (%lld late), %llu sdh2 requests, "
+      "%llu frames (%llu left out by the dropout)\n",
+      simulator.time_s(), ticks, overruns, static_cast<unsigned long long>(sdh2_server.counters().requests),
+      static_cast<unsigned long long>(dsacon_server.counters().frames_sent),
+      static_cast<unsigned long long>(dsacon_server.counters().frames_dropped));
   const Sdh2ServerCounters& sdh2 = sdh2_server.counters();
-  std::printf("sdh-sim: sdh2 motion requests: %llu (m %llu, target writes %llu, velocity writes %llu, power "
-              "writes %llu)\n",
-              static_cast<unsigned long long>(sdh2.motion_requests()), static_cast<unsigned long long>(sdh2.move_requests),
-              static_cast<unsigned long long>(sdh2.target_writes), static_cast<unsigned long long>(sdh2.velocity_writes),
-              static_cast<unsigned long long>(sdh2.power_writes));
+  std::printf(
+      "sdh-sim: sdh2 motion requests: %llu (m %llu, target writes %llu, velocity writes %llu, power "
+      "writes %llu)\n",
+      static_cast<unsigned long long>(sdh2.motion_requests()), static_cast<unsigned long long>(sdh2.move_requests),
+      static_cast<unsigned long long>(sdh2.target_writes), static_cast<unsigned long long>(sdh2.velocity_writes),
+      static_cast<unsigned long long>(sdh2.power_writes));
   if (sdh2_stream.pty) {
     report_pty(*sdh2_stream.pty, "sdh2");
     std::printf("sdh-sim: sdh2 binary requests with a bad CRC16 refused (crc_error): %llu\n",

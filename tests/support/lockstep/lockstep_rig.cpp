@@ -103,9 +103,8 @@ void LockstepRig::print_trace(const daemon::Telemetry& t) const {
   const auto& c = control->tactile_link().contacts();
   std::printf("P1=(%.1f,%.1f) P2=(%.1f,%.1f) along=%.1f,%.1f truth_along=%.1f,%.1f T1=(%.1f,%.1f) T2=(%.1f,%.1f) ",
               o.contact_points_mm[0].x(), o.contact_points_mm[0].y(), o.contact_points_mm[1].x(),
-              o.contact_points_mm[1].y(), c[0].along_mm, c[1].along_mm, truth.pads[1].along_mm,
-              truth.pads[3].along_mm, truth.pads[1].point_x_mm, truth.pads[1].point_z_mm, truth.pads[3].point_x_mm,
-              truth.pads[3].point_z_mm);
+              o.contact_points_mm[1].y(), c[0].along_mm, c[1].along_mm, truth.pads[1].along_mm, truth.pads[3].along_mm,
+              truth.pads[1].point_x_mm, truth.pads[1].point_z_mm, truth.pads[3].point_x_mm, truth.pads[3].point_z_mm);
   std::printf("truth angle_deg=%.3f x=%.2f z=%.2f forces=%.2f,%.2f proximal=%.2f,%.2f dropped=%d | %.*s",
               rad_to_deg(truth.object_angle_rad), truth.object_x_mm, truth.object_z_mm, truth.pads[1].normal_force_n,
               truth.pads[3].normal_force_n, truth.pads[0].normal_force_n, truth.pads[2].normal_force_n,

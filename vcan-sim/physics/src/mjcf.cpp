@@ -14,12 +14,9 @@ constexpr double kM = 0.001;  // mm → m
 double object_inertia_kg_m2(const ObjectSpec& o) {
   const double m = o.mass_kg;
   switch (o.kind) {
-    case ObjectKind::box:
-      return m * (o.width_mm * o.width_mm + o.height_mm * o.height_mm) * kM * kM / 12.0;
-    case ObjectKind::cylinder:
-      return 0.5 * m * o.radius_mm * o.radius_mm * kM * kM;
-    case ObjectKind::ellipse:
-      return m * (o.width_mm * o.width_mm + o.height_mm * o.height_mm) * kM * kM / 16.0;
+    case ObjectKind::box: return m * (o.width_mm * o.width_mm + o.height_mm * o.height_mm) * kM * kM / 12.0;
+    case ObjectKind::cylinder: return 0.5 * m * o.radius_mm * o.radius_mm * kM * kM;
+    case ObjectKind::ellipse: return m * (o.width_mm * o.width_mm + o.height_mm * o.height_mm) * kM * kM / 16.0;
     case ObjectKind::prism: {
       // Polygon area moment about the origin (the given centre of mass), scaled to the mass.
       double area = 0.0;
@@ -30,8 +27,10 @@ double object_inertia_kg_m2(const ObjectSpec& o) {
         const Vertex2& b = v[(i + 1) % v.size()];
         const double c = a.x_mm * b.z_mm - b.x_mm * a.z_mm;
         area += 0.5 * c;
-        second += c * (a.x_mm * a.x_mm + a.x_mm * b.x_mm + b.x_mm * b.x_mm + a.z_mm * a.z_mm +
-                       a.z_mm * b.z_mm + b.z_mm * b.z_mm) / 12.0;
+        second += c *
+                  (a.x_mm * a.x_mm + a.x_mm * b.x_mm + b.x_mm * b.x_mm + a.z_mm * a.z_mm + a.z_mm * b.z_mm +
+                   b.z_mm * b.z_mm) /
+                  12.0;
       }
       return m * second / area * kM * kM;
     }
@@ -39,19 +38,18 @@ double object_inertia_kg_m2(const ObjectSpec& o) {
   return 0.0;
 }
 
-void pad_geoms(std::ostringstream& x, int finger, const char* part,
-               const std::vector<PadSegment>& segments, double radius_mm, const ObjectSpec& object) {
+void pad_geoms(std::ostringstream& x, int finger, const char* part, const std::vector<PadSegment>& segments,
+               double radius_mm, const ObjectSpec& object) {
   for (std::size_t k = 0; k < segments.size(); ++k) {
     const PadSegment& s = segments[k];
-    x << "<geom name=\"" << finger_name(finger, part) << "_pad" << k << "\" type=\"capsule\" fromto=\""
-      << s.x0_mm * kM << " 0 " << s.z0_mm * kM << " " << s.x1_mm * kM << " 0 " << s.z1_mm * kM
-      << "\" size=\"" << radius_mm * kM << "\" contype=\"1\" conaffinity=\"0\" friction=\"" << object.mu_true
+    x << "<geom name=\"" << finger_name(finger, part) << "_pad" << k << "\" type=\"capsule\" fromto=\"" << s.x0_mm * kM
+      << " 0 " << s.z0_mm * kM << " " << s.x1_mm * kM << " 0 " << s.z1_mm * kM << "\" size=\"" << radius_mm * kM
+      << "\" contype=\"1\" conaffinity=\"0\" friction=\"" << object.mu_true
       << " 0.001 0.0001\" rgba=\"0.2 0.2 0.2 1\"/>\n";
   }
 }
 
-void finger(std::ostringstream& x, const HandGeometry& hand, int f, const ObjectSpec& object,
-            const ModelTuning& t) {
+void finger(std::ostringstream& x, const HandGeometry& hand, int f, const ObjectSpec& object, const ModelTuning& t) {
   const double base_x_m = f == 0 ? 0.0 : hand.base_distance_mm * kM;
   const char* turn = f == 0 ? "1 0 0 0" : "0 0 0 1";  // finger 2: 180° about z
   const auto joint = [&](const char* part) {
@@ -62,8 +60,8 @@ void finger(std::ostringstream& x, const HandGeometry& hand, int f, const Object
   const auto inertial = [&](double mass_kg, double length_mm) {
     const double l = length_mm * kM;
     const double i = mass_kg * l * l / 12.0;
-    x << "<inertial pos=\"0 0 " << 0.5 * l << "\" mass=\"" << mass_kg << "\" diaginertia=\"" << i
-      << " " << i << " " << 0.1 * i + 1e-7 << "\"/>\n";
+    x << "<inertial pos=\"0 0 " << 0.5 * l << "\" mass=\"" << mass_kg << "\" diaginertia=\"" << i << " " << i << " "
+      << 0.1 * i + 1e-7 << "\"/>\n";
   };
   x << "<body name=\"" << finger_name(f, "proximal") << "\" pos=\"" << base_x_m << " 0 0\" quat=\"" << turn << "\">\n";
   joint("proximal");
@@ -72,8 +70,8 @@ void finger(std::ostringstream& x, const HandGeometry& hand, int f, const Object
   x << "<body name=\"" << finger_name(f, "distal") << "\" pos=\"0 0 " << hand.proximal_link_mm * kM << "\">\n";
   joint("distal");
   inertial(t.distal_mass_kg, hand.distal_link_mm);
-  pad_geoms(x, f, "distal", distal_pad_segments(hand.tip_pad, t.arc_segments, t.pad_radius_mm),
-            t.pad_radius_mm, object);
+  pad_geoms(x, f, "distal", distal_pad_segments(hand.tip_pad, t.arc_segments, t.pad_radius_mm), t.pad_radius_mm,
+            object);
   x << "</body>\n</body>\n";
 }
 
@@ -83,39 +81,34 @@ void object_geom(std::ostringstream& x, const ObjectSpec& o) {
     << " 0.001 0.0001\" rgba=\"0.7 0.5 0.3 1\" ";
   switch (o.kind) {
     case ObjectKind::box:
-      x << "type=\"box\" size=\"" << 0.5 * o.width_mm * kM << " " << half_depth_m << " "
-        << 0.5 * o.height_mm * kM << "\"";
+      x << "type=\"box\" size=\"" << 0.5 * o.width_mm * kM << " " << half_depth_m << " " << 0.5 * o.height_mm * kM
+        << "\"";
       break;
     case ObjectKind::cylinder:
       // MuJoCo's cylinder axis is z; turn it onto y, across the pads.
-      x << "type=\"cylinder\" size=\"" << o.radius_mm * kM << " " << half_depth_m
-        << "\" euler=\"" << std::numbers::pi / 2 << " 0 0\"";
+      x << "type=\"cylinder\" size=\"" << o.radius_mm * kM << " " << half_depth_m << "\" euler=\""
+        << std::numbers::pi / 2 << " 0 0\"";
       break;
     case ObjectKind::ellipse:
-      x << "type=\"ellipsoid\" size=\"" << 0.5 * o.width_mm * kM << " " << half_depth_m << " "
-        << 0.5 * o.height_mm * kM << "\"";
+      x << "type=\"ellipsoid\" size=\"" << 0.5 * o.width_mm * kM << " " << half_depth_m << " " << 0.5 * o.height_mm * kM
+        << "\"";
       break;
-    case ObjectKind::prism:
-      x << "type=\"mesh\" mesh=\"object\"";
-      break;
+    case ObjectKind::prism: x << "type=\"mesh\" mesh=\"object\""; break;
   }
   x << "/>\n";
 }
 
 }  // namespace
 
-std::string finger_name(int finger, const char* part) {
-  return "f" + std::to_string(finger) + "_" + part;
-}
+std::string finger_name(int finger, const char* part) { return "f" + std::to_string(finger) + "_" + part; }
 
 std::string make_mjcf(const HandGeometry& hand, const ObjectSpec& object, const ModelTuning& t) {
   std::ostringstream x;
   x.precision(9);
   x << "<mujoco model=\"sdh2_opposed_fingers\">\n"
     << "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-    << "<option timestep=\"" << t.timestep_s << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\""
-    << t.impratio << "\" noslip_iterations=\"" << t.noslip_iterations << "\" iterations=\""
-    << t.solver_iterations << "\"/>\n"
+    << "<option timestep=\"" << t.timestep_s << "\" gravity=\"0 0 -9.81\" cone=\"elliptic\" impratio=\"" << t.impratio
+    << "\" noslip_iterations=\"" << t.noslip_iterations << "\" iterations=\"" << t.solver_iterations << "\"/>\n"
     << "<default><geom solref=\"" << t.contact_timeconst_s << " " << t.contact_dampratio
     << "\" solimp=\"0.95 0.99 0.0005\" condim=\"3\"/></default>\n";
   if (object.kind == ObjectKind::prism) {
@@ -138,8 +131,8 @@ std::string make_mjcf(const HandGeometry& hand, const ObjectSpec& object, const 
     << "<joint name=\"" << kObjectJoints[1] << "\" type=\"slide\" axis=\"0 0 1\"/>\n"
     << "<joint name=\"" << kObjectJoints[2] << "\" type=\"hinge\" axis=\"0 -1 0\"/>\n";
   const double inertia = object_inertia_kg_m2(object);
-  x << "<inertial pos=\"0 0 0\" mass=\"" << object.mass_kg << "\" diaginertia=\"" << inertia << " "
-    << inertia << " " << inertia << "\"/>\n";
+  x << "<inertial pos=\"0 0 0\" mass=\"" << object.mass_kg << "\" diaginertia=\"" << inertia << " " << inertia << " "
+    << inertia << "\"/>\n";
   object_geom(x, object);
   x << "</body>\n</worldbody>\n<actuator>\n";
   // Torque motors: the simulator closes the servo loop itself, with the current limit.

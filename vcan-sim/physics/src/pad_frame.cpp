@@ -5,8 +5,7 @@
 
 namespace sdh::sim {
 
-std::vector<PadSegment> distal_pad_segments(const FingertipPadShape& pad, int arc_segments,
-                                            double radius_mm) {
+std::vector<PadSegment> distal_pad_segments(const FingertipPadShape& pad, int arc_segments, double radius_mm) {
   std::vector<PadSegment> segments;
   // Σt point (x_t, y_t) is body (x = y_t, z = x_t). Flat part: Σt y = flat_y, normal +y_t.
   const double flat_x = pad.flat_y_mm - radius_mm;

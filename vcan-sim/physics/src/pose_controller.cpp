@@ -19,8 +19,7 @@ std::array<AxisLimits, kAxes> sdh2_axis_limits() {
   return l;
 }
 
-PoseController::PoseController(const std::array<AxisLimits, kAxes>& limits,
-                               const std::array<double, kAxes>& start_rad)
+PoseController::PoseController(const std::array<AxisLimits, kAxes>& limits, const std::array<double, kAxes>& start_rad)
     : limits_(limits), target_rad_(start_rad), ref_rad_(start_rad), start_rad_(start_rad) {}
 
 void PoseController::set_targets(const std::array<double, kAxes>& targets_rad) {

@@ -20,8 +20,8 @@ namespace {
 }
 
 /// A required or optional number within [min, max]; integers are accepted where a float is meant.
-double number(const toml::table& t, const std::string& origin, const std::string& table_name,
-              const char* name, double fallback, bool required, double min_value, double max_value) {
+double number(const toml::table& t, const std::string& origin, const std::string& table_name, const char* name,
+              double fallback, bool required, double min_value, double max_value) {
   const std::string key = table_name + "." + name;
   const toml::node* node = t.get(name);
   if (node == nullptr) {
@@ -41,7 +41,8 @@ double number(const toml::table& t, const std::string& origin, const std::string
 /// A misspelt optional key would silently fall back to its default: refuse keys not meant for
 /// the object's kind.
 void check_keys(const toml::table& t, const std::string& origin, const std::string& kind) {
-  static const std::vector<std::string> common = {"kind", "depth_mm", "mass_kg", "mu_true", "x_mm", "z_mm", "angle_deg"};
+  static const std::vector<std::string> common = {"kind", "depth_mm", "mass_kg",  "mu_true",
+                                                  "x_mm", "z_mm",     "angle_deg"};
   std::vector<std::string> allowed = common;
   if (kind == "box" || kind == "ellipse") allowed.insert(allowed.end(), {"width_mm", "height_mm"});
   if (kind == "cylinder") allowed.emplace_back("radius_mm");
@@ -146,12 +147,8 @@ Scenario parse_scenario(const std::string& toml_text, const std::string& origin)
       o.width_mm = num("width_mm", 0.0, true, 5.0, 60.0);
       o.height_mm = num("height_mm", 0.0, true, 5.0, 100.0);
       break;
-    case ObjectKind::cylinder:
-      o.radius_mm = num("radius_mm", 0.0, true, 2.5, 30.0);
-      break;
-    case ObjectKind::prism:
-      o.vertices = vertices_of(*obj, origin);
-      break;
+    case ObjectKind::cylinder: o.radius_mm = num("radius_mm", 0.0, true, 2.5, 30.0); break;
+    case ObjectKind::prism: o.vertices = vertices_of(*obj, origin); break;
   }
   o.depth_mm = num("depth_mm", o.depth_mm, false, 5.0, 100.0);
   o.mass_kg = num("mass_kg", 0.0, true, 0.001, 1.0);
@@ -194,16 +191,14 @@ ExtentX extent_x(const ObjectSpec& o) {
       const double hh = 0.5 * o.height_mm;
       return hull_extent({{-hw, -hh}, {hw, -hh}, {hw, hh}, {-hw, hh}});
     }
-    case ObjectKind::cylinder:
-      return {-o.radius_mm, o.radius_mm};
+    case ObjectKind::cylinder: return {-o.radius_mm, o.radius_mm};
     case ObjectKind::ellipse: {
       const double a = 0.5 * o.width_mm;
       const double b = 0.5 * o.height_mm;
       const double half = std::sqrt(a * a * c * c + b * b * s * s);
       return {-half, half};
     }
-    case ObjectKind::prism:
-      return hull_extent(o.vertices);
+    case ObjectKind::prism: return hull_extent(o.vertices);
   }
   return {0.0, 0.0};
 }

@@ -136,8 +136,8 @@ void Simulator::apply_servo(mjData* d, bool frozen) const {
       const double reference_rate = frozen ? 0.0 : controller_.reference_velocity_rad_s(axis);
       const double rate_error = reference_rate - d->qvel[h_->joint_dof[f][p]];
       const double limit = config_.servo.torque_at_full_current_nm[p] * std::clamp(current_limit_a_[axis], 0.0, 1.0);
-      const double torque = config_.servo.stiffness_nm_per_rad[p] * error +
-                            config_.servo.damping_nm_s_per_rad[p] * rate_error;
+      const double torque =
+          config_.servo.stiffness_nm_per_rad[p] * error + config_.servo.damping_nm_s_per_rad[p] * rate_error;
       d->ctrl[h_->actuator[f][p]] = std::clamp(torque, -limit, limit);
     }
   }

@@ -38,8 +38,8 @@ const PadLayout& matrix_layout(const HandGeometry& hand, int matrix) {
   return matrix % 2 == 0 ? hand.proximal_pad : hand.distal_pad;
 }
 
-TactileSynth::TactileSynth(const HandGeometry& hand, const TactileCalibration& calibration,
-                           const TactileConfig& config, std::uint32_t seed)
+TactileSynth::TactileSynth(const HandGeometry& hand, const TactileCalibration& calibration, const TactileConfig& config,
+                           std::uint32_t seed)
     : hand_(hand), calibration_(calibration), config_(config), rng_(seed) {
   const PadLayout& d = hand_.distal_pad;
   across_full_ = across_weights(d, config_.spread_across_mm, 0, d.cols);
@@ -61,7 +61,8 @@ void TactileSynth::add_load(int matrix, double along_mm, double force_n) {
   for (int row = 0; row < layout.rows; ++row) {
     const double centre = layout.row_center_mm(row);
     const double share = gaussian_share(along_mm, config_.blur_along_mm, centre - 0.5 * layout.pitch_mm,
-                                        centre + 0.5 * layout.pitch_mm) / on_pad;
+                                        centre + 0.5 * layout.pitch_mm) /
+                         on_pad;
     if (share < 1e-6) continue;
     const bool narrow = !layout.has_texel(row, 0);
     const std::array<double, kPadCols>& across = narrow ? across_narrow_ : across_full_;
@@ -89,8 +90,8 @@ bool TactileSynth::advance(double dt_s) {
           continue;
         }
         const double v = lagged_counts_[i] + config_.noise_counts * noise_(rng_);
-        frame_[i] = static_cast<std::uint16_t>(
-            std::clamp(std::lround(v), 0L, static_cast<long>(config_.saturation_counts)));
+        frame_[i] =
+            static_cast<std::uint16_t>(std::clamp(std::lround(v), 0L, static_cast<long>(config_.saturation_counts)));
       }
     }
   }

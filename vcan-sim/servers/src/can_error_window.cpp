@@ -4,8 +4,8 @@
 namespace sdh::sim {
 
 CanErrorWindow::CanErrorWindow(CanErrorKind state, TimeWindow window) : window_(window) {
-  const bool enters = state == CanErrorKind::warning || state == CanErrorKind::passive ||
-                      state == CanErrorKind::bus_off;
+  const bool enters =
+      state == CanErrorKind::warning || state == CanErrorKind::passive || state == CanErrorKind::bus_off;
   if (!enters || window.end_s <= window.start_s) return;
   // The states on the way, in the order the error counters reach them.
   for (CanErrorKind on_the_way : {CanErrorKind::warning, CanErrorKind::passive, CanErrorKind::bus_off}) {

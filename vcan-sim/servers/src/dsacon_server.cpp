@@ -100,8 +100,8 @@ void DsaconServer::handle(const dsacon::Packet& packet, double now_s) {
       const std::optional<std::uint8_t> m = dsacon::decode_matrix_number(payload);
       if (!m) return acknowledge(packet.command, ErrorCode::cmd_format_error, now_s);
       if (*m >= kSdh2Matrices) return acknowledge(packet.command, ErrorCode::index_out_of_bounds, now_s);
-      const auto bytes = dsacon::encode_sensitivity_info(
-          {0, kSensitivityAdjustable, sensitivity_[*m], config_.factory_sensitivity});
+      const auto bytes =
+          dsacon::encode_sensitivity_info({0, kSensitivityAdjustable, sensitivity_[*m], config_.factory_sensitivity});
       reply(packet.command, bytes, now_s);
       return;
     }
@@ -129,7 +129,8 @@ void DsaconServer::configure(std::span<const std::uint8_t> payload, double now_s
   rle_ = config->rle;
   // Any rate above 0 means the highest rate; acquisition on with rate 0 (or single shot) asks
   // for one frame; acquisition off stops.
-  pushing_ = config->acquire && (floods_single_frames(config_.firmware_release) || (!config->single_shot && config->rate > 0));
+  pushing_ =
+      config->acquire && (floods_single_frames(config_.firmware_release) || (!config->single_shot && config->rate > 0));
   single_frame_ = config->acquire && !pushing_;
   acknowledge(command, ErrorCode::success, now_s);
   // The first frame follows the acknowledge.
@@ -194,11 +195,10 @@ void DsaconServer::push_frame(double now_s) {
   std::transform(latest.begin(), latest.end(), texels_.begin(),
                  [](std::uint16_t v) { return std::min(v, dsacon::kMaxFrameTexelValue); });
   apply_thresholds();
-  const std::size_t payload_size =
-      dsacon::encode_frame(plant_.latest_timestamp_ms(), texels_,
-                           rle_ ? dsacon::FrameEncoding::rle : dsacon::FrameEncoding::raw, payload_);
-  const std::size_t size =
-      dsacon::encode_packet(dsacon::command_byte(Command::full_frame), std::span(payload_).first(payload_size), packet_);
+  const std::size_t payload_size = dsacon::encode_frame(
+      plant_.latest_timestamp_ms(), texels_, rle_ ? dsacon::FrameEncoding::rle : dsacon::FrameEncoding::raw, payload_);
+  const std::size_t size = dsacon::encode_packet(dsacon::command_byte(Command::full_frame),
+                                                 std::span(payload_).first(payload_size), packet_);
   // A frame is due at once, but waits behind any reply queued before it.
   if (size > 0 && out_.push(std::span(packet_).first(size), now_s)) {
     ++counters_.frames_sent;
@@ -216,7 +216,8 @@ void DsaconServer::apply_thresholds() {
   for (std::size_t m = 0; m < kSdh2Matrices; ++m) {
     const auto first = texels_.begin() + static_cast<std::ptrdiff_t>(layout.texel_offset(m));
     const auto count = static_cast<std::ptrdiff_t>(layout.size(m).cells_x * layout.size(m).cells_y);
-    std::replace_if(first, first + count, [&](std::uint16_t v) { return v < threshold_[m]; }, std::uint16_t{0});
+    std::replace_if(
+        first, first + count, [&](std::uint16_t v) { return v < threshold_[m]; }, std::uint16_t{0});
   }
 }
 
@@ -224,7 +225,8 @@ dsacon::ControllerInfo DsaconServer::controller_info() const {
   dsacon::ControllerInfo info;
   info.serial_no = config_.controller_serial;
   info.sw_version = config_.firmware_release;
-  info.status_flags = static_cast<std::uint8_t>(dsacon::kStatusOperable | (pushing_ ? dsacon::kStatusAcquisitionRunning : 0));
+  info.status_flags =
+      static_cast<std::uint8_t>(dsacon::kStatusOperable | (pushing_ ? dsacon::kStatusAcquisitionRunning : 0));
   info.feature_flags = dsacon::kFeatureCanAvailable;
   return info;
 }

@@ -88,9 +88,7 @@ int PtyChannel::make_terminal() {
   return 0;
 }
 
-std::size_t PtyChannel::send(std::span<const std::uint8_t> bytes) {
-  return peer_ ? tx_.push(bytes) : 0;
-}
+std::size_t PtyChannel::send(std::span<const std::uint8_t> bytes) { return peer_ ? tx_.push(bytes) : 0; }
 
 void PtyChannel::service() {
   if (master_fd_ < 0) return;

@@ -133,9 +133,7 @@ Sdh2Server::Answer Sdh2Server::answer(const ReceivedRequest& request) {
     case Command::m:
     case Command::con:
     case Command::v:
-    case Command::tvav:
-      restore_after_grasp();
-      break;
+    case Command::tvav: restore_after_grasp(); break;
     default: break;
   }
   const Sdh2Identity& id = config_.identity;
@@ -406,8 +404,7 @@ Sdh2Server::Answer Sdh2Server::setting(const ReceivedRequest& request, AxisValue
         out.status = ReturnCode::cmd_format_error;
         return out;
       }
-      const bool zero_others =
-          request.encoding == Encoding::binary && config_.partial_binary_write_zeroes_others;
+      const bool zero_others = request.encoding == Encoding::binary && config_.partial_binary_write_zeroes_others;
       for (std::size_t i = 0; i < kAxisCount; ++i) {
         if (i < request.value_count) {
           next[i] = request.values[i];

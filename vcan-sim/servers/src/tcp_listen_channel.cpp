@@ -51,9 +51,7 @@ TcpListenChannel::~TcpListenChannel() {
   if (listen_fd_ >= 0) ::close(listen_fd_);
 }
 
-std::size_t TcpListenChannel::send(std::span<const std::uint8_t> bytes) {
-  return connected() ? tx_.push(bytes) : 0;
-}
+std::size_t TcpListenChannel::send(std::span<const std::uint8_t> bytes) { return connected() ? tx_.push(bytes) : 0; }
 
 void TcpListenChannel::service() {
   accept_waiting();

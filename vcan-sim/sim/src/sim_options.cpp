@@ -124,8 +124,8 @@ ParsedOptions parse_sim_options(const std::vector<std::string>& args) {
   // Checked after parsing rather than by CLI11, which would name a missing --scenario before an
   // unknown option.
   app.add_option("--scenario", o.scenario_path, "the scenario to emulate (required)")->type_name("FILE");
-  CLI::Option* interface = app.add_option("--interface", o.interface, "the CAN interface (default vcan0)")
-                               ->type_name("IFACE");
+  CLI::Option* interface =
+      app.add_option("--interface", o.interface, "the CAN interface (default vcan0)")->type_name("IFACE");
   bool tcp = false;
   app.add_flag("--tcp", tcp, "serve both streams on TCP, on 127.0.0.1, not on CAN");
   app.add_option("--sdh2-port", o.sdh2_port, "the SDH2 stream's TCP port (default 2323; 0: a free one)")

@@ -123,8 +123,8 @@ AxisValues SimulatorJointPlant::reference_velocities_deg_s() const {
 AxisStates SimulatorJointPlant::axis_states() const {
   AxisStates states{};
   for (std::size_t a = 0; a < kAxisCount; ++a) {
-    states[a] = powered_[a] ? firmware_state(simulator_.controller().state(static_cast<int>(a)))
-                            : sdh2::AxisState::disabled;
+    states[a] =
+        powered_[a] ? firmware_state(simulator_.controller().state(static_cast<int>(a))) : sdh2::AxisState::disabled;
   }
   return states;
 }

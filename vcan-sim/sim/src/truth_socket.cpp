@@ -58,8 +58,7 @@ TruthSocket::Opened TruthSocket::open(const std::string& path) {
 
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) return {std::nullopt, system_error("cannot make the truth socket", path)};
-  if (::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 ||
-      ::listen(fd, kBacklog) != 0) {
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) != 0 || ::listen(fd, kBacklog) != 0) {
     std::string error = system_error("cannot listen on the truth socket", path);
     ::close(fd);
     return {std::nullopt, error};

@@ -33,7 +33,7 @@ inline Scenario for_flat_pinch(const std::string& name) {
 inline std::array<double, kAxes> flat_pinch(const HandGeometry& hand, const ObjectSpec& object, double squeeze_mm) {
   const ExtentX e = extent_x(object);
   const double pad_y = hand.tip_pad.flat_y_mm;
-  const double left = object.x_mm + e.min_mm + squeeze_mm;                     // finger 0's pad plane
+  const double left = object.x_mm + e.min_mm + squeeze_mm;                             // finger 0's pad plane
   const double right = hand.base_distance_mm - (object.x_mm + e.max_mm - squeeze_mm);  // finger 2's, mirrored
   const double p0 = std::asin((left - pad_y) / hand.proximal_link_mm);
   const double p1 = std::asin((right - pad_y) / hand.proximal_link_mm);
@@ -78,8 +78,8 @@ inline TiltedPinch tilted_pinch(const HandGeometry& hand, double radius_mm, doub
   const double s = std::sin(tilt_rad);
   const double centre_x = 0.5 * hand.base_distance_mm;
   // Centre = C + tx·u(γ) + (flat_y + R)·u(γ + π/2) with u(a) = (sin a, cos a), C = L1·u(θp).
-  const double proximal = std::asin((centre_x - tx * s - (pad.flat_y_mm + radius_mm - squeeze_mm) * c) /
-                                    hand.proximal_link_mm);
+  const double proximal =
+      std::asin((centre_x - tx * s - (pad.flat_y_mm + radius_mm - squeeze_mm) * c) / hand.proximal_link_mm);
   const double untouched = std::asin((centre_x - tx * s - (pad.flat_y_mm + radius_mm) * c) / hand.proximal_link_mm);
   const double z = hand.proximal_link_mm * std::cos(untouched) + tx * c - (pad.flat_y_mm + radius_mm) * s;
   const double distal = tilt_rad - proximal;

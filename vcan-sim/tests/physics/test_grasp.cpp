@@ -51,7 +51,8 @@ TEST_CASE("Opening the fingers drops the object") {
     sim.start_move();
     run(sim, 1.5);
     REQUIRE_FALSE(sim.truth().dropped);
-    sim.set_targets({deg_to_rad(90.0), deg_to_rad(-15.0), deg_to_rad(25.0), 0.0, 0.0, deg_to_rad(-15.0), deg_to_rad(25.0)});
+    sim.set_targets(
+        {deg_to_rad(90.0), deg_to_rad(-15.0), deg_to_rad(25.0), 0.0, 0.0, deg_to_rad(-15.0), deg_to_rad(25.0)});
     sim.start_move();
     run(sim, 1.0);
     CHECK(sim.truth().dropped);
@@ -146,7 +147,8 @@ TEST_CASE("The hand-over lets go of a grip it feels, not of fingers that touch a
     CHECK(pressed_s < 0.3);
   }
   SECTION("let go at once: the object stays where it was handed over") {
-    sim.set_targets({deg_to_rad(90.0), deg_to_rad(-15.0), deg_to_rad(25.0), 0.0, 0.0, deg_to_rad(-15.0), deg_to_rad(25.0)});
+    sim.set_targets(
+        {deg_to_rad(90.0), deg_to_rad(-15.0), deg_to_rad(25.0), 0.0, 0.0, deg_to_rad(-15.0), deg_to_rad(25.0)});
     sim.start_move();
     run(sim, 1.0);
     CHECK_FALSE(sim.truth().released);

@@ -16,8 +16,8 @@ using namespace sdh::sim::test;
 namespace {
 
 const std::array<double, kAxes> kStart{deg_to_rad(90.0), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-const std::array<double, kAxes> kTarget{deg_to_rad(90.0), deg_to_rad(-40.0), deg_to_rad(10.0), deg_to_rad(5.0),
-                                        0.0, deg_to_rad(30.0), deg_to_rad(-60.0)};
+const std::array<double, kAxes> kTarget{deg_to_rad(90.0), deg_to_rad(-40.0), deg_to_rad(10.0), deg_to_rad(5.0), 0.0,
+                                        deg_to_rad(30.0), deg_to_rad(-60.0)};
 
 }  // namespace
 
@@ -53,8 +53,8 @@ TEST_CASE("A coordinated move brings every axis to its target at the same time w
       const AxisLimits& l = pc.limits()[a];
       CHECK(peak_v[a] <= l.velocity_rad_s * 1.001);
       CHECK(peak_a[a] <= l.acceleration_rad_s2 * 1.01);
-      some_axis_at_a_limit = some_axis_at_a_limit || peak_v[a] > 0.97 * l.velocity_rad_s ||
-                             peak_a[a] > 0.97 * l.acceleration_rad_s2;
+      some_axis_at_a_limit =
+          some_axis_at_a_limit || peak_v[a] > 0.97 * l.velocity_rad_s || peak_a[a] > 0.97 * l.acceleration_rad_s2;
     }
     // The move is as short as the slowest axis allows.
     CHECK(some_axis_at_a_limit);
@@ -95,7 +95,7 @@ TEST_CASE("Targets are clamped to the axis limits") {
 
 TEST_CASE("The simulated fingers follow a move and report it through their encoders") {
   Simulator sim(shipped("wood_block"));
-  const std::array<double, kAxes> open{deg_to_rad(90.0), deg_to_rad(-30.0), deg_to_rad(45.0), 0.0, 0.0,
+  const std::array<double, kAxes> open{deg_to_rad(90.0),  deg_to_rad(-30.0), deg_to_rad(45.0), 0.0, 0.0,
                                        deg_to_rad(-25.0), deg_to_rad(40.0)};
   sim.set_targets(open);
   sim.start_move();

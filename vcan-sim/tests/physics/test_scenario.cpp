@@ -63,7 +63,8 @@ TEST_CASE("Bad scenario files name the file, the key and the reason") {
         std::string::npos);
   CHECK(error_of(head + "kind = \"prism\"\nmass_kg = 0.02\nmu_true = 0.5\nvertices = [[0, 0], [10, 10], [10, 0]]\n") ==
         "bad.toml: object.vertices: outline is not convex and counter-clockwise");
-  CHECK(error_of(head + "kind = \"box\"\nwidth_mm = 30\nheight_mm = 30\nmass_kg = 0.02\nmu_true = 0.5\nangle_dge = 3\n") ==
+  CHECK(error_of(head +
+                 "kind = \"box\"\nwidth_mm = 30\nheight_mm = 30\nmass_kg = 0.02\nmu_true = 0.5\nangle_dge = 3\n") ==
         "bad.toml: object.angle_dge: unknown key for a box");
   CHECK(error_of("name = \n").find("bad.toml: (syntax): ") == 0);
   CHECK(error_of("[object]\nkind = \"box\"\n") == "bad.toml: name: missing or not a string");

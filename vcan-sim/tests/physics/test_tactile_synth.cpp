@@ -85,8 +85,8 @@ TEST_CASE("Texels saturate near 3500") {
 }
 
 TEST_CASE("In a simulated pinch the pads read the true contact force and place") {
-  for (const std::string& name : {std::string("plastic_cylinder"), std::string("wood_cylinder"),
-                                  std::string("plastic_ellipse")}) {
+  for (const std::string& name :
+       {std::string("plastic_cylinder"), std::string("wood_cylinder"), std::string("plastic_ellipse")}) {
     CAPTURE(name);
     const Scenario s = for_flat_pinch(name);
     Simulator sim(s);

@@ -24,7 +24,8 @@ TEST_CASE("Ground truth is written as one JSON line in a fixed format") {
                    "\"released\":false,\"dropped\":false,\"dropped_at_s\":-1.0000,\"pads\":[",
                    0) == 0);
   CHECK(line.find("{\"contact\":true,\"normal_n\":2.0000,\"tangential_n\":0.2500,\"x_mm\":18.000,"
-                  "\"z_mm\":110.000,\"along_mm\":8.000,\"slip_mm_s\":0.500,\"sustained_n\":1.7500}") != std::string::npos);
+                  "\"z_mm\":110.000,\"along_mm\":8.000,\"slip_mm_s\":0.500,\"sustained_n\":1.7500}") !=
+        std::string::npos);
   CHECK(std::count(line.begin(), line.end(), '\n') == 1);
   CHECK(line.back() == '\n');
   CHECK(std::count(line.begin(), line.end(), '{') == 5);

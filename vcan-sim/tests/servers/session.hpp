@@ -36,18 +36,21 @@ inline std::optional<sdh::sdh2::Result> call(sdh::sdh2::Exchange& exchange, cons
                                              sdh::link::ByteChannel& host) {
   REQUIRE(exchange.submit(request));
   std::optional<sdh::sdh2::Result> result;
-  run_until(now_s, step_s, 10.0, [&](double t) {
-    tick(t);
-    if (auto r = exchange.poll(t, host)) result = r;
-  }, [&] { return result.has_value(); });
+  run_until(
+      now_s, step_s, 10.0,
+      [&](double t) {
+        tick(t);
+        if (auto r = exchange.poll(t, host)) result = r;
+      },
+      [&] { return result.has_value(); });
   return result;
 }
 
 /// The library's connect sequence, then a session of moves and reads in binary. Checks as it
 /// goes; `plant` is the fake behind the server.
 template <class Plant>
-void sdh2_bring_up_and_session(sdh::sdh2::Exchange& exchange, sdh::link::ByteChannel& host, Plant& plant,
-                               double& now_s, double step_s, const std::function<void(double)>& tick) {
+void sdh2_bring_up_and_session(sdh::sdh2::Exchange& exchange, sdh::link::ByteChannel& host, Plant& plant, double& now_s,
+                               double step_s, const std::function<void(double)>& tick) {
   using namespace sdh::sdh2;
   exchange.request_resync();
   auto ver = call(exchange, ascii_read_request(Command::ver, 1), now_s, step_s, tick, host);
@@ -101,9 +104,8 @@ template <class Plant>
 void dsacon_bring_up(sdh::dsacon::Client& client, Plant& plant, double& now_s, double step_s, double timeout_s,
                      const std::function<void(double)>& tick) {
   using namespace sdh::dsacon;
-  REQUIRE(run_until(now_s, step_s, timeout_s, tick, [&] {
-    return client.state() == ClientState::streaming && client.latest_frame() != nullptr;
-  }));
+  REQUIRE(run_until(now_s, step_s, timeout_s, tick,
+                    [&] { return client.state() == ClientState::streaming && client.latest_frame() != nullptr; }));
   CHECK(client.sensor_info().nb_matrices == 6);
   CHECK(client.matrix_info(1).cells_y == 13);
   CHECK(client.matrix_info(0).cells_y == 14);

@@ -37,10 +37,10 @@ TEST_CASE("sdh2 server and fault channel make no allocation while serving") {
   const std::array<double, 7> targets{90, 10, -10, 0, 0, 10, -10};
   const std::array<double, 7> too_far{90, 95, 0, 0, 0, 0, 0};
   const std::array<Request, 10> requests{
-      ascii_read_request(Command::ver, 0),         ascii_read_request(Command::vlim, 1),
-      ascii_read_request(Command::temp, 2),        ascii_axis_write_request(Command::p, 3, 12.5, 3),
-      ascii_read_request(Command::grip, 4),        binary_write_request(Command::p, targets, 5),
-      binary_read_request(Command::m, 6),          binary_read_request(Command::pos, 7),
+      ascii_read_request(Command::ver, 0),          ascii_read_request(Command::vlim, 1),
+      ascii_read_request(Command::temp, 2),         ascii_axis_write_request(Command::p, 3, 12.5, 3),
+      ascii_read_request(Command::grip, 4),         binary_write_request(Command::p, targets, 5),
+      binary_read_request(Command::m, 6),           binary_read_request(Command::pos, 7),
       binary_write_request(Command::p, too_far, 8), binary_read_request(Command::state, 9)};
   std::size_t results = 0;
   double now_s = 0.0;

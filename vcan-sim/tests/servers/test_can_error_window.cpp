@@ -45,8 +45,8 @@ TEST_CASE("An error-passive window passes warning on the way in and ends error a
 TEST_CASE("A bus-off window climbs through warning and passive and ends restarted") {
   CanErrorWindow window(CanErrorKind::bus_off, {0.5, 0.8});
   const Written w = run(window, 1.0);
-  CHECK(w.kinds == std::vector{CanErrorKind::warning, CanErrorKind::passive, CanErrorKind::bus_off,
-                               CanErrorKind::restarted});
+  CHECK(w.kinds ==
+        std::vector{CanErrorKind::warning, CanErrorKind::passive, CanErrorKind::bus_off, CanErrorKind::restarted});
   REQUIRE(w.at_s.size() == 4);
   CHECK(w.at_s[3] == Catch::Detail::Approx(0.8));
 }

@@ -19,9 +19,9 @@
 using namespace sdh::sim;
 using namespace sdh::test;
 using namespace sdh::dsacon;
+using Catch::Detail::Approx;
 using sdh::link::MemoryPipe;
 using sim_test::FakeTactilePlant;
-using Catch::Detail::Approx;
 
 namespace {
 
@@ -212,7 +212,8 @@ TEST_CASE("dsacon server pushes no frames while nobody is connected: the next cl
   for (int i = 0; i < 50; ++i, rig.now_s += 0.001) {
     rig.server.poll(rig.now_s, line);
     std::array<std::uint8_t, 2048> chunk{};
-    while (const std::size_t n = rig.pipe.host().receive(chunk)) got.insert(got.end(), chunk.begin(), chunk.begin() + n);
+    while (const std::size_t n = rig.pipe.host().receive(chunk))
+      got.insert(got.end(), chunk.begin(), chunk.begin() + n);
   }
   const std::vector<Parsed> replies = packets(got);
   REQUIRE(!replies.empty());

@@ -33,9 +33,7 @@ namespace {
 constexpr double kStep_s = 0.0005;
 const SerialByteChannel::Timing kFastRetry{.first_retry_s = 0.01, .max_retry_s = 0.05, .node_check_s = 0.05};
 
-double clock_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double clock_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // Real time for the session: each tick sleeps a step, then reads the clock.
 std::function<void(double)> paced(const std::function<void(double)>& tick) {
@@ -86,13 +84,13 @@ TEST_CASE("pty dsacon client brings up the server over a pseudo-terminal and str
   sdh::dsacon::Client client(client_config);
   double sim_s = 0.0;
   sim_test::dsacon_bring_up(client, plant, sim_s, kStep_s, 5.0, paced([&](double t) {
-    hand.service();
-    server.poll(t, hand);
-    hand.service();
-    host.service();
-    client.poll(t, host);
-    host.service();
-  }));
+                              hand.service();
+                              server.poll(t, hand);
+                              hand.service();
+                              host.service();
+                              client.poll(t, host);
+                              host.service();
+                            }));
 }
 
 TEST_CASE("pty end: nobody there until the slave is opened, a peer that leaves, an unplug and a return") {

@@ -14,9 +14,9 @@
 
 using namespace sdh::sim;
 using namespace sdh::test;
+using Catch::Detail::Approx;
 using sdh::link::MemoryPipe;
 using sim_test::FakeJointPlant;
-using Catch::Detail::Approx;
 
 namespace {
 
@@ -163,7 +163,7 @@ TEST_CASE("sdh2 server runs the built-in grasps to their end, then answers with 
   REQUIRE(rig.pipe.host().send(ascii("selgrip=1\r\nver\r\n")) == 16);
   CHECK(rig.run(4.0).empty());  // the fake plant's moves take 4.51 s
   CHECK(text(rig.run(1.0)) == "SELGRIP=4.51,1\r\nVER=0.0.3.3\r\n");
-  CHECK(rig.plant.actual_deg[0] == Approx(0.0));   // the parallel grasp's base rotation
+  CHECK(rig.plant.actual_deg[0] == Approx(0.0));    // the parallel grasp's base rotation
   CHECK(rig.plant.actual_deg[1] == Approx(-76.0));  // open: the last close ratio, 0
   // The base disabled afterwards, the hold currents left as the current limits.
   CHECK(text(rig.exchange(ascii("power\r\n"))) == "POWER=0,1,1,1,1,1,1\r\n");
@@ -242,15 +242,13 @@ TEST_CASE("sdh2 server partial binary write: only the 0.0.2.16 firmware zeroes t
   const Bytes partial = hex("85 09 02 00000000 00004841");  // p = [0, 12.5]
   SECTION("current firmware keeps them") {
     Rig rig;
-    CHECK(rig.exchange(partial) ==
-          hex("85 1e 07 00 00000000 00004841 00002041 000020c1 00002041 000020c1 00002041"));
+    CHECK(rig.exchange(partial) == hex("85 1e 07 00 00000000 00004841 00002041 000020c1 00002041 000020c1 00002041"));
   }
   SECTION("0.0.2.16 zeroes them") {
     Sdh2ServerConfig config;
     config.partial_binary_write_zeroes_others = true;
     Rig rig(config);
-    CHECK(rig.exchange(partial) ==
-          hex("85 1e 07 00 00000000 00004841 00000000 00000000 00000000 00000000 00000000"));
+    CHECK(rig.exchange(partial) == hex("85 1e 07 00 00000000 00004841 00000000 00000000 00000000 00000000 00000000"));
     CHECK(rig.plant.targets_deg[2] == Approx(0));
   }
 }

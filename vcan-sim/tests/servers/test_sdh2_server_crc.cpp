@@ -3,9 +3,9 @@
 // byte on a MemoryPipe, a request with a bad CRC refused as the firmware's crc_error and not
 // acted on, and the daemon's own Exchange against it through a pseudo-terminal opened by the
 // daemon's SerialByteChannel, as a USB-serial adapter would be.
+#include "sdh/link/memory_channel.hpp"
 #include "sdh/link/sdh2_exchange.hpp"
 #include "sdh/link/sdh2_hand_encode.hpp"
-#include "sdh/link/memory_channel.hpp"
 #include "sdh/link/serial_channel.hpp"
 #include "sdh/sim/pty_channel.hpp"
 #include "sdh/sim/sdh2_server.hpp"
@@ -24,11 +24,11 @@
 
 using namespace sdh::sim;
 using namespace sdh::test;
+using Catch::Detail::Approx;
 using sdh::link::MemoryPipe;
 using sdh::link::SerialByteChannel;
 using sdh::sdh2::BinaryCrc;
 using sim_test::FakeJointPlant;
-using Catch::Detail::Approx;
 
 namespace {
 

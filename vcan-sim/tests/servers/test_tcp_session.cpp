@@ -21,9 +21,7 @@ namespace {
 
 constexpr double kStep_s = 0.0005;
 
-double clock_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double clock_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 // Real time for the session: each tick sleeps a step, then reads the clock.
 struct RealClock {

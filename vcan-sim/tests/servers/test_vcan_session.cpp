@@ -31,9 +31,7 @@ const char* interface_name() {
   return name != nullptr ? name : "vcan0";
 }
 
-double clock_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double clock_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 CanByteChannel open_end(CanStreamIds ids, StreamEnd end) {
   auto opened = CanByteChannel::open(interface_name(), ids, end);
@@ -62,11 +60,11 @@ TEST_CASE("vcan host exchange runs the sdh2 session against the server") {
   sdh::sdh2::Exchange exchange(config);
   double sim_s = 0.0;
   sim_test::sdh2_bring_up_and_session(exchange, host, plant, sim_s, kStep_s, paced([&](double t) {
-    hand.service();
-    server.poll(t, hand);
-    hand.service();
-    host.service();
-  }));
+                                        hand.service();
+                                        server.poll(t, hand);
+                                        hand.service();
+                                        host.service();
+                                      }));
   CHECK(exchange.counters().retries == 1);  // the refused target, asked once more
 }
 
@@ -83,13 +81,13 @@ TEST_CASE("vcan dsacon client brings up the server and streams") {
   sdh::dsacon::Client client(client_config);
   double sim_s = 0.0;
   sim_test::dsacon_bring_up(client, plant, sim_s, kStep_s, 5.0, paced([&](double t) {
-    hand.service();
-    server.poll(t, hand);
-    hand.service();
-    host.service();
-    client.poll(t, host);
-    host.service();
-  }));
+                              hand.service();
+                              server.poll(t, hand);
+                              hand.service();
+                              host.service();
+                              client.poll(t, host);
+                              host.service();
+                            }));
 }
 
 TEST_CASE("vcan error frames from the injector move the host's bus state") {

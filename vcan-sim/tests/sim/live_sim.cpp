@@ -26,9 +26,7 @@ constexpr auto kLookAgain = std::chrono::milliseconds(10);
 
 }  // namespace
 
-double clock_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double clock_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 LiveSim::LiveSim() {
   const char* tmp = std::getenv("TMPDIR");

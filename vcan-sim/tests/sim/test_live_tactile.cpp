@@ -26,9 +26,9 @@ TEST_CASE("sdh-sim tactile dropout: the client's frames stop for the window, the
   constexpr double kDropoutStart_s = 3.0;
   constexpr double kDropoutEnd_s = 4.5;
   LiveSim sim;
-  REQUIRE(sim.start(SDH_SIM_BINARY, {"--scenario", SDH_SIM_SCENARIO_DIR "/wood_block.toml", "--tcp", "--sdh2-port",
-                                     "0", "--tactile-port", "0", "--tactile-boot-s", "0.2", "--tactile-dropout",
-                                     "3,4.5", "--seconds", "30"}));
+  REQUIRE(sim.start(SDH_SIM_BINARY, {"--scenario", SDH_SIM_SCENARIO_DIR "/wood_block.toml", "--tcp", "--sdh2-port", "0",
+                                     "--tactile-port", "0", "--tactile-boot-s", "0.2", "--tactile-dropout", "3,4.5",
+                                     "--seconds", "30"}));
   const LiveSim::Ports ports = sim.wait_for_tcp_ports(20.0);
   INFO(sim.output());
   REQUIRE(ports.tactile != 0);
@@ -59,14 +59,12 @@ TEST_CASE("sdh-sim tactile dropout: the client's frames stop for the window, the
     if (!arrivals_s.empty() && arrivals_s.back() > kDropoutEnd_s + 1.0) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  INFO("client state " << sdh::dsacon::client_state_name(client.state()) << ", " << arrivals_s.size()
-                        << " frames");
+  INFO("client state " << sdh::dsacon::client_state_name(client.state()) << ", " << arrivals_s.size() << " frames");
   REQUIRE(client.state() == ClientState::streaming);
   REQUIRE(arrivals_s.size() >= 2);
 
-  const auto gap_end = std::adjacent_find(arrivals_s.begin(), arrivals_s.end(), [](double a, double b) {
-    return b - a > 1.0;
-  });
+  const auto gap_end =
+      std::adjacent_find(arrivals_s.begin(), arrivals_s.end(), [](double a, double b) { return b - a > 1.0; });
   REQUIRE(gap_end != arrivals_s.end());
   const double last_before_s = *gap_end;
   const double first_after_s = *(gap_end + 1);
@@ -76,8 +74,7 @@ TEST_CASE("sdh-sim tactile dropout: the client's frames stop for the window, the
   // Where the window is, give or take the test's view of the program's start and the loopback.
   CHECK(last_before_s < kDropoutStart_s + 0.5);
   CHECK(first_after_s > kDropoutEnd_s - 0.5);
-  const auto after =
-      std::count_if(arrivals_s.begin(), arrivals_s.end(), [&](double t) { return t >= first_after_s; });
+  const auto after = std::count_if(arrivals_s.begin(), arrivals_s.end(), [&](double t) { return t >= first_after_s; });
   CHECK(after >= 10);
   // The only long gap is the window's.
   CHECK(std::adjacent_find(gap_end + 1, arrivals_s.end(), [](double a, double b) { return b - a > 1.0; }) ==

@@ -129,8 +129,8 @@ std::array<double, 7> to_deg(const std::array<double, sdh::sim::kAxes>& rad) {
 TEST_CASE("sdh-sim truth socket: JSON lines with a growing time, the release and the drop") {
   LiveSim sim;
   const std::string socket_path = sim.dir() + "/truth.sock";
-  REQUIRE(sim.start(SDH_SIM_BINARY, {"--scenario", SDH_SIM_SCENARIO_DIR "/wood_block.toml", "--tcp", "--sdh2-port",
-                                     "0", "--tactile-port", "0", "--truth-socket", socket_path, "--seconds", "60"}));
+  REQUIRE(sim.start(SDH_SIM_BINARY, {"--scenario", SDH_SIM_SCENARIO_DIR "/wood_block.toml", "--tcp", "--sdh2-port", "0",
+                                     "--tactile-port", "0", "--truth-socket", socket_path, "--seconds", "60"}));
   const LiveSim::Ports ports = sim.wait_for_tcp_ports(20.0);
   INFO(sim.output());
   REQUIRE(ports.sdh2 != 0);
@@ -215,9 +215,9 @@ TEST_CASE("sdh-sim truth socket: a reader that never reads loses whole lines, th
   LiveSim sim;
   const std::string socket_path = sim.dir() + "/truth.sock";
   // At the highest rate a stuck reader's socket buffer fills within a second.
-  REQUIRE(sim.start(SDH_SIM_BINARY, {"--scenario", SDH_SIM_SCENARIO_DIR "/wood_block.toml", "--tcp", "--sdh2-port",
-                                     "0", "--tactile-port", "0", "--truth-socket", socket_path, "--truth-rate",
-                                     "1000", "--seconds", "60"}));
+  REQUIRE(sim.start(SDH_SIM_BINARY,
+                    {"--scenario", SDH_SIM_SCENARIO_DIR "/wood_block.toml", "--tcp", "--sdh2-port", "0",
+                     "--tactile-port", "0", "--truth-socket", socket_path, "--truth-rate", "1000", "--seconds", "60"}));
   REQUIRE(sim.wait_for_tcp_ports(20.0).sdh2 != 0);
   INFO(sim.output());
   TruthReader stuck(socket_path);

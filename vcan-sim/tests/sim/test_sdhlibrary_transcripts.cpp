@@ -228,8 +228,8 @@ Shape shape(const std::string& reply) {
 /// measurements, and durations of moves that start from where the hand is.
 bool measured(const Shape& s) {
   std::string name = s.name.substr(0, s.name.find('('));
-  static const char* const kMeasured[] = {"POS", "VEL", "RVEL", "STATE", "TEMP", "M", "GET_DURATION",
-                                          "SELGRIP", "GRIP", "TPAP", "TVAV",
+  static const char* const kMeasured[] = {"POS", "VEL", "RVEL", "STATE", "TEMP", "M", "GET_DURATION", "SELGRIP", "GRIP",
+                                          "TPAP", "TVAV",
                                           // binary: vel, rvel, pos, state, tpap, tvav
                                           "#81 0", "#82 0", "#83 0", "#84 0", "#8b 0", "#8c 0"};
   return std::any_of(std::begin(kMeasured), std::end(kMeasured), [&](const char* m) { return name == m; });
@@ -273,8 +273,8 @@ SessionOutcome replay_sdh2_session(Rig& rig, const Session& session, double& shi
     }
     sends(rig.sdh2_pipe.host(), sdh2_request_bytes(request.text));
     // Until the recording's next request, and past it while a reply is still to come.
-    const double next_s = k + 1 < session.requests.size() ? session.requests[k + 1].t_s + kStartOffset_s + shift_s
-                                                          : rig.now_s + 0.05;
+    const double next_s =
+        k + 1 < session.requests.size() ? session.requests[k + 1].t_s + kStartOffset_s + shift_s : rig.now_s + 0.05;
     const double give_up_s = std::max(next_s, rig.now_s) + kReplyPatience_s;
     while (rig.now_s < next_s || (replies.count() < request.replies.size() && rig.now_s < give_up_s)) {
       rig.tick();
@@ -312,7 +312,8 @@ SessionOutcome replay_sdh2_session(Rig& rig, const Session& session, double& shi
 }
 
 bool moves_the_hand(const std::string& label) {
-  for (const char* demo : {"demo-simple", "demo-simple2", "demo-simple3", "demo-velocity-acceleration", "demo-griphand"})
+  for (const char* demo :
+       {"demo-simple", "demo-simple2", "demo-simple3", "demo-velocity-acceleration", "demo-griphand"})
     if (label == demo) return true;
   return false;
 }
@@ -420,7 +421,8 @@ TEST_CASE("SDHLibrary-CPP's demo-dsa, replayed: the controller's answers exactly
       REQUIRE(!bytes.empty());
       const std::size_t size = sdh::dsacon::encode_packet(bytes[0], std::span(bytes).subspan(1), std::span(packet));
       REQUIRE(size > 0);
-      sends(rig.tactile_pipe.host(), std::vector<std::uint8_t>(packet.begin(), packet.begin() + static_cast<std::ptrdiff_t>(size)));
+      sends(rig.tactile_pipe.host(),
+            std::vector<std::uint8_t>(packet.begin(), packet.begin() + static_cast<std::ptrdiff_t>(size)));
       std::vector<std::string> want;
       int want_frames = 0;
       for (const std::string& r : request.replies) {
@@ -434,8 +436,8 @@ TEST_CASE("SDHLibrary-CPP's demo-dsa, replayed: the controller's answers exactly
       // session's last request, as long as its frames took at 30 per second: the program was
       // stopped while the controller pushed.
       const bool last = k + 1 == session.requests.size();
-      const double next_s = last ? rig.now_s + 0.05 + want_frames / 30.0
-                                 : session.requests[k + 1].t_s + kStartOffset_s + shift_s;
+      const double next_s =
+          last ? rig.now_s + 0.05 + want_frames / 30.0 : session.requests[k + 1].t_s + kStartOffset_s + shift_s;
       const double give_up_s = std::max(next_s, rig.now_s) + kReplyPatience_s;
       while (rig.now_s < next_s || (replies.count() < want.size() && rig.now_s < give_up_s)) {
         rig.tick();

@@ -44,8 +44,8 @@ TEST_CASE("sdh-sim options default to vcan0 and the emulator's ports") {
 }
 
 TEST_CASE("sdh-sim options take a fingertip pad's scale and a weight on it, by SDH2 finger") {
-  const ParsedOptions parsed = parse_sim_options(
-      {"--scenario", "a", "--pad-scale", "0=0.7", "--pad-load", "0=1.962", "--pad-scale", "2=1.25"});
+  const ParsedOptions parsed =
+      parse_sim_options({"--scenario", "a", "--pad-scale", "0=0.7", "--pad-load", "0=1.962", "--pad-scale", "2=1.25"});
   REQUIRE(parsed.options);
   CHECK(parsed.options->pad_scale == std::array<double, 2>{0.7, 1.25});
   CHECK(parsed.options->pad_load_n == std::array<double, 2>{1.962, 0.0});
@@ -60,13 +60,45 @@ TEST_CASE("sdh-sim options take a fingertip pad's scale and a weight on it, by S
 }
 
 TEST_CASE("sdh-sim options take every flag") {
-  const ParsedOptions parsed =
-      parse_sim_options({"--scenario", "b.toml", "--tcp", "--sdh2-port", "4000", "--tactile-port", "4001", "--truth",
-                         "t.jsonl", "--seconds", "2.5", "--drop-rate", "0.01", "--corrupt-rate", "0.002",
-                         "--fault-seed", "7", "--truth-rate", "10", "--duplicate-rate", "0.003", "--delay-rate",
-                         "0.004", "--delay-ms", "120", "--rates-paused", "--silence", "5,8.5",
-                         "--tactile-boot-s", "0.25", "--tactile-dropout", "3,4.5", "--tactile-drop-rate", "0.1",
-                         "--truth-socket", "/run/t.sock", "--unpowered", "--base-deg", "60"});
+  const ParsedOptions parsed = parse_sim_options({"--scenario",
+                                                  "b.toml",
+                                                  "--tcp",
+                                                  "--sdh2-port",
+                                                  "4000",
+                                                  "--tactile-port",
+                                                  "4001",
+                                                  "--truth",
+                                                  "t.jsonl",
+                                                  "--seconds",
+                                                  "2.5",
+                                                  "--drop-rate",
+                                                  "0.01",
+                                                  "--corrupt-rate",
+                                                  "0.002",
+                                                  "--fault-seed",
+                                                  "7",
+                                                  "--truth-rate",
+                                                  "10",
+                                                  "--duplicate-rate",
+                                                  "0.003",
+                                                  "--delay-rate",
+                                                  "0.004",
+                                                  "--delay-ms",
+                                                  "120",
+                                                  "--rates-paused",
+                                                  "--silence",
+                                                  "5,8.5",
+                                                  "--tactile-boot-s",
+                                                  "0.25",
+                                                  "--tactile-dropout",
+                                                  "3,4.5",
+                                                  "--tactile-drop-rate",
+                                                  "0.1",
+                                                  "--truth-socket",
+                                                  "/run/t.sock",
+                                                  "--unpowered",
+                                                  "--base-deg",
+                                                  "60"});
   REQUIRE(parsed.options);
   const SimOptions& o = *parsed.options;
   CHECK(o.transport == Transport::tcp);

@@ -50,7 +50,8 @@ TEST_CASE("joint plant: fingers powered off stay where they were, held by their 
   plant.set_power(powered);  // what every SDHLibrary-CPP program's close does
   simulator.step(1.0);
   const AxisValues after_deg = plant.actual_angles_deg();
-  for (const std::size_t axis : {1u, 2u, 5u, 6u}) CHECK(after_deg[axis] == Catch::Detail::Approx(before_deg[axis]).margin(1.0));
+  for (const std::size_t axis : {1u, 2u, 5u, 6u})
+    CHECK(after_deg[axis] == Catch::Detail::Approx(before_deg[axis]).margin(1.0));
 }
 
 TEST_CASE("joint plant: an axis powered on again holds where it went while limp") {
@@ -74,7 +75,8 @@ TEST_CASE("joint plant: an axis powered on again holds where it went while limp"
   // Held there, not pulled back to where the reference was before the power went.
   simulator.step(0.2);
   const AxisValues held_deg = plant.actual_angles_deg();
-  for (const std::size_t axis : {1u, 2u, 5u, 6u}) CHECK(held_deg[axis] == Catch::Detail::Approx(limp_deg[axis]).margin(1.0));
+  for (const std::size_t axis : {1u, 2u, 5u, 6u})
+    CHECK(held_deg[axis] == Catch::Detail::Approx(limp_deg[axis]).margin(1.0));
 }
 
 TEST_CASE("joint plant runs a finger at the velocity the velocity controller is given") {

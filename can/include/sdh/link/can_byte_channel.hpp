@@ -25,7 +25,7 @@ struct CanStreamIds {
 constexpr CanStreamIds kSdh2CanIds{0x02A, 0x02B};
 /// The bitrates an SDH2 can be set to on CAN; it leaves the factory at the first, 1 Mbit/s.
 constexpr std::array<std::uint32_t, 9> kSdh2CanBitrates{1'000'000, 800'000, 500'000, 250'000, 125'000,
-                                                         100'000,   50'000,  20'000,  10'000};
+                                                        100'000,   50'000,  20'000,  10'000};
 /// The tactile controller's stream. No public client carries the DSACON32m protocol over CAN;
 /// this project uses the next two IDs after the SDH2's, configurable where a bus needs others.
 constexpr CanStreamIds kTactileCanIds{0x02C, 0x02D};

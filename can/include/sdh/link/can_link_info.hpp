@@ -19,15 +19,15 @@ enum class CanControllerState : std::uint8_t {
   error_warning = 1,
   error_passive = 2,
   bus_off = 3,
-  stopped = 4,   ///< the interface is down
+  stopped = 4,  ///< the interface is down
   sleeping = 5,
 };
 
 const char* to_string(CanControllerState state);
 
 struct CanLinkInfo {
-  std::string name;       ///< IFLA_IFNAME
-  bool up = false;        ///< IFF_UP
+  std::string name;  ///< IFLA_IFNAME
+  bool up = false;   ///< IFF_UP
   /// IFLA_INFO_KIND: "can", "vcan", "vxcan", ...; empty when the link has no IFLA_LINKINFO.
   std::string kind;
   /// Set on a real controller once a bitrate has been configured; a virtual CAN has none.
@@ -42,7 +42,7 @@ struct CanLinkInfo {
 
 struct ParsedLinkInfo {
   std::optional<CanLinkInfo> info;
-  std::string error;  ///< what was wrong with the reply, when info is empty
+  std::string error;     ///< what was wrong with the reply, when info is empty
   int error_number = 0;  ///< the kernel's errno from an NLMSG_ERROR reply (ENODEV: no such interface)
 };
 

@@ -35,14 +35,14 @@ const char* to_string(BusState state);
 struct CanCounters {
   std::uint64_t frames_received = 0;
   std::uint64_t frames_sent = 0;
-  std::uint64_t send_would_block = 0;   ///< ENOBUFS or EAGAIN: the frame is retried on a later tick
-  std::uint64_t send_errors = 0;        ///< any other send failure
-  std::uint64_t receive_errors = 0;     ///< recvmsg failures other than "nothing waiting"
-  std::uint64_t malformed_frames = 0;   ///< wrong size, remote or extended frames we never asked for
+  std::uint64_t send_would_block = 0;  ///< ENOBUFS or EAGAIN: the frame is retried on a later tick
+  std::uint64_t send_errors = 0;       ///< any other send failure
+  std::uint64_t receive_errors = 0;    ///< recvmsg failures other than "nothing waiting"
+  std::uint64_t malformed_frames = 0;  ///< wrong size, remote or extended frames we never asked for
   std::uint64_t error_frames = 0;
   std::uint64_t bus_off_events = 0;
-  std::uint64_t restarts = 0;           ///< the controller came back from bus-off
-  std::uint32_t kernel_drops = 0;       ///< frames the kernel dropped for this socket (SO_RXQ_OVFL)
+  std::uint64_t restarts = 0;      ///< the controller came back from bus-off
+  std::uint32_t kernel_drops = 0;  ///< frames the kernel dropped for this socket (SO_RXQ_OVFL)
 };
 
 enum class SendResult : std::uint8_t { sent, would_block, failed };

@@ -65,8 +65,8 @@ class SensorLayout {
 };
 
 struct TactileFrame {
-  std::uint32_t timestamp_ms = 0;  ///< the controller's clock
-  std::uint8_t flags = 0;          ///< as received; bit 0 says how the data was encoded
+  std::uint32_t timestamp_ms = 0;                  ///< the controller's clock
+  std::uint8_t flags = 0;                          ///< as received; bit 0 says how the data was encoded
   std::array<std::uint16_t, kMaxTexels> texels{};  ///< the first layout.texel_count() are valid
 };
 
@@ -77,11 +77,11 @@ std::span<const std::uint16_t> matrix_texels(const TactileFrame& frame, const Se
 
 enum class FrameError : std::uint8_t {
   none,
-  too_short,             ///< fewer than the 5 bytes of timestamp and flags
-  raw_wrong_length,      ///< raw data is not 2 bytes per texel of the layout
-  rle_odd_length,        ///< RLE data ends in half a unit
-  rle_too_few_texels,    ///< the runs add up to fewer texels than the layout has
-  rle_too_many_texels,   ///< ... or to more
+  too_short,            ///< fewer than the 5 bytes of timestamp and flags
+  raw_wrong_length,     ///< raw data is not 2 bytes per texel of the layout
+  rle_odd_length,       ///< RLE data ends in half a unit
+  rle_too_few_texels,   ///< the runs add up to fewer texels than the layout has
+  rle_too_many_texels,  ///< ... or to more
 };
 
 const char* frame_error_name(FrameError error);

@@ -115,8 +115,8 @@ class PacketParser {
   bool abandon_front();
 
   std::array<std::uint8_t, kMaxPacketBytes> buffer_{};
-  std::size_t begin_ = 0;  ///< first byte not yet consumed
-  std::size_t end_ = 0;    ///< one past the last byte pushed
+  std::size_t begin_ = 0;              ///< first byte not yet consumed
+  std::size_t end_ = 0;                ///< one past the last byte pushed
   std::size_t garbage_run_bytes_ = 0;  ///< garbage since the last packet, towards preamble_search_failures
   ParserCounters counters_{};
 };

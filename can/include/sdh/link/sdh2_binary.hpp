@@ -24,7 +24,7 @@ constexpr std::uint8_t kReadRequestDataBytes = 1;
 constexpr std::size_t kReadRequestBytes = 3;
 /// A write request: all 7 values, always (firmware 0.0.2.16 zeroes the axes a partial write omits).
 constexpr std::uint8_t kWriteRequestDataBytes = 1 + kAxisCount * kFloatBytes;  // 29
-constexpr std::size_t kWriteRequestBytes = 2 + kWriteRequestDataBytes;          // 31
+constexpr std::size_t kWriteRequestBytes = 2 + kWriteRequestDataBytes;         // 31
 /// A response always carries 7 floats: the library reads exactly 32 bytes whatever the command,
 /// and nb_valid_parameters says how many of them mean something.
 constexpr std::uint8_t kResponseDataBytes = 2 + kAxisCount * kFloatBytes;  // 30
@@ -72,7 +72,6 @@ struct HeaderCheck {
 /// command and a response's status a return code; with `crc` each has 2 more. A response shorter
 /// than 32 bytes (34 with the CRC) has not been seen from the firmware, but its length field makes
 /// it unambiguous, so it is read. The CRC itself is not checked here: the whole message is needed.
-HeaderCheck check_header(Direction direction, std::span<const std::uint8_t> prefix,
-                         BinaryCrc crc = BinaryCrc::none);
+HeaderCheck check_header(Direction direction, std::span<const std::uint8_t> prefix, BinaryCrc crc = BinaryCrc::none);
 
 }  // namespace sdh::sdh2

@@ -22,46 +22,46 @@ constexpr std::int8_t kAllAxes = -1;
 /// firmware implements only some in binary (`has_binary_form`).
 enum class Command : std::uint8_t {
   // Movement
-  v = 128,           ///< target velocities, °/s
-  vel = 129,         ///< actual velocities, °/s
-  rvel = 130,        ///< reference velocities of the ramp controller, °/s
-  pos = 131,         ///< actual angles, °
-  state = 132,       ///< axis states (AxisState)
-  p = 133,           ///< target angles, °
-  a = 134,           ///< target accelerations, °/s²
-  m = 135,           ///< start the coordinated move; the reply is its duration in s
-  stop = 136,        ///< stop all axes
-  vp = 137,          ///< velocity profile (VelocityProfile)
-  con = 138,         ///< controller type (Controller)
-  tpap = 139,        ///< set target angles, get actual angles
-  tvav = 140,        ///< set target velocities, get actual velocities
+  v = 128,      ///< target velocities, °/s
+  vel = 129,    ///< actual velocities, °/s
+  rvel = 130,   ///< reference velocities of the ramp controller, °/s
+  pos = 131,    ///< actual angles, °
+  state = 132,  ///< axis states (AxisState)
+  p = 133,      ///< target angles, °
+  a = 134,      ///< target accelerations, °/s²
+  m = 135,      ///< start the coordinated move; the reply is its duration in s
+  stop = 136,   ///< stop all axes
+  vp = 137,     ///< velocity profile (VelocityProfile)
+  con = 138,    ///< controller type (Controller)
+  tpap = 139,   ///< set target angles, get actual angles
+  tvav = 140,   ///< set target velocities, get actual velocities
   // Diagnostics and identification
-  vlim = 141,        ///< velocity limits, °/s
-  alim = 142,        ///< acceleration limits, °/s²
+  vlim = 141,  ///< velocity limits, °/s
+  alim = 142,  ///< acceleration limits, °/s²
   pos_save = 143,
-  ref = 144,         ///< reference (home) axes
-  temp = 145,        ///< temperatures, °C: 7 axes, controller, PCB
+  ref = 144,   ///< reference (home) axes
+  temp = 145,  ///< temperatures, °C: 7 axes, controller, PCB
   id = 146,
-  sn = 147,          ///< serial number
-  ver = 148,         ///< firmware version, e.g. "0.0.3.1"
+  sn = 147,   ///< serial number
+  ver = 148,  ///< firmware version, e.g. "0.0.3.1"
   ver_date = 149,
   soc = 150,
   soc_date = 151,
   numaxis = 152,
-  p_min = 153,       ///< lower angle limits, °
-  p_max = 154,       ///< upper angle limits, °
+  p_min = 153,  ///< lower angle limits, °
+  p_max = 154,  ///< upper angle limits, °
   p_offset = 155,
   get_duration = 156,
   // Grasps
-  igrip = 157,       ///< motor currents while gripping, A
-  ihold = 158,       ///< motor currents while holding, A
+  igrip = 157,  ///< motor currents while gripping, A
+  ihold = 158,  ///< motor currents while holding, A
   selgrip = 159,
   grip = 160,
   // Setup and configuration
   pid = 161,
   kv = 162,
-  ilim = 163,        ///< motor current limits, A
-  power = 164,       ///< axis power on (1) / off (0)
+  ilim = 163,   ///< motor current limits, A
+  power = 164,  ///< axis power on (1) / off (0)
   // Miscellaneous
   demo = 165,
   user_errors = 166,

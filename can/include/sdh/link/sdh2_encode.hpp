@@ -34,8 +34,7 @@ std::size_t encode_ascii_write(std::span<std::uint8_t> out, Command command, std
 std::size_t encode_ascii_axis_read(std::span<std::uint8_t> out, Command command, std::uint8_t axis);
 
 /// `name(axis)=v\r\n`, e.g. "p(3)=12.5\r\n".
-std::size_t encode_ascii_axis_write(std::span<std::uint8_t> out, Command command, std::uint8_t axis,
-                                    double value);
+std::size_t encode_ascii_axis_write(std::span<std::uint8_t> out, Command command, std::uint8_t axis, double value);
 
 constexpr std::size_t kResyncBytes = 3;
 /// " \r\n": ends whatever command the hand may have half received (a crashed client's tail).

@@ -91,20 +91,20 @@ struct Result {
 
 struct ExchangeCounters {
   std::uint64_t submitted = 0;
-  std::uint64_t rejected = 0;            ///< submit() refused: queue full or request not encoded
+  std::uint64_t rejected = 0;  ///< submit() refused: queue full or request not encoded
   std::uint64_t completed = 0;
   std::uint64_t firmware_errors = 0;
   std::uint64_t no_reply_failures = 0;
-  std::uint64_t timeouts = 0;            ///< attempts that timed out, retried or not
-  std::uint64_t retries = 0;             ///< sends after the first
-  std::uint64_t resyncs = 0;             ///< " \r\n" sent
+  std::uint64_t timeouts = 0;  ///< attempts that timed out, retried or not
+  std::uint64_t retries = 0;   ///< sends after the first
+  std::uint64_t resyncs = 0;   ///< " \r\n" sent
   std::uint64_t bytes_received = 0;
-  std::uint64_t bytes_drained = 0;       ///< received while draining, thrown away unread
-  std::uint64_t unexpected_replies = 0;  ///< replies with nothing outstanding, or not its reply
-  std::uint64_t garbled_replies = 0;     ///< its binary reply, but with NaN or infinite values: ignored
-  std::uint64_t crc_refusals = 0;        ///< crc_error from the hand: the request arrived damaged, sent again
-  std::uint64_t refusals_asked_again = 0;  ///< refusals without a CRC, sent again to be sure
-  std::uint64_t refusals_not_repeated = 0; ///< of those, answered without a refusal the second time
+  std::uint64_t bytes_drained = 0;          ///< received while draining, thrown away unread
+  std::uint64_t unexpected_replies = 0;     ///< replies with nothing outstanding, or not its reply
+  std::uint64_t garbled_replies = 0;        ///< its binary reply, but with NaN or infinite values: ignored
+  std::uint64_t crc_refusals = 0;           ///< crc_error from the hand: the request arrived damaged, sent again
+  std::uint64_t refusals_asked_again = 0;   ///< refusals without a CRC, sent again to be sure
+  std::uint64_t refusals_not_repeated = 0;  ///< of those, answered without a refusal the second time
 };
 
 class Exchange {

@@ -24,8 +24,7 @@ std::size_t encode_binary_response(std::span<std::uint8_t> out, Command command,
 std::size_t encode_ascii_reply(std::span<std::uint8_t> out, Command command, std::span<const double> values);
 
 /// `NAME(axis)=v\r\n`.
-std::size_t encode_ascii_axis_reply(std::span<std::uint8_t> out, Command command, std::uint8_t axis,
-                                    double value);
+std::size_t encode_ascii_axis_reply(std::span<std::uint8_t> out, Command command, std::uint8_t axis, double value);
 
 /// `NAME=text\r\n`, e.g. "VER=0.0.3.1\r\n". `text` must be printable ASCII.
 std::size_t encode_ascii_text_reply(std::span<std::uint8_t> out, Command command, std::string_view text);

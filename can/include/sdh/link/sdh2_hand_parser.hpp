@@ -28,7 +28,7 @@ struct ReceivedRequest {
   /// ok, or what the firmware answers instead of doing it: cmd_unknown (E13), cmd_format_error
   /// (E14: bad syntax, a non-number, too many values), index_out_of_bounds (E26: axis ≥ 7),
   /// invalid_parameter (E23: a binary value that is NaN or infinite), crc_error (E33: a binary
-/// request on RS-232 whose CRC16 does not match).
+  /// request on RS-232 whose CRC16 does not match).
   ReturnCode error = ReturnCode::ok;
   /// ASCII `name(axis)`: the axis; otherwise kAllAxes.
   std::int8_t axis = kAllAxes;

@@ -27,7 +27,7 @@ struct SerialCounters {
   std::uint64_t bytes_received = 0;
   std::uint64_t bytes_sent = 0;
   std::uint64_t receive_overflow_stalls = 0;  ///< services that left bytes in the kernel: queue full
-  int last_errno = 0;  ///< of the last failure, for the operator's messages
+  int last_errno = 0;                         ///< of the last failure, for the operator's messages
 };
 
 class SerialByteChannel final : public ByteChannel {
@@ -36,7 +36,7 @@ class SerialByteChannel final : public ByteChannel {
   /// What the SDH2 and the DSACON32m ship set to.
   static constexpr std::uint32_t kDefaultBaud = 115200;
   /// The standard rates a USB-serial adapter offers; others are refused rather than rounded.
-  static constexpr std::array<std::uint32_t, 8> kSupportedBauds{9600, 19200, 38400, 57600,
+  static constexpr std::array<std::uint32_t, 8> kSupportedBauds{9600,   19200,  38400,  57600,
                                                                 115200, 230400, 460800, 921600};
   static constexpr bool supports_baud(std::uint32_t baud) {
     return std::find(kSupportedBauds.begin(), kSupportedBauds.end(), baud) != kSupportedBauds.end();

@@ -21,11 +21,11 @@ constexpr std::uint16_t kTactileTcpPort = 13000;
 struct TcpCounters {
   std::uint64_t connects = 0;
   std::uint64_t connect_failures = 0;
-  std::uint64_t disconnects = 0;        ///< established connections that ended
+  std::uint64_t disconnects = 0;  ///< established connections that ended
   std::uint64_t bytes_received = 0;
   std::uint64_t bytes_sent = 0;
   std::uint64_t receive_overflow_stalls = 0;  ///< services that left bytes in the kernel: queue full
-  int last_errno = 0;                   ///< of the last failure, for the operator's messages
+  int last_errno = 0;                         ///< of the last failure, for the operator's messages
 };
 
 class TcpByteChannel final : public ByteChannel {

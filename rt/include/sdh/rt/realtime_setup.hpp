@@ -21,18 +21,18 @@ enum class RealtimeMode { enforce, warn, ignore };
 
 struct RealtimeSettings {
   RealtimeMode mode = RealtimeMode::warn;
-  int priority = 80;    ///< SCHED_FIFO, 1–99
-  int cpu = -1;         ///< pin to this CPU; -1: leave the affinity alone
+  int priority = 80;  ///< SCHED_FIFO, 1–99
+  int cpu = -1;       ///< pin to this CPU; -1: leave the affinity alone
   std::size_t heap_reserve_bytes = 16u << 20;
   std::size_t stack_prefault_bytes = 256u << 10;
 };
 
 struct RealtimeReport {
-  bool ok = true;           ///< false only in enforce mode, when something failed
+  bool ok = true;  ///< false only in enforce mode, when something failed
   bool fifo = false;
   bool pinned = false;
   bool memory_locked = false;
-  std::string problems;     ///< one line per thing that failed, with the system's reason and a fix
+  std::string problems;  ///< one line per thing that failed, with the system's reason and a fix
 };
 
 /// Applies `settings` to the calling thread and process. Start-up only: it allocates.

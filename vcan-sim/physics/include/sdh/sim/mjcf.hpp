@@ -32,7 +32,7 @@ struct ModelTuning {
   double impratio = 100.0;
   int noslip_iterations = 20;
   int solver_iterations = 50;
-  int arc_segments = 8;  ///< chords of the R60 arc
+  int arc_segments = 8;        ///< chords of the R60 arc
   double pad_radius_mm = 2.0;  ///< of the capsules that make the pads' collision shape
   /// Link masses (estimates; the SDH2's data sheet gives only the hand's total, 1.95 kg).
   double proximal_mass_kg = 0.10;

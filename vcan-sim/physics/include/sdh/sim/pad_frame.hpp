@@ -34,8 +34,7 @@ struct PadSegment {
 };
 
 /// The fingertip pad's flat part and its R60 arc approximated by `arc_segments` chords.
-std::vector<PadSegment> distal_pad_segments(const FingertipPadShape& pad, int arc_segments,
-                                            double radius_mm);
+std::vector<PadSegment> distal_pad_segments(const FingertipPadShape& pad, int arc_segments, double radius_mm);
 std::vector<PadSegment> proximal_pad_segments(const ProximalPadShape& pad, double radius_mm);
 
 /// Distance along the fingertip pad's surface, from its joint end, of the surface point

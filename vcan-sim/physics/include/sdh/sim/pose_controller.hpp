@@ -46,7 +46,9 @@ class PoseController {
   /// Velocity modes: the signed velocity each axis is to run at (the firmware's `v` there). In
   /// velocity_ramp mode the accelerations of set_accelerations() are the ramps'. Kept but
   /// unused in pose mode.
-  void set_target_velocities(const std::array<double, kAxes>& velocities_rad_s) { target_vel_rad_s_ = velocities_rad_s; }
+  void set_target_velocities(const std::array<double, kAxes>& velocities_rad_s) {
+    target_vel_rad_s_ = velocities_rad_s;
+  }
   double target_velocity_rad_s(int axis) const { return target_vel_rad_s_[axis]; }
   /// The velocities and accelerations moves may use (the firmware's `v` and `a`), from the next
   /// start_move() on. Zero or negative values are ignored: such an axis could never arrive.

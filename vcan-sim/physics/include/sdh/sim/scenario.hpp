@@ -26,14 +26,14 @@ struct ObjectSpec {
   double radius_mm = 15.0;  ///< cylinder
   /// prism: convex outline, counter-clockwise; the loader moves its centroid to the origin
   std::vector<Vertex2> vertices;
-  double depth_mm = 40.0;   ///< extent along y, across the pads
+  double depth_mm = 40.0;  ///< extent along y, across the pads
   double mass_kg = 0.05;
-  double mu_true = 0.6;     ///< friction against the pads
+  double mu_true = 0.6;  ///< friction against the pads
   /// Initial pose in Σ_O; the object is held there (as if by a person handing it over) until
   /// both fingers touch it.
   double x_mm = 33.0;
   double z_mm = 112.0;
-  double angle_rad = 0.0;   ///< counter-clockwise, as the project's φ
+  double angle_rad = 0.0;  ///< counter-clockwise, as the project's φ
 };
 
 struct Scenario {

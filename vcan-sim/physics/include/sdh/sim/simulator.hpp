@@ -58,7 +58,7 @@ struct SimConfig {
   ServoConfig servo{};
   std::array<AxisLimits, kAxes> limits = sdh2_axis_limits();
   /// Power-on angles; axis 0 at 90° (fingers 0 and 2 opposed), fingers open.
-  std::array<double, kAxes> start_rad{deg_to_rad(90.0), deg_to_rad(-15.0), deg_to_rad(25.0), 0.0, 0.0,
+  std::array<double, kAxes> start_rad{deg_to_rad(90.0),  deg_to_rad(-15.0), deg_to_rad(25.0), 0.0, 0.0,
                                       deg_to_rad(-15.0), deg_to_rad(25.0)};
   double current_limit_a = 0.5;  ///< the library's moving current
   double encoder_resolution_rad = deg_to_rad(0.01);
@@ -204,8 +204,8 @@ class Simulator {
   double carry_s_ = 0.0;
   double release_z_mm_ = 0.0;
   std::array<double, 2> grip_force_n_{};  ///< each finger's averaged force on the held object
-  double touched_s_ = 0.0;  ///< how long both averages have been at release_force_n or above
-  double patience_s_ = -1.0;  ///< time since both gripped at release_force_n; negative before
+  double touched_s_ = 0.0;                ///< how long both averages have been at release_force_n or above
+  double patience_s_ = -1.0;              ///< time since both gripped at release_force_n; negative before
   double since_trial_s_ = std::numeric_limits<double>::infinity();
   int release_trials_ = 0;
   std::array<double, 2> no_contact_s_{};

@@ -18,7 +18,7 @@
 
 namespace sdh::sim {
 
-constexpr int kMatrices = 6;     ///< finger·2 + part; part 0 proximal, 1 distal
+constexpr int kMatrices = 6;  ///< finger·2 + part; part 0 proximal, 1 distal
 constexpr int kFrameTexels = 486;
 using TactileFrame = std::array<std::uint16_t, kFrameTexels>;
 
@@ -30,8 +30,8 @@ struct TactileConfig {
   /// columns (an approximation of the crowned pad; it keeps the texels of a 2 N contact well
   /// above the 80-count threshold).
   double spread_across_mm = 1.2;
-  double lag_s = 0.03;           ///< first-order time constant of the sensor
-  double noise_counts = 4.0;     ///< σ of additive noise on every texel
+  double lag_s = 0.03;        ///< first-order time constant of the sensor
+  double noise_counts = 4.0;  ///< σ of additive noise on every texel
   std::uint16_t saturation_counts = 3500;
   double frame_rate_hz = 30.0;
   /// Each matrix's sensitivity against the calibration (index finger·2 + part): its texels read
@@ -47,8 +47,8 @@ const PadLayout& matrix_layout(const HandGeometry& hand, int matrix);
 
 class TactileSynth {
  public:
-  TactileSynth(const HandGeometry& hand, const TactileCalibration& calibration,
-               const TactileConfig& config, std::uint32_t seed);
+  TactileSynth(const HandGeometry& hand, const TactileCalibration& calibration, const TactileConfig& config,
+               std::uint32_t seed);
 
   /// Starts collecting the loads of one physics step.
   void clear_loads();

@@ -16,8 +16,8 @@ struct PadTruth {
   double tangential_force_n = 0.0;  ///< magnitude of the summed in-plane friction force
   double point_x_mm = 0.0;          ///< normal-force-weighted contact point, Σ_O
   double point_z_mm = 0.0;
-  double along_mm = 0.0;            ///< the same point along the pad from its joint end
-  double slip_mm_s = 0.0;           ///< tangential speed of the object against the pad there
+  double along_mm = 0.0;   ///< the same point along the pad from its joint end
+  double slip_mm_s = 0.0;  ///< tangential speed of the object against the pad there
   /// normal_force_n averaged over the last kSustainedForceS (first order): what the pad bears,
   /// without the one-step peaks of the solver (a finger meeting the hand-over fixture, which
   /// puts the object back each step, reads 10–30 N for 1 ms and 4 N around it).

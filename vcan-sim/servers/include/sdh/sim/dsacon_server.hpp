@@ -72,13 +72,13 @@ struct DsaconServerCounters {
   std::uint64_t packets = 0;          ///< requests taken (after the boot delay)
   std::uint64_t ignored_booting = 0;  ///< requests that arrived while booting
   std::uint64_t replies = 0;
-  std::uint64_t error_replies = 0;    ///< acknowledges with an error code
+  std::uint64_t error_replies = 0;  ///< acknowledges with an error code
   std::uint64_t frames_sent = 0;
   std::uint64_t frame_bytes = 0;          ///< of the frames sent, packets whole (preamble to CRC)
   std::uint64_t largest_frame_bytes = 0;  ///< the longest frame packet sent
-  std::uint64_t frames_dropped = 0;   ///< by the dropout fault
-  std::uint64_t frames_overrun = 0;   ///< no room to queue the frame: the host is not reading
-  std::uint64_t frames_unheard = 0;   ///< due while nobody was connected: not sent
+  std::uint64_t frames_dropped = 0;       ///< by the dropout fault
+  std::uint64_t frames_overrun = 0;       ///< no room to queue the frame: the host is not reading
+  std::uint64_t frames_unheard = 0;       ///< due while nobody was connected: not sent
 };
 
 class DsaconServer {

@@ -65,10 +65,10 @@ struct Sdh2Grasp {
 constexpr std::size_t kSdh2GraspCount = 4;
 using Sdh2Grasps = std::array<Sdh2Grasp, kSdh2GraspCount>;
 constexpr Sdh2Grasps kSdh2Grasps{{
-    {60.0, {0, -45, 45, -45, 45, -45, 45}, {0, 25, 35, 25, 35, 25, 35}},          // centrical
-    {0.0, {0, -76, 76, -76, 76, -76, 76}, {0, 16, -16, 16, -16, 16, -16}},         // parallel
-    {0.0, {0, -40, 40, -40, 40, -40, 40}, {0, 45, 45, 45, 45, 45, 45}},            // cylindrical
-    {60.0, {0, -40, 40, -40, 40, -40, 40}, {0, 40, 40, 40, 40, 40, 40}},           // spherical
+    {60.0, {0, -45, 45, -45, 45, -45, 45}, {0, 25, 35, 25, 35, 25, 35}},    // centrical
+    {0.0, {0, -76, 76, -76, 76, -76, 76}, {0, 16, -16, 16, -16, 16, -16}},  // parallel
+    {0.0, {0, -40, 40, -40, 40, -40, 40}, {0, 45, 45, 45, 45, 45, 45}},     // cylindrical
+    {60.0, {0, -40, 40, -40, 40, -40, 40}, {0, 40, 40, 40, 40, 40, 40}},    // spherical
 }};
 
 struct Sdh2ServerConfig {
@@ -186,8 +186,8 @@ class Sdh2Server {
   Targets targets_{};
   sdh2::Controller controller_;
   sdh2::VelocityProfile profile_;
-  std::size_t grasp_ = 0;       ///< the grasp selgrip selected last
-  double close_ratio_ = 0.0;    ///< the close ratio grip reached last
+  std::size_t grasp_ = 0;     ///< the grasp selgrip selected last
+  double close_ratio_ = 0.0;  ///< the close ratio grip reached last
   GraspEnd grasp_end_{};
   bool grasp_in_plant_ = false;  ///< the plant still has the last grasp's settings
   /// When the last queued reply is due: the firmware answers one request after the other.

@@ -32,13 +32,13 @@ struct SimOptions {
   std::string truth_path;  ///< empty: no ground truth written
   /// A Unix stream socket to listen on, streaming the truth lines to every reader; empty: none.
   std::string truth_socket_path;
-  double seconds = 0.0;    ///< 0: until SIGINT or SIGTERM
+  double seconds = 0.0;  ///< 0: until SIGINT or SIGTERM
   double truth_rate_hz = 50.0;
   /// Per-byte fault rates, applied to both directions of both streams.
   double drop_rate = 0.0;
   double duplicate_rate = 0.0;
   double corrupt_rate = 0.0;
-  double delay_rate = 0.0;    ///< a byte that stalls its stream for delay_s
+  double delay_rate = 0.0;  ///< a byte that stalls its stream for delay_s
   double delay_s = 0.05;
   std::uint64_t fault_seed = 1;
   /// The rates above start switched off; each SIGRTMIN switches them on or off.

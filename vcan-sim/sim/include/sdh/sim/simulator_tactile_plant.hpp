@@ -11,7 +11,8 @@
 
 namespace sdh::sim {
 
-static_assert(kTexelCount == static_cast<std::size_t>(kFrameTexels), "the physics and the protocol agree on 486 texels");
+static_assert(kTexelCount == static_cast<std::size_t>(kFrameTexels),
+              "the physics and the protocol agree on 486 texels");
 
 class SimulatorTactilePlant final : public TactilePlant {
  public:

@@ -20,9 +20,9 @@
 namespace sdh::sim {
 
 struct TruthWriterCounters {
-  std::uint64_t samples_lost = 0;        ///< the queue was full
-  std::uint64_t lines_written = 0;       ///< samples the writer formatted
-  std::uint64_t file_lines_lost = 0;     ///< lines not written because the file failed
+  std::uint64_t samples_lost = 0;     ///< the queue was full
+  std::uint64_t lines_written = 0;    ///< samples the writer formatted
+  std::uint64_t file_lines_lost = 0;  ///< lines not written because the file failed
 };
 
 class TruthWriter {
@@ -61,7 +61,7 @@ class TruthWriter {
   void write_queued();
 
   std::unique_ptr<rt::SpscQueue<GroundTruth, kQueueSamples>> queue_;  // ~300 kB: on the heap
-  std::string batch_;  ///< the lines of one wake-up
+  std::string batch_;                                                 ///< the lines of one wake-up
   std::ofstream file_;
   std::optional<TruthSocket> socket_;
   std::thread thread_;
